@@ -360,6 +360,55 @@ impl<T: Real> Fused<T> {
         }
     }
 
+    /// Work out everything about final rows `a ..= a + count - 1` that does not depend
+    /// on the point values: the spans, the input copies and each level's row split.
+    /// A batch of curves shares one program, so this runs once per thread, not per curve.
+    fn program(&self, a: i128, count: usize, prog: &mut Program) {
+        let d = self.d;
+        let k = self.steps.len();
+        self.plan_block(a, a + count as i128 - 1, &mut prog.spans);
+        prog.copies.clear();
+        let s0 = prog.spans[0];
+        if !s0.empty {
+            let n = self.n as i128;
+            let mut j = s0.rlo;
+            while j <= s0.rhi {
+                let src = if self.closed { j.rem_euclid(n) } else { j };
+                let len = if self.closed {
+                    (s0.rhi - j + 1).min(n - src)
+                } else {
+                    s0.rhi - j + 1
+                };
+                prog.copies
+                    .push((src as usize * d, (j - s0.lo) as usize * d, len as usize * d));
+                j += len;
+            }
+        }
+        prog.ops.clear();
+        for l in 0..k {
+            let src = prog.spans[l];
+            let src_first = if src.empty { 0 } else { src.lo };
+            let (rows_first, rows, o0, len) = if l + 1 == k {
+                (a, count, 0, count * d)
+            } else {
+                let dst = prog.spans[l + 1];
+                if dst.empty {
+                    (0, 0, 0, 0)
+                } else {
+                    (
+                        dst.rlo,
+                        (dst.rhi - dst.rlo + 1) as usize,
+                        (dst.rlo - dst.lo) as usize * d,
+                        (dst.hi - dst.lo + 1) as usize * d,
+                    )
+                }
+            };
+            prog.ops
+                .push(LevelOp::new(self, src_first, rows_first, rows, o0, len));
+        }
+        prog.key = Some((a, count));
+    }
+
     /// Compute final rows `a ..= a + out.len()/d - 1` of one curve into `out`.
     fn block(&self, points: &[T], a: i128, out: &mut [T], scratch: &mut Scratch<T>) {
         let d = self.d;
@@ -373,39 +422,29 @@ impl<T: Real> Fused<T> {
             out.copy_from_slice(&points[off..off + out.len()]);
             return;
         }
-        let b = a + count as i128 - 1;
-        let Scratch { spans, cur, next } = scratch;
-        self.plan_block(a, b, spans);
-        // Level 0 from the control points.
-        let s0 = spans[0];
+        let Scratch { prog, cur, next } = scratch;
+        if prog.key != Some((a, count)) {
+            self.program(a, count, prog);
+        }
+        // Level 0 from the control points. The buffers only grow: every value a level
+        // reads was written for this curve (rows from the coarser level, then ghosts).
+        let s0 = prog.spans[0];
         if !s0.empty {
-            let len = (s0.hi - s0.lo + 1) as usize;
-            cur.resize(len * d, T::default());
-            for j in s0.rlo..=s0.rhi {
-                let src = if self.closed {
-                    j.rem_euclid(self.n as i128) as usize
-                } else {
-                    j as usize
-                };
-                let dst = (j - s0.lo) as usize * d;
-                cur[dst..dst + d].copy_from_slice(&points[src * d..src * d + d]);
+            grow(cur, (s0.hi - s0.lo + 1) as usize * d);
+            for &(src, dst, len) in &prog.copies {
+                cur[dst..dst + len].copy_from_slice(&points[src..src + len]);
             }
             self.ghosts(cur, &s0, &self.steps[0]);
         }
-        for l in 0..k {
-            let src = spans[l];
-            let (src_first, src_buf): (i128, &[T]) =
-                if src.empty { (0, &[]) } else { (src.lo, cur) };
+        for (l, op) in prog.ops.iter().enumerate() {
+            let src_buf: &[T] = if prog.spans[l].empty { &[] } else { cur };
             if l + 1 == k {
-                level_rows(self, src_buf, src_first, out, a);
+                op.run(self, src_buf, out);
             } else {
-                let dst = spans[l + 1];
+                let dst = prog.spans[l + 1];
                 if !dst.empty {
-                    let len = (dst.hi - dst.lo + 1) as usize;
-                    next.resize(len * d, T::default());
-                    let o0 = (dst.rlo - dst.lo) as usize * d;
-                    let o1 = (dst.rhi - dst.lo + 1) as usize * d;
-                    level_rows(self, src_buf, src_first, &mut next[o0..o1], dst.rlo);
+                    grow(next, op.len);
+                    op.run(self, src_buf, &mut next[op.o0..op.o0 + op.rows * d]);
                     self.ghosts(next, &dst, &self.steps[l + 1]);
                 }
                 std::mem::swap(cur, next);
@@ -502,7 +541,7 @@ impl<T: Real> Fused<T> {
 
 /// Per-thread buffers of the fused kernel.
 struct Scratch<T> {
-    spans: Vec<Span>,
+    prog: Program,
     cur: Vec<T>,
     next: Vec<T>,
 }
@@ -510,10 +549,108 @@ struct Scratch<T> {
 impl<T> Default for Scratch<T> {
     fn default() -> Self {
         Scratch {
-            spans: Vec::new(),
+            prog: Program::default(),
             cur: Vec::new(),
             next: Vec::new(),
         }
+    }
+}
+
+/// The value-independent part of one block (see [`Fused::program`]).
+#[derive(Default)]
+struct Program {
+    /// `(a, count)` of the block this program is for.
+    key: Option<(i128, usize)>,
+    spans: Vec<Span>,
+    /// Copies of control-point values into the level-0 buffer: `(from, to, len)`.
+    copies: Vec<(usize, usize, usize)>,
+    ops: Vec<LevelOp>,
+}
+
+/// Grow a level buffer to at least `len` values (never shrinks, so no refilling).
+fn grow<T: Real>(buf: &mut Vec<T>, len: usize) {
+    if buf.len() < len {
+        buf.resize(len, T::default());
+    }
+}
+
+/// One level's rows of a block with every index worked out: partial groups at the ends
+/// go row by row, whole groups of `m` rows in the dense window form.
+#[derive(Debug, Clone, Copy, Default)]
+struct LevelOp {
+    /// Rows computed, written from value `o0` of a destination buffer of `len` values.
+    rows: usize,
+    o0: usize,
+    len: usize,
+    /// Residue and source row (relative to the source buffer) of the first row.
+    k0: usize,
+    idx: isize,
+    /// Rows before the first whole group, whole groups, and broadcast steps of them.
+    head: usize,
+    groups: usize,
+    bsteps: usize,
+    /// First window row of the first group, as an index into the source buffer.
+    w0: usize,
+    /// Residue and source row of the first row after the whole groups.
+    tail_k0: usize,
+    tail_idx: isize,
+}
+
+impl LevelOp {
+    fn new<T: Real>(
+        f: &Fused<T>,
+        src_first: i128,
+        a: i128,
+        rows: usize,
+        o0: usize,
+        len: usize,
+    ) -> Self {
+        let m = f.m;
+        let (k0, jtop) = f.terms(a);
+        let mut op = LevelOp {
+            rows,
+            o0,
+            len,
+            k0,
+            // May be out of range (negative) only for rows without terms.
+            idx: (jtop - src_first) as isize,
+            ..LevelOp::default()
+        };
+        if rows == 0 || f.rules.iter().all(|r| r.is_empty()) {
+            return op;
+        }
+        let head = ((m - k0) % m).min(rows);
+        let groups = (rows - head) / m;
+        if groups == 0 {
+            return op;
+        }
+        let g0 = a + head as i128;
+        let (_, gtop) = f.terms(g0);
+        let (tail_k0, ttop) = f.terms(g0 + (groups * m) as i128);
+        op.head = head;
+        op.groups = groups;
+        op.bsteps = groups / f.bg;
+        op.w0 = (gtop - f.t1 as i128 - src_first) as usize;
+        op.tail_k0 = tail_k0;
+        op.tail_idx = (ttop - src_first) as isize;
+        op
+    }
+
+    /// Compute the rows into `out` (exactly `rows * d` values) from `src`.
+    fn run<T: Real>(&self, f: &Fused<T>, src: &[T], out: &mut [T]) {
+        let (m, d) = (f.m, f.d);
+        if self.groups == 0 {
+            return rows_sparse(f, src, self.k0, self.idx, out);
+        }
+        let (h, rest) = out.split_at_mut(self.head * d);
+        rows_sparse(f, src, self.k0, self.idx, h);
+        let (body, tail) = rest.split_at_mut(self.groups * m * d);
+        let (sb, rest_groups) = body.split_at_mut(self.bsteps * f.bg * m * d);
+        if self.bsteps == 0 || !dense_bcast(f, src, self.w0, sb) {
+            dense_any(f, src, self.w0, sb);
+        }
+        dense_any(f, src, self.w0 + self.bsteps * f.bg, rest_groups);
+        rows_sparse(f, src, self.tail_k0, self.tail_idx, tail);
     }
 }
 
@@ -527,36 +664,6 @@ fn check_shape(n: usize, d: usize) -> Result<()> {
     n.checked_mul(d)
         .ok_or_else(|| KernelError(format!("points shape ({n}, {d}) overflows")))?;
     Ok(())
-}
-
-/// Rows `a ..` of the next level (as many as `out` holds) from `src`, whose first row
-/// has global index `src_first`. Every read is in range by construction of the spans.
-/// Partial groups at the ends go row by row; whole groups of `m` rows use the dense
-/// window form, specialised for small `d` and window widths.
-fn level_rows<T: Real>(f: &Fused<T>, src: &[T], src_first: i128, out: &mut [T], a: i128) {
-    let (m, d) = (f.m, f.d);
-    let count = out.len() / d;
-    let (k0, _) = f.terms(a);
-    let head = ((m - k0) % m).min(count);
-    let groups = (count - head) / m;
-    if groups == 0 || f.rules.iter().all(|r| r.is_empty()) {
-        return level_rows_sparse(f, src, src_first, out, a);
-    }
-    let (h, rest) = out.split_at_mut(head * d);
-    level_rows_sparse(f, src, src_first, h, a);
-    let (body, tail) = rest.split_at_mut(groups * m * d);
-    let g0 = a + head as i128;
-    let (_, jtop) = f.terms(g0);
-    // First window row of the first group, as an index into `src`.
-    let w0 = (jtop - f.t1 as i128 - src_first) as usize;
-    // Whole steps of `bg` groups in the broadcast form, the rest group by group.
-    let steps = groups / f.bg;
-    let (sb, rest_groups) = body.split_at_mut(steps * f.bg * m * d);
-    if steps == 0 || !dense_bcast(f, src, w0, sb) {
-        dense_any(f, src, w0, sb);
-    }
-    dense_any(f, src, w0 + steps * f.bg, rest_groups);
-    level_rows_sparse(f, src, src_first, tail, g0 + (groups * m) as i128);
 }
 
 fn dense_any<T: Real>(f: &Fused<T>, src: &[T], w0: usize, body: &mut [T]) {
@@ -729,28 +836,26 @@ fn dense_groups_dyn<T: Real>(f: &Fused<T>, src: &[T], w0: usize, body: &mut [T])
     }
 }
 
-fn level_rows_sparse<T: Real>(f: &Fused<T>, src: &[T], src_first: i128, out: &mut [T], a: i128) {
+/// Rows one by one from residue `k0` and source row `idx` on (see [`LevelOp`]).
+fn rows_sparse<T: Real>(f: &Fused<T>, src: &[T], k0: usize, idx: isize, out: &mut [T]) {
     match f.d {
-        1 => level_rows_d::<T, 1>(f, src, src_first, out, a),
-        2 => level_rows_d::<T, 2>(f, src, src_first, out, a),
-        3 => level_rows_d::<T, 3>(f, src, src_first, out, a),
-        4 => level_rows_d::<T, 4>(f, src, src_first, out, a),
-        _ => level_rows_dyn(f, src, src_first, out, a),
+        1 => rows_d::<T, 1>(f, src, k0, idx, out),
+        2 => rows_d::<T, 2>(f, src, k0, idx, out),
+        3 => rows_d::<T, 3>(f, src, k0, idx, out),
+        4 => rows_d::<T, 4>(f, src, k0, idx, out),
+        _ => rows_dyn(f, src, k0, idx, out),
     }
 }
 
 #[inline(always)]
-fn level_rows_d<T: Real, const D: usize>(
+fn rows_d<T: Real, const D: usize>(
     f: &Fused<T>,
     src: &[T],
-    src_first: i128,
+    mut k0: usize,
+    mut idx: isize,
     out: &mut [T],
-    a: i128,
 ) {
     let m = f.m;
-    let (mut k0, jtop) = f.terms(a);
-    // May be out of range (negative) only for rows without terms.
-    let mut idx = (jtop - src_first) as isize;
     for row in out.chunks_exact_mut(D) {
         let mut acc = [T::default(); D];
         for &(t, c) in &f.rules[k0] {
@@ -769,10 +874,8 @@ fn level_rows_d<T: Real, const D: usize>(
     }
 }
 
-fn level_rows_dyn<T: Real>(f: &Fused<T>, src: &[T], src_first: i128, out: &mut [T], a: i128) {
+fn rows_dyn<T: Real>(f: &Fused<T>, src: &[T], mut k0: usize, mut idx: isize, out: &mut [T]) {
     let (m, d) = (f.m, f.d);
-    let (mut k0, jtop) = f.terms(a);
-    let mut idx = (jtop - src_first) as isize;
     for row in out.chunks_exact_mut(d) {
         row.fill(T::default());
         for &(t, c) in &f.rules[k0] {
