@@ -9,12 +9,17 @@ For each case (2-D and 3-D, closed and open, one long curve or a batch of 10^4 s
 * ``upfirdn``: ``scipy.signal.upfirdn`` once per level (periodic padding, then trimming);
 * ``sparse``: ``S @ P`` with the k-level scipy sparse matrix (built outside the timing);
 * ``copy``: ``np.copyto`` of an output-sized array into a preallocated one, the memory
-  write bandwidth.
+  write bandwidth;
+* ``fill``: a fresh output-sized array filled with a constant by all cores (one numpy
+  ``fill`` per thread, which releases the GIL). No arithmetic, just the page faults and one
+  write pass: the floor for *any* code that returns a fresh array.
 
 Throughput is output points per second, the best of ``--repeat`` warm runs (one untimed run
 first). Baselines run up to ``--baseline-max`` output points (they take seconds per run
 beyond). Ratios printed: ours-out / copy, ours / numpy, ours / sparse, and batch / single
-(``ours``, same total output).
+(``ours``, same total output); and ``fill / sparse``, the *ceiling* of ours / sparse: no
+fresh-array method beats ``fill``, so where the ceiling is below a target, the target is out
+of reach on the machine, and ``ours / fill`` says how near the floor the kernel gets.
 
 Run: ``.venv/bin/python benchmarks/refine.py`` (a few minutes); ``--smoke`` for a quick run.
 """
@@ -27,6 +32,7 @@ import os
 import sys
 import time
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import scipy.signal
@@ -45,6 +51,19 @@ def best_time(fn: Callable[[], object], repeat: int) -> float:
         fn()
         best = min(best, time.perf_counter() - t)
     return best
+
+
+_FILL_POOL: dict[int, ThreadPoolExecutor] = {}
+
+
+def fresh_fill(shape: tuple[int, ...], dtype: np.dtype, threads: int) -> np.ndarray:
+    """A new array of ``shape`` filled with ones by ``threads`` threads, one slice each."""
+    pool = _FILL_POOL.setdefault(threads, ThreadPoolExecutor(threads))
+    a = np.empty(shape, dtype)
+    flat = a.reshape(-1)
+    bounds = np.linspace(0, flat.size, threads + 1).astype(np.int64)
+    list(pool.map(lambda i: flat[bounds[i]:bounds[i + 1]].fill(1.0), range(threads)))
+    return a
 
 
 def upfirdn_refine(coeffs: np.ndarray, start: int, m: int, P: np.ndarray, levels: int,
@@ -93,6 +112,7 @@ def run_case(name: str, scheme: subdiv.Scheme, total: int, d: int, batch: int, c
     src = np.ones_like(out)
     timed("copy", lambda: np.copyto(buf, src))
     src = None  # free it before the baselines
+    timed("fill", lambda: fresh_fill(out.shape, out.dtype, args.threads))
     if pts <= 1.05 * args.baseline_max:  # sizes are approximate
         timed("numpy", lambda: subdiv.refine(scheme, P, levels, backend="numpy", **kw))
         mask = as_mask(scheme)
@@ -107,7 +127,8 @@ def run_case(name: str, scheme: subdiv.Scheme, total: int, d: int, batch: int, c
     return res
 
 
-COLUMNS = ["ours-1t-out", "ours-out", "ours-1t", "ours", "copy", "numpy", "upfirdn", "sparse"]
+COLUMNS = ["ours-1t-out", "ours-out", "ours-1t", "ours", "copy", "fill", "numpy", "upfirdn",
+           "sparse"]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -126,6 +147,7 @@ def main(argv: list[str] | None = None) -> int:
     sizes = [int(float(s)) for s in args.sizes.split(",")]
     scheme = subdiv.scheme(args.scheme, **({"w": "1/16"} if args.scheme == "four-point" else {}))
     threads = subdiv._kernel.default_threads() if subdiv.rust_available() else 1
+    args.threads = threads
     print(f"# subdiv refine benchmark: scheme {args.scheme}, {os.cpu_count()} cpus, "
           f"{threads} kernel threads, best of {args.repeat} warm runs, Mpts/s (output points)")
     print(f"# python {sys.version.split()[0]}, numpy {np.__version__}")
@@ -146,19 +168,20 @@ def main(argv: list[str] | None = None) -> int:
                     cells = "".join(f"{r[c] / 1e6:>12.1f}" if c in r else f"{'-':>12}"
                                     for c in COLUMNS)
                     print(f"{label:<26}{int(r['points']):>11}{cells}", flush=True)
-    print("\n# ratios (>= targets: out/copy 0.5, ours/numpy 10, ours/sparse 3, batch/single "
-          "0.5)")
-    print(f"{'case':<26}{'points':>11}{'out/copy':>10}{'ours/numpy':>12}{'ours/sparse':>13}"
-          f"{'batch/single':>14}")
+    print("\n# ratios (targets: out/copy >= 0.5, ours/numpy >= 10, ours/sparse >= 3, "
+          "batch/single >= 0.5; ceiling = fill/sparse, the best ours/sparse any fresh-array "
+          "code can reach here)")
+    names = ["out/copy", "ours/numpy", "ours/sparse", "ceiling", "ours/fill", "batch/single"]
+    print(f"{'case':<26}{'points':>11}" + "".join(f"{c:>13}" for c in names))
     for (d, closed, batch, total), r in results.items():
         single = results.get((d, closed, 1, total))
-        bs = r["ours"] / single["ours"] if batch > 1 and single else None
         cells = [r["ours-out"] / r["copy"],
                  r["ours"] / r["numpy"] if "numpy" in r else None,
-                 r["ours"] / r["sparse"] if "sparse" in r else None, bs]
-        widths = (10, 12, 13, 14)
-        text = "".join(f"{c:>{w}.2f}" if c is not None else f"{'-':>{w}}"
-                       for c, w in zip(cells, widths, strict=True))
+                 r["ours"] / r["sparse"] if "sparse" in r else None,
+                 r["fill"] / r["sparse"] if "sparse" in r else None,
+                 r["ours"] / r["fill"],
+                 r["ours"] / single["ours"] if batch > 1 and single else None]
+        text = "".join(f"{c:>13.2f}" if c is not None else f"{'-':>13}" for c in cells)
         topo = "closed" if closed else "open"
         label = f"{d}d {topo} " + ("single" if batch == 1 else f"batch{batch}")
         print(f"{label:<26}{int(r['points']):>11}{text}")

@@ -44,6 +44,8 @@ pub trait Real:
     + AddAssign
 {
     fn from_f64(x: f64) -> Self;
+    /// `self * b + c`, fused (one rounding) where the caller runs with FMA enabled.
+    fn mul_add(self, b: Self, c: Self) -> Self;
 }
 
 impl Real for f64 {
@@ -51,12 +53,20 @@ impl Real for f64 {
     fn from_f64(x: f64) -> Self {
         x
     }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        f64::mul_add(self, b, c)
+    }
 }
 
 impl Real for f32 {
     #[inline(always)]
     fn from_f64(x: f64) -> Self {
         x as f32
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        f32::mul_add(self, b, c)
     }
 }
 
@@ -730,7 +740,7 @@ fn run_b<T: Real, const D: usize, const MD: usize, const W: usize>(
         unsafe { dense_b_avx2::<T, D, MD, W>(&f.bcast, src, w0, f.bg, body) };
         return;
     }
-    dense_b::<T, D, MD, W>(&f.bcast, src, w0, f.bg, body)
+    dense_b::<T, D, MD, W, false>(&f.bcast, src, w0, f.bg, body)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -742,13 +752,14 @@ fn dense_b_avx2<T: Real, const D: usize, const MD: usize, const W: usize>(
     step: usize,
     body: &mut [T],
 ) {
-    dense_b::<T, D, MD, W>(cvs, src, w0, step, body)
+    dense_b::<T, D, MD, W, true>(cvs, src, w0, step, body)
 }
 
 /// Steps of `MD` output values from windows of `W` rows of `D` values, advancing `step`
-/// rows per step: value `j` is `sum_r cv[r][j] * win[r][j % D]`.
+/// rows per step: value `j` is `sum_r cv[r][j] * win[r][j % D]`. With `FMA` the sums use
+/// fused multiply-adds (only where the CPU has them: `mul_add` is slow in software).
 #[inline(always)]
-fn dense_b<T: Real, const D: usize, const MD: usize, const W: usize>(
+fn dense_b<T: Real, const D: usize, const MD: usize, const W: usize, const FMA: bool>(
     cvs: &[T],
     src: &[T],
     w0: usize,
@@ -773,7 +784,12 @@ fn dense_b<T: Real, const D: usize, const MD: usize, const W: usize>(
         }
         for r in 1..W {
             for j in 0..MD {
-                acc[j] += cv[r][j] * win[r * D + j % D];
+                let x = win[r * D + j % D];
+                acc[j] = if FMA {
+                    cv[r][j].mul_add(x, acc[j])
+                } else {
+                    acc[j] + cv[r][j] * x
+                };
             }
         }
         grp.copy_from_slice(&acc);
@@ -1051,7 +1067,7 @@ mod tests {
             let n = rng.range(1, 40) as usize;
             let d = [1, 2, 3, 4, 5][it % 5];
             let levels = rng.range(0, 5);
-            let b = rng.range(1, 3) as usize;
+            let b = rng.range(1, 5) as usize;
             let coeffs = rng.vec(len);
             let p = rng.vec(b * n * d);
             let f = Fused::<f64>::closed(n, d, &coeffs, start, m, levels).unwrap();
@@ -1170,7 +1186,7 @@ mod tests {
             let levels = rng.range(0, 4) as usize;
             let mode = (it % 3) as i64;
             let g = rng.range(0, 4);
-            let b = rng.range(1, 3) as usize;
+            let b = rng.range(1, 5) as usize;
             let mut coeffs = rng.vec(len);
             if len > 3 && it % 5 == 0 {
                 coeffs[1] = 0.0; // interior zero

@@ -117,7 +117,18 @@ def test_bad_construction() -> None:
 
 def test_grid_shift() -> None:
     assert DUBUC.grid_shift() == 0
-    assert Mask.from_text("[1, 3, 3, 1]/4").grid_shift() == sympy.Rational(1, 2)
+    cubic = Mask.from_text("[1, 3, 3, 1]/4")
+    assert cubic.grid_shift() == sympy.Rational(1, 2)
+    assert cubic.grid_shift() == sympy.Rational(1, 2)  # memoised value, same answer
+
+
+def test_to_numpy_returns_independent_copies() -> None:
+    # to_numpy is memoised; a caller changing its array must not change the mask.
+    cubic = Mask.from_text("[1, 3, 3, 1]/4")
+    first = cubic.to_numpy()
+    first[:] = -1.0
+    assert cubic.to_numpy().tolist() == [0.25, 0.75, 0.75, 0.25]
+    assert cubic.to_numpy(np.float32).dtype == np.float32
 
 
 @settings(max_examples=60, deadline=None)

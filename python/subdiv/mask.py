@@ -135,7 +135,7 @@ class Mask:
     ('w',)
     """
 
-    __slots__ = ("_arity", "_coefficients", "_hash", "_parameters", "_start")
+    __slots__ = ("_arity", "_coefficients", "_hash", "_memo", "_parameters", "_start")
 
     def __init__(
         self,
@@ -172,6 +172,8 @@ class Mask:
             used |= {s.name for s in c.free_symbols}
         self._parameters: tuple[str, ...] = tuple(sorted(used))
         self._hash = hash((self._arity, self._start, self._coefficients))
+        # Derived values a refinement asks for on every call (masks are immutable).
+        self._memo: dict[str, Any] = {}
 
     # construction ----------------------------------------------------------------------
     @classmethod
@@ -315,9 +317,11 @@ class Mask:
         >>> Mask.from_text("[1, 3, 3, 1]/4").grid_shift()
         1/2
         """
-        m = self._arity
-        first_moment = sum((e * c for e, c in self.items()), sympy.Integer(0))
-        return _canonical(first_moment / (m * (m - 1)))
+        if "grid_shift" not in self._memo:
+            m = self._arity
+            first_moment = sum((e * c for e, c in self.items()), sympy.Integer(0))
+            self._memo["grid_shift"] = _canonical(first_moment / (m * (m - 1)))
+        return self._memo["grid_shift"]
 
     # algebra ---------------------------------------------------------------------------
     def _same_arity(self, other: Mask) -> None:
@@ -446,7 +450,11 @@ class Mask:
     def to_numpy(self, dtype: Any = np.float64) -> np.ndarray:
         """Coefficients as a float array (all parameters must be bound)."""
         self.require_bound()
-        return np.array([float(c) for c in self._coefficients], dtype=dtype)
+        if "floats" not in self._memo:
+            floats = np.array([float(c) for c in self._coefficients])
+            floats.flags.writeable = False
+            self._memo["floats"] = floats
+        return self._memo["floats"].astype(dtype)  # a fresh copy the caller may change
 
     def to_fractions(self) -> list[Fraction]:
         """Coefficients as Fractions (bound, rational masks only)."""
