@@ -221,3 +221,28 @@ def test_loose_arguments_are_refused() -> None:
         subdiv.refine("chaikin", P, closed="yes")
     with pytest.raises(InvalidArgumentError, match="memory_limit"):
         subdiv.refine("chaikin", P, memory_limit=-5)
+
+
+def test_plans_are_memoised_and_read_only() -> None:
+    mask = subdiv.scheme("four-point", w="1/16").mask
+    plan = make_plan(mask, 10, 3, closed=False, boundary="linear")
+    assert make_plan(mask, np.int64(10), 3, closed=False, boundary="linear") is plan
+    assert make_plan(mask, 10, 3, closed=False, boundary="reflect") is not plan
+    rows = plan.as_array()
+    assert rows is plan.as_array()
+    with pytest.raises(ValueError, match="read-only"):
+        rows[0, 0] = 99
+    # a refused plan is refused again, not served from the cache
+    for _ in range(2):
+        with pytest.raises(BoundaryError, match="too short"):
+            make_plan(mask, 2, 3, closed=False, boundary="interior")
+
+
+@pytest.mark.filterwarnings("error")
+def test_non_finite_points_found_even_when_the_sum_overflows() -> None:
+    big = np.full((6, 2), 1e308)  # the sum overflows to inf, yet every entry is finite
+    np.testing.assert_allclose(subdiv.refine("chaikin", big, 1), 1e308)  # accepted
+    bad = big.copy()
+    bad[4, 1] = np.nan
+    with pytest.raises(InvalidPointsError, match=r"first at index \(4, 1\)"):
+        subdiv.refine("chaikin", bad, 1)

@@ -32,6 +32,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from fractions import Fraction
@@ -79,11 +80,16 @@ class RefinementPlan:
         return self.sizes[-1]
 
     def as_array(self) -> np.ndarray:
-        """The open plan as an int64 array of rows (ghost_left, ghost_right, in_first,
-        out_first, out_count), the Rust kernel's format."""
-        rows = [(p.ghost_left, p.ghost_right, p.in_first, p.out_first, p.out_count)
-                for p in self.levels]
-        return np.array(rows, dtype=np.int64).reshape(len(rows), 5)
+        """The open plan as a read-only int64 array of rows (ghost_left, ghost_right,
+        in_first, out_first, out_count), the Rust kernel's format (built once per plan)."""
+        cached = self.__dict__.get("_rows")
+        if cached is None:
+            rows = [(p.ghost_left, p.ghost_right, p.in_first, p.out_first, p.out_count)
+                    for p in self.levels]
+            cached = np.array(rows, dtype=np.int64).reshape(len(rows), 5)
+            cached.flags.writeable = False
+            object.__setattr__(self, "_rows", cached)  # frozen: set once, never changed
+        return cached
 
     def parameters(self, level: int | None = None) -> np.ndarray:
         """Parameter value of every point of ``level`` (default: the last)."""
@@ -155,22 +161,28 @@ def make_plan(
     >>> make_plan(scheme("four-point", w="1/16").mask, 5, 2, closed=False).sizes
     (5, 9, 17)
     """
-    m = mask.arity
     if isinstance(levels, bool) or not isinstance(levels, int | np.integer) or levels < 0:
         raise InvalidArgumentError(f"levels must be a non-negative integer, got {levels!r}")
     if levels > MAX_LEVELS:
         raise InvalidArgumentError(f"levels={levels} exceeds the maximum of {MAX_LEVELS}")
-    levels = int(levels)
+    if boundary not in BOUNDARY_MODES and not closed:
+        raise BoundaryError(
+            f"unknown boundary mode {boundary!r}; choose one of {', '.join(BOUNDARY_MODES)}"
+        )
+    return _plan(mask, int(n), int(levels), bool(closed), boundary if not closed else "")
+
+
+@functools.lru_cache(maxsize=256)
+def _plan(mask: Mask, n: int, levels: int, closed: bool, boundary: str) -> RefinementPlan:
+    """:func:`make_plan` for checked arguments, memoised: an interactive session refines
+    the same polygon size again and again (plans are immutable; errors are not cached)."""
+    m = mask.arity
     shift = _exact_shift(mask)
     if closed:
         if n < 2:
             raise BoundaryError(f"a closed polygon needs at least 2 points, got {n}")
         sizes = tuple(n * m**k for k in range(levels + 1))
         return RefinementPlan(m, True, "closed", sizes, (0,) * (levels + 1), (), shift)
-    if boundary not in BOUNDARY_MODES:
-        raise BoundaryError(
-            f"unknown boundary mode {boundary!r}; choose one of {', '.join(BOUNDARY_MODES)}"
-        )
     plans = _open_levels(mask, n, levels, boundary, shift)
     if plans is None:
         need = minimum_points(mask, levels, boundary)

@@ -137,7 +137,11 @@ def validate_points(points: Any, dtype: Any = np.float64) -> np.ndarray:
         )
     if arr.shape[-1] < 1 or arr.shape[-2] < 1 or (arr.ndim == 3 and arr.shape[0] < 1):
         raise InvalidPointsError(f"points array is empty (shape {arr.shape})")
-    if not np.all(np.isfinite(arr)):
+    # A finite sum proves every entry finite (NaN and inf propagate); only an overflowing
+    # sum needs the entry-by-entry check.
+    with np.errstate(over="ignore", invalid="ignore"):
+        total = arr.sum()
+    if not np.isfinite(total) and not np.all(np.isfinite(arr)):
         bad = np.argwhere(~np.isfinite(arr))[0]
         raise InvalidPointsError(
             f"points contain NaN or infinite values (first at index {tuple(bad.tolist())})"
