@@ -53,6 +53,19 @@ def best_time(fn: Callable[[], object], repeat: int) -> float:
     return best
 
 
+def call_overhead(scheme: subdiv.Scheme, calls: int) -> float:
+    """Microseconds per :func:`subdiv.refine` call on a small polygon (the interactive case,
+    where the Python side of a call costs more than the kernel)."""
+    P = np.random.default_rng(1).normal(size=(40, 2))
+    buf = subdiv.refine(scheme, P, 3)
+
+    def loop() -> None:
+        for _ in range(calls):
+            subdiv.refine(scheme, P, 3, out=buf)
+
+    return best_time(loop, 5) / calls * 1e6
+
+
 _FILL_POOL: dict[int, ThreadPoolExecutor] = {}
 
 
@@ -152,6 +165,8 @@ def main(argv: list[str] | None = None) -> int:
           f"{threads} kernel threads, best of {args.repeat} warm runs, Mpts/s (output points)")
     print(f"# python {sys.version.split()[0]}, numpy {np.__version__}")
     rng = np.random.default_rng(0)
+    print(f"# call overhead: {call_overhead(scheme, 200 if args.smoke else 2000):.1f} us per "
+          "refine of a 40-point closed 2-D polygon, 3 levels, out= (best of 5 loops)")
     header = f"{'case':<26}{'points':>11}" + "".join(f"{c:>12}" for c in COLUMNS)
     print(header)
     results = {}

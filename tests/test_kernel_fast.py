@@ -288,3 +288,11 @@ def test_benchmark_smoke() -> None:
                           capture_output=True, text=True, timeout=120, check=False)
     assert proc.returncode == 0, proc.stderr
     assert "ratio" in proc.stdout
+
+
+def test_quick_benchmark_smoke() -> None:
+    proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "refine_quick.py"),
+                           "--smoke"], capture_output=True, text=True, timeout=120, check=False)
+    assert proc.returncode == 0, proc.stderr
+    lines = [ln for ln in proc.stdout.splitlines() if "fresh" in ln]
+    assert len(lines) == 8, proc.stdout  # 2 topologies x 2 dimensions x single/batch
