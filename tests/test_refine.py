@@ -232,6 +232,12 @@ def test_plans_are_memoised_and_read_only() -> None:
     assert rows is plan.as_array()
     with pytest.raises(ValueError, match="read-only"):
         rows[0, 0] = 99
+    with pytest.raises(ValueError):  # nor can writing be switched back on
+        rows.flags.writeable = True
+    assert plan.as_array()[0].tolist() == [1, 1, 0, *rows[0, 3:].tolist()]
+    for bad_n in (5.9, "5", True):
+        with pytest.raises(InvalidArgumentError, match="n must be an integer"):
+            make_plan(mask, bad_n, 1)
     # a refused plan is refused again, not served from the cache
     for _ in range(2):
         with pytest.raises(BoundaryError, match="too short"):

@@ -86,8 +86,10 @@ class RefinementPlan:
         if cached is None:
             rows = [(p.ghost_left, p.ghost_right, p.in_first, p.out_first, p.out_count)
                     for p in self.levels]
-            cached = np.array(rows, dtype=np.int64).reshape(len(rows), 5)
-            cached.flags.writeable = False
+            # Backed by immutable bytes, so no caller can switch writing back on and
+            # change the rows every later user of this (memoised) plan sees.
+            data = np.array(rows, dtype=np.int64).tobytes()
+            cached = np.frombuffer(data, dtype=np.int64).reshape(len(rows), 5)
             object.__setattr__(self, "_rows", cached)  # frozen: set once, never changed
         return cached
 
@@ -161,6 +163,8 @@ def make_plan(
     >>> make_plan(scheme("four-point", w="1/16").mask, 5, 2, closed=False).sizes
     (5, 9, 17)
     """
+    if isinstance(n, bool) or not isinstance(n, int | np.integer):
+        raise InvalidArgumentError(f"n must be an integer point count, got {n!r}")
     if isinstance(levels, bool) or not isinstance(levels, int | np.integer) or levels < 0:
         raise InvalidArgumentError(f"levels must be a non-negative integer, got {levels!r}")
     if levels > MAX_LEVELS:
