@@ -17,26 +17,22 @@ from refine import BIG, best_time
 
 import subdiv
 
-REPEAT = 7
 
-
-def rate(scheme: subdiv.Scheme, P: np.ndarray, levels: int, kw: dict, threads: int | None,
-         into: np.ndarray | None, points: int) -> float:
-    """Million output points per second, best of ``REPEAT`` warm runs."""
+def rate(scheme: subdiv.Scheme, P: np.ndarray, levels: int, kw: dict, repeat: int,
+         threads: int | None, into: np.ndarray | None, points: int) -> float:
+    """Million output points per second, best of ``repeat`` warm runs."""
     return points / best_time(lambda: subdiv.refine(scheme, P, levels, out=into,
-                                                    threads=threads, **kw), REPEAT) / 1e6
+                                                    threads=threads, **kw), repeat) / 1e6
 
 
 def main(argv: list[str] | None = None) -> int:
-    global REPEAT
     smoke = "--smoke" in (sys.argv[1:] if argv is None else argv)
-    if smoke:
-        REPEAT = 1
+    repeat = 1 if smoke else 7
     four = subdiv.scheme("four-point", w="1/16")
     rng = np.random.default_rng(0)
     cases = ([("single", 391, 8), ("batch", (100, 31), 5)] if smoke
              else [("single", 39063, 8), ("batch", (10_000, 31), 5)])
-    print(f"# best of {REPEAT} warm runs, Mpts/s (output points)")
+    print(f"# best of {repeat} warm runs, Mpts/s (output points)")
     for closed in (True, False):
         for d in (2, 3):
             for name, n, levels in cases:
@@ -45,7 +41,7 @@ def main(argv: list[str] | None = None) -> int:
                 kw = {"closed": closed, "boundary": "reflect", "memory_limit": BIG}
                 out = subdiv.refine(four, P, levels, **kw)
                 buf = np.empty_like(out)
-                args = (four, P, levels, kw)
+                args = (four, P, levels, kw, repeat)
                 pts = out.size // d
                 topo = "closed" if closed else "open"
                 print(f"{topo:6} {d}d {name:6}  1t-out {rate(*args, 1, buf, pts):7.1f}  "

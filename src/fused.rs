@@ -1061,9 +1061,7 @@ mod tests {
     fn closed_fused_matches_per_level() {
         let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
         for it in 0..300 {
-            let m = rng.range(2, 4);
-            let len = rng.range(1, 9) as usize;
-            let start = rng.range(-7, 7);
+            let (m, len, start) = rng.mask_shape();
             let n = rng.range(1, 40) as usize;
             let d = [1, 2, 3, 4, 5][it % 5];
             let levels = rng.range(0, 5);
@@ -1096,9 +1094,7 @@ mod tests {
         // The same cases with the run-time SIMD dispatch off.
         let mut rng = Rng(0x1234_5678_9abc_def0);
         for it in 0..200 {
-            let m = rng.range(2, 4);
-            let len = rng.range(1, 9) as usize;
-            let start = rng.range(-7, 7);
+            let (m, len, start) = rng.mask_shape();
             let n = rng.range(1, 40) as usize;
             let d = [1, 2, 3, 4, 5][it % 5];
             let levels = rng.range(0, 5);
@@ -1178,9 +1174,7 @@ mod tests {
         let mut rng = Rng(0xfeed_f00d_1234_5678);
         let mut done = 0;
         for it in 0..600 {
-            let m = rng.range(2, 4);
-            let len = rng.range(1, 9) as usize;
-            let start = rng.range(-7, 7);
+            let (m, len, start) = rng.mask_shape();
             let n = rng.range(2, 30) as usize;
             let d = [1, 2, 3, 5][it % 4];
             let levels = rng.range(0, 4) as usize;

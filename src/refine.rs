@@ -677,9 +677,7 @@ mod tests {
     fn closed_matches_naive_random() {
         let mut rng = Rng(0x1234_5678_9abc_def1);
         for _ in 0..400 {
-            let m = rng.range(2, 4);
-            let len = rng.range(1, 9) as usize;
-            let start = rng.range(-7, 7);
+            let (m, len, start) = rng.mask_shape();
             let n = rng.range(1, 6) as usize;
             let d = rng.range(1, 3) as usize;
             let levels = rng.range(0, 3) as usize;
@@ -827,9 +825,7 @@ mod tests {
         let mut rng = Rng(0xdead_beef_cafe_f00d);
         let mut done = 0;
         for it in 0..1500 {
-            let m = rng.range(2, 4);
-            let len = rng.range(1, 9) as usize;
-            let start = rng.range(-7, 7);
+            let (m, len, start) = rng.mask_shape();
             let n = rng.range(1, 8) as usize;
             let d = rng.range(1, 3) as usize;
             let levels = rng.range(0, 3) as usize;

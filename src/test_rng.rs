@@ -21,6 +21,14 @@ impl Rng {
         (self.next() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
     }
 
+    /// `(arity, length, start)` of a random test mask: arity 2 to 4, 1 to 9 coefficients,
+    /// first exponent -7 to 7 (draw the coefficients with [`Rng::vec`]).
+    pub fn mask_shape(&mut self) -> (i64, usize, i64) {
+        let m = self.range(2, 4);
+        let len = self.range(1, 9) as usize;
+        (m, len, self.range(-7, 7))
+    }
+
     /// `len` uniform floats in `[-1, 1)`.
     pub fn vec(&mut self, len: usize) -> Vec<f64> {
         (0..len).map(|_| self.float()).collect()

@@ -155,6 +155,12 @@ def _scheme_options(func: F) -> F:
     return click.argument("name", required=False)(func)
 
 
+def _polygon_input_option(func: F) -> F:
+    """``-i/--input``, the control polygon file, shared by ``refine`` and ``limit``."""
+    return click.option("-i", "--input", "input_path", required=True, metavar="FILE",
+                        help="Control polygon (.csv, .tsv, .json, .npy, or - for stdin).")(func)
+
+
 def _polygon_end_options(func: F) -> F:
     """``--open/--closed`` and ``--boundary``, shared by every command that refines."""
     func = click.option("--boundary", type=click.Choice(BOUNDARY_MODES), default="reflect",
@@ -224,8 +230,7 @@ def show_command(name: str | None, mask_text: str | None, params: tuple[str, ...
 
 @main.command("refine")
 @_scheme_options
-@click.option("-i", "--input", "input_path", required=True, metavar="FILE",
-              help="Control polygon (.csv, .tsv, .json, .npy, or - for stdin).")
+@_polygon_input_option
 @click.option("-o", "--output", "output_path", default="-", show_default=True,
               metavar="FILE", help="Result file (.csv, .tsv, .json, .npy, .svg) or -.")
 @click.option("-k", "--levels", type=int, default=5, show_default=True,

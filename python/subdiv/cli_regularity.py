@@ -103,7 +103,13 @@ def regularity_summary(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
 
 def register(main: click.Group) -> None:
     """Add the ``regularity`` and ``limit`` commands to the ``subdiv`` group."""
-    from .cli import _one_line_errors, _polygon_end_options, _scheme_options, resolve_scheme
+    from .cli import (
+        _one_line_errors,
+        _polygon_end_options,
+        _polygon_input_option,
+        _scheme_options,
+        resolve_scheme,
+    )
     from .io import read_points, write_points
 
     @main.command("regularity")
@@ -181,8 +187,7 @@ def register(main: click.Group) -> None:
 
     @main.command("limit")
     @_scheme_options
-    @click.option("-i", "--input", "input_path", required=True, metavar="FILE",
-                  help="Control polygon (.csv, .tsv, .json, .npy, or - for stdin).")
+    @_polygon_input_option
     @click.option("-o", "--output", "output_path", default="-", show_default=True,
                   metavar="FILE", help="Where to write (csv/tsv/json/npy by suffix) or -.")
     @_polygon_end_options
