@@ -12,7 +12,7 @@ import os
 import time
 
 from subdiv.analysis.regularity import exact_grid, hoelder_regularity, regularity_sweep
-from subdiv.catalog import scheme
+from subdiv.core.catalog import scheme
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import sympy
 
-from subdiv.catalog import names as catalogue_names
-from subdiv.mask import Mask
+from subdiv.core.catalog import names as catalogue_names
+from subdiv.core.mask import Mask
 
 X = sympy.Symbol("x")
 

@@ -6,7 +6,7 @@ import json
 
 from click.testing import CliRunner
 
-from subdiv.cli import main
+from subdiv.cli.main import main
 
 
 def run(*args: str) -> tuple[int, str, str]:

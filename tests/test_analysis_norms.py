@@ -7,9 +7,9 @@ from fractions import Fraction
 import pytest
 
 from subdiv.analysis import LMAX_CAP, LmaxError, certify, lstep_norm
-from subdiv.catalog import scheme
-from subdiv.errors import SubdivError
-from subdiv.mask import Mask
+from subdiv.core.catalog import scheme
+from subdiv.core.errors import SubdivError
+from subdiv.core.mask import Mask
 
 
 def test_four_point_classic() -> None:

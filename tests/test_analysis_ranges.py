@@ -17,7 +17,7 @@ from subdiv.analysis import (
     restrict_to_line,
     two_parameter_regions,
 )
-from subdiv.catalog import scheme
+from subdiv.core.catalog import scheme
 
 T = sympy.Symbol("t")
 
@@ -94,7 +94,7 @@ def test_polygon_region_and_line() -> None:
 
 def test_sets_cut_by_the_scan_window_are_flagged() -> None:
     from subdiv.analysis.ranges import one_parameter_ranges
-    from subdiv.catalog import scheme
+    from subdiv.core.catalog import scheme
 
     narrow = one_parameter_ranges(scheme("wang-li-2018").mask, "t", lmax=2, nmax=0,
                                   window=("0", "1/2"))
@@ -110,8 +110,8 @@ def test_sets_cut_by_the_scan_window_are_flagged() -> None:
 
 def test_window_text_is_parsed_not_evaluated(capfd) -> None:
     from subdiv.analysis.ranges import one_parameter_ranges
-    from subdiv.catalog import scheme
-    from subdiv.errors import SubdivError
+    from subdiv.core.catalog import scheme
+    from subdiv.core.errors import SubdivError
 
     mask = scheme("wang-li-2018").mask
     with pytest.raises(SubdivError):

@@ -6,9 +6,9 @@ import pytest
 import sympy
 
 from subdiv.analysis import NotConvergentError, analyse_symbol, difference_mask
-from subdiv.catalog import scheme
-from subdiv.errors import SubdivError
-from subdiv.mask import Mask, Z
+from subdiv.core.catalog import scheme
+from subdiv.core.errors import SubdivError
+from subdiv.core.mask import Mask, Z
 
 
 @pytest.mark.parametrize("arity", [2, 3, 4])

@@ -11,10 +11,10 @@ import sympy
 
 import subdiv
 from conftest import is_symmetric, reproduces_degree, reproduction_degree
-from subdiv.catalog import entries, entry, scheme
-from subdiv.errors import ParameterError, UnknownSchemeError
-from subdiv.mask import Mask
-from subdiv.scheme import Scheme
+from subdiv.core.catalog import entries, entry, scheme
+from subdiv.core.errors import ParameterError, UnknownSchemeError
+from subdiv.core.mask import Mask
+from subdiv.core.scheme import Scheme
 
 
 def bspline_mask(degree: int, start: int) -> Mask:

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 from click.testing import CliRunner
 
-from subdiv.cli import main
+from subdiv.cli.main import main
 from subdiv.data import data_path
 
 EXAMPLES = data_path("star.csv").parent

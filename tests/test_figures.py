@@ -11,10 +11,10 @@ matplotlib.use("Agg")
 import pytest
 from click.testing import CliRunner
 
-from subdiv.cli import main
+from subdiv.cli.main import main
+from subdiv.core.errors import PointsFileError
 from subdiv.data import data_path
-from subdiv.errors import PointsFileError
-from subdiv.figures import FIGURES, make_figures
+from subdiv.plotting.figures import FIGURES, make_figures
 
 
 def test_every_figure_is_written(tmp_path: Path) -> None:
@@ -60,7 +60,7 @@ def test_plot_command_errors_write_nothing(tmp_path: Path) -> None:
 
 
 def test_smoothness_figure_shows_every_claim_of_theorem_4() -> None:
-    from subdiv.figures import wang_li_smoothness
+    from subdiv.plotting.figures import wang_li_smoothness
 
     ax = wang_li_smoothness().axes[0]
     red = [ln for ln in ax.lines if ln.get_color() == "tab:red"]

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import subdiv
-from subdiv.errors import InvalidPointsError
-from subdiv.fractal import box_counting_dimension, fractal_report
+from subdiv.analysis.fractal import box_counting_dimension, fractal_report
+from subdiv.core.errors import InvalidPointsError
 
 STAR = np.loadtxt(subdiv.data_path("star.csv"), delimiter=",", skiprows=1)
 
@@ -79,7 +79,7 @@ DOC_FRACTAL = {"-1": ((0.72, 0.72), 0.63, 1.40), "2.35": ((0.37, 0.41), 0.79, 1.
 def test_fractal_numbers_in_the_papers_doc(wang_li_reports: dict, t: str) -> None:
     import re
 
-    from subdiv.refine import refine
+    from subdiv.refinement.refine import refine
 
     rep = wang_li_reports[t]
     (alo, ahi), decay, dim = DOC_FRACTAL[t]

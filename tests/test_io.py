@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from subdiv.errors import InvalidPointsError, PointsFileError
-from subdiv.io import read_points, render_svg, write_points
+from subdiv.core.errors import InvalidPointsError, PointsFileError
+from subdiv.io.points import read_points, render_svg, write_points
 
 P = np.array([[0.0, 0.0], [1.5, -2.0], [3.25, 1e-7], [4.0, 2.0]])
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from subdiv.analysis.jsr import JSRBudget, JSRError, joint_spectral_radius
-from subdiv.errors import SubdivError
+from subdiv.core.errors import SubdivError
 
 
 def test_single_matrix_is_its_spectral_radius() -> None:

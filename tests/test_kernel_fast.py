@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 import subdiv
 from conftest import TEST_SCHEMES, make_scheme
 from subdiv import InvalidArgumentError, InvalidPointsError, OutputBufferError, StencilTable
-from subdiv.errors import BoundaryError, MemoryBudgetError
+from subdiv.core.errors import BoundaryError, MemoryBudgetError
 
 pytestmark = pytest.mark.skipif(not subdiv.rust_available(), reason="Rust kernel not built")
 

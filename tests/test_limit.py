@@ -13,8 +13,8 @@ from subdiv.analysis.limit import (
     limit_stencil,
     project_to_limit,
 )
-from subdiv.catalog import scheme
-from subdiv.refine import refine
+from subdiv.core.catalog import scheme
+from subdiv.refinement.refine import refine
 
 
 def _bspline_curve(points: np.ndarray, degree: int) -> BSpline:
@@ -103,7 +103,7 @@ def test_ternary_stencil_partition_of_unity() -> None:
 def test_cli_limit_command(tmp_path) -> None:
     from click.testing import CliRunner
 
-    from subdiv.cli import main
+    from subdiv.cli.main import main
 
     src = tmp_path / "square.csv"
     src.write_text("0,0\n1,0\n1,1\n0,1\n")

@@ -10,8 +10,8 @@ import sympy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from subdiv.errors import MaskError, ParameterError
-from subdiv.mask import Mask
+from subdiv.core.errors import MaskError, ParameterError
+from subdiv.core.mask import Mask
 
 W = sympy.Symbol("w")
 DUBUC = Mask(["-1/16", 0, "9/16", 1, "9/16", 0, "-1/16"], start=-3)

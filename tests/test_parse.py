@@ -9,8 +9,8 @@ import sympy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from subdiv.errors import ParseError
-from subdiv.parse import (
+from subdiv.core.errors import ParseError
+from subdiv.core.parse import (
     MAX_DIGITS,
     MAX_EXPONENT,
     MAX_TEXT_LENGTH,

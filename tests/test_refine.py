@@ -11,14 +11,14 @@ from hypothesis.extra import numpy as hnp
 
 import subdiv
 from conftest import TEST_SCHEMES, make_scheme
-from subdiv.errors import (
+from subdiv.core.errors import (
     BoundaryError,
     InvalidArgumentError,
     InvalidPointsError,
     MemoryBudgetError,
     ParameterError,
 )
-from subdiv.plan import make_plan, minimum_points
+from subdiv.refinement.plan import make_plan, minimum_points
 
 NAMES = TEST_SCHEMES
 
@@ -192,12 +192,12 @@ def test_memory_budget_is_checked_before_allocating() -> None:
 
 def test_to_limit_puts_points_on_the_limit_curve() -> None:
     """Independent check: a level-12 refinement is within ~4^-12 of the limit curve."""
-    from subdiv.analysis.limit import LimitError
+    from subdiv.analysis.limit import LimitError, project_to_limit
 
     P = random_polygon(7, 2, seed=11)
     for name in ("b-spline", "four-point", "wang-li-2018"):
         s = make(name)
-        projected = subdiv.refine(s, P, 2, to_limit=True)
+        projected = project_to_limit(s, subdiv.refine(s, P, 2), 2)
         fine = subdiv.refine(s, P, 12)
         step = 2**10
         if float(s.mask.grid_shift()) == 0:  # primal: level-2 point i is level-12 i * 2^10
@@ -208,7 +208,7 @@ def test_to_limit_puts_points_on_the_limit_curve() -> None:
         else:
             assert not np.allclose(projected, plain, atol=1e-3)
     with pytest.raises(LimitError):
-        subdiv.refine(subdiv.Scheme.from_mask("[1, 1, 1]/2"), P, 1, to_limit=True)
+        project_to_limit(subdiv.Scheme.from_mask("[1, 1, 1]/2"), P, 1)
 
 
 def test_loose_arguments_are_refused() -> None:

@@ -20,10 +20,10 @@ from subdiv.analysis.regularity import (
     regularity_ranges,
     regularity_sweep,
 )
-from subdiv.catalog import scheme
-from subdiv.cli_regularity import regularity_summary
-from subdiv.errors import ParameterError, SubdivError
-from subdiv.mask import Mask
+from subdiv.cli.regularity import regularity_summary
+from subdiv.core.catalog import scheme
+from subdiv.core.errors import ParameterError, SubdivError
+from subdiv.core.mask import Mask
 
 
 @pytest.mark.parametrize(
@@ -224,7 +224,7 @@ def test_cli_regularity_commands() -> None:
 
     from click.testing import CliRunner
 
-    from subdiv.cli import main
+    from subdiv.cli.main import main
 
     runner = CliRunner()
     res = runner.invoke(main, ["regularity", "four-point", "-p", "w=1/16"])
@@ -246,7 +246,7 @@ def test_cli_regularity_commands() -> None:
 
 def test_regularity_table_shows_true_norm_and_stated_ranges() -> None:
     from subdiv.analysis.regularity import regularity_ranges
-    from subdiv.catalog import scheme
+    from subdiv.core.catalog import scheme
 
     r = regularity_ranges(scheme("four-point"), "w", orders=(1,), window=("-0.1", "0.3"),
                           points=9)

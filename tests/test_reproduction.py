@@ -7,8 +7,8 @@ import sympy
 
 from conftest import reproduction_degree
 from subdiv.analysis.reproduction import reproduction_conditions, reproduction_report, tau_of
-from subdiv.catalog import scheme
-from subdiv.mask import Mask
+from subdiv.core.catalog import scheme
+from subdiv.core.mask import Mask
 
 CASES = [
     ("b-spline", {"degree": 3}),

@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 import sympy
 
-from subdiv.errors import ParameterError, ParseError, SchemeError
-from subdiv.scheme import Scheme
+from subdiv.core.errors import ParameterError, ParseError, SchemeError
+from subdiv.core.scheme import Scheme
 
 
 def test_from_mask_default_offset_centres() -> None:

@@ -10,9 +10,7 @@ import pytest
 import sympy
 
 import subdiv
-from subdiv.catalog import scheme
-from subdiv.errors import ShapeDataError
-from subdiv.shape import (
+from subdiv.analysis.shape import (
     PAPER_CONVEX_BOUND,
     PAPER_MONOTONE_BOUND,
     _invariance_constraints,
@@ -22,6 +20,8 @@ from subdiv.shape import (
     preservation_bound,
     verify,
 )
+from subdiv.core.catalog import scheme
+from subdiv.core.errors import ShapeDataError
 
 FIVE = scheme("tan-wang-shi-2017-four-point")
 
@@ -145,7 +145,7 @@ def test_bad_data(x, f, message: str) -> None:
 def test_shape_cli(tmp_path) -> None:
     from click.testing import CliRunner
 
-    from subdiv.cli import main
+    from subdiv.cli.main import main
     from subdiv.data import data_path
 
     out = CliRunner().invoke(main, ["shape", "tws-four-point", "-i",
@@ -170,7 +170,7 @@ def test_verify_whole_extent_exact_equals_float(boundary: str) -> None:
     interior = verify(FIVE, x, f, levels=3, prop="convex").points_per_level[-1]
     assert interior < exact.points_per_level[-1]
     assert exact.preserved == approx.preserved
-    from subdiv.shape import _exact_levels
+    from subdiv.analysis.shape import _exact_levels
 
     pts = [[Fraction(int(a)), Fraction(int(b))] for a, b in zip(x, f, strict=True)]
     exact_pts = np.array(_exact_levels(FIVE.mask, pts, 3, boundary)[-1], dtype=float)

@@ -13,12 +13,12 @@ Examples
 
 from __future__ import annotations
 
-from . import fractal, plotting, shape
-from .catalog import entries as catalogue_entries
-from .catalog import names as scheme_names
-from .catalog import scheme
-from .data import data_path
-from .errors import (
+from subdiv import plotting
+from subdiv.analysis import fractal, shape
+from subdiv.core.catalog import entries as catalogue_entries
+from subdiv.core.catalog import names as scheme_names
+from subdiv.core.catalog import scheme
+from subdiv.core.errors import (
     BoundaryError,
     InvalidPointsError,
     MaskError,
@@ -30,12 +30,13 @@ from .errors import (
     SubdivError,
     UnknownSchemeError,
 )
-from .mask import Mask
-from .matrix import subdivision_matrix
-from .parse import parse_assignment, parse_expression, parse_mask, parse_rules
-from .plan import BOUNDARY_MODES
-from .refine import DEFAULT_MEMORY_LIMIT, refine, rust_available
-from .scheme import Scheme
+from subdiv.core.mask import Mask
+from subdiv.core.parse import parse_assignment, parse_expression, parse_mask, parse_rules
+from subdiv.core.scheme import Scheme
+from subdiv.data import data_path
+from subdiv.refinement.matrix import subdivision_matrix
+from subdiv.refinement.plan import BOUNDARY_MODES
+from subdiv.refinement.refine import DEFAULT_MEMORY_LIMIT, refine, rust_available
 
 __version__ = "0.1.0"
 
@@ -70,21 +71,21 @@ __all__ = [
     "shape",
     "subdivision_matrix",
 ]
-from .analysis.jsr import JSRBudget, JSRResult, joint_spectral_radius
-from .analysis.limit import (
+from subdiv.analysis.jsr import JSRBudget, JSRResult, joint_spectral_radius
+from subdiv.analysis.limit import (
     LimitError,
     basic_limit_function,
     limit_points,
     limit_stencil,
     project_to_limit,
 )
-from .analysis.regularity import (
+from subdiv.analysis.regularity import (
     hoelder_regularity,
     regularity_grid,
     regularity_ranges,
     regularity_sweep,
 )
-from .analysis.reproduction import reproduction_report
+from subdiv.analysis.reproduction import reproduction_report
 
 __all__ += [
     "JSRBudget",
@@ -101,8 +102,9 @@ __all__ += [
     "regularity_sweep",
     "reproduction_report",
 ]
-from .refine import InvalidArgumentError, OutputBufferError  # noqa: E402
-from .stencil import StencilTable, limit_table, refinement_table  # noqa: E402
+from subdiv.analysis.limit import limit_table  # noqa: E402
+from subdiv.refinement.refine import InvalidArgumentError, OutputBufferError  # noqa: E402
+from subdiv.refinement.stencil import StencilTable, refinement_table  # noqa: E402
 
 __all__ += ["InvalidArgumentError", "OutputBufferError", "StencilTable", "limit_table",
             "refinement_table"]

@@ -1,5 +1,5 @@
 """``python -m subdiv`` runs the command-line interface."""
 
-from .cli import main
+from subdiv.cli.main import main
 
 main()

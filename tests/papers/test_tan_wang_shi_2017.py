@@ -1,5 +1,5 @@
 """Tan, Wang & Shi 2017: every mask, difference mask and range the paper prints, as corrected
-in /work/shared/papers/ERRATA.md, recomputed from rules (4) (the catalogue entry)."""
+in docs/errata.md, recomputed from rules (4) (the catalogue entry)."""
 
 from __future__ import annotations
 
@@ -18,8 +18,8 @@ from subdiv.analysis import (
     restrict_to_line,
     two_parameter_regions,
 )
-from subdiv.catalog import scheme
-from subdiv.mask import Z
+from subdiv.core.catalog import scheme
+from subdiv.core.mask import Z
 
 u, v = sympy.symbols("u v")
 R = sympy.Rational

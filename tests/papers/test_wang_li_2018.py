@@ -1,5 +1,5 @@
 """Wang & Li 2018: every mask, difference mask and range the paper prints, as corrected in
-/work/shared/papers/ERRATA.md, recomputed from rules (4) (the catalogue entry).
+docs/errata.md, recomputed from rules (4) (the catalogue entry).
 
 ERRATA 1: the printed a(z) and a^(n) are those of the reversed mask a(1/z). If b(z) = a(1/z)
 then b^(n)(z) = z^n a^(n)(1/z), which is how we compare.
@@ -20,8 +20,8 @@ from subdiv.analysis import (
     lstep_norm,
     one_parameter_ranges,
 )
-from subdiv.catalog import scheme
-from subdiv.mask import Z
+from subdiv.core.catalog import scheme
+from subdiv.core.mask import Z
 
 t = sympy.Symbol("t")
 R = sympy.Rational

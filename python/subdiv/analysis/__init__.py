@@ -7,7 +7,7 @@
 
 Examples
 --------
->>> from subdiv.catalog import scheme
+>>> from subdiv.core.catalog import scheme
 >>> from subdiv.analysis import certify
 >>> certify(scheme("chaikin").mask).smoothness
 1
@@ -15,9 +15,9 @@ Examples
 
 from __future__ import annotations
 
-from .errors import AnalysisError, LmaxError, NotConvergentError, RangeError
-from .norms import DEFAULT_LMAX, LMAX_CAP, Certificate, Witness, certify, lstep_norm
-from .ranges import (
+from subdiv.analysis.errors import AnalysisError, LmaxError, NotConvergentError, RangeError
+from subdiv.analysis.norms import DEFAULT_LMAX, LMAX_CAP, Certificate, Witness, certify, lstep_norm
+from subdiv.analysis.ranges import (
     BRACKET,
     BracketedInterval,
     ExactInterval,
@@ -30,7 +30,7 @@ from .ranges import (
     restrict_to_line,
     two_parameter_regions,
 )
-from .symbols import SpecialValue, SymbolAnalysis, analyse_symbol, difference_mask
+from subdiv.analysis.symbols import SpecialValue, SymbolAnalysis, analyse_symbol, difference_mask
 
 __all__ = [
     "BRACKET",

@@ -1,15 +1,15 @@
-"""Error types of :mod:`subdiv.analysis` (all subclasses of :class:`subdiv.errors.SubdivError`).
+"""Error types of :mod:`subdiv.analysis` (subclasses of :class:`subdiv.core.errors.SubdivError`).
 
 Examples
 --------
->>> from subdiv.errors import SubdivError
+>>> from subdiv.core.errors import SubdivError
 >>> issubclass(RangeError, SubdivError)
 True
 """
 
 from __future__ import annotations
 
-from ..errors import SubdivError
+from subdiv.core.errors import SubdivError
 
 __all__ = ["AnalysisError", "LmaxError", "NotConvergentError", "RangeError"]
 

@@ -53,7 +53,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import AnalysisError
+from subdiv.analysis.errors import AnalysisError
 
 __all__ = ["JSRBudget", "JSRError", "JSRResult", "joint_spectral_radius"]
 

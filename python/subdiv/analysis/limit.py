@@ -25,7 +25,7 @@ A derivative of order n needs alpha > n (:mod:`.regularity`); otherwise
 
 Examples
 --------
->>> from subdiv.catalog import scheme
+>>> from subdiv.core.catalog import scheme
 >>> [str(w) for w in limit_stencil(scheme("b-spline", degree=3), 0).weights]
 ['1/6', '2/3', '1/6']
 """
@@ -33,6 +33,7 @@ Examples
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
@@ -40,9 +41,11 @@ from typing import Any
 import numpy as np
 import sympy
 
-from ..mask import Mask
-from ..scheme import Scheme
-from .errors import AnalysisError
+from subdiv.analysis.errors import AnalysisError
+from subdiv.core.convert import as_mask
+from subdiv.core.mask import Mask
+from subdiv.core.scheme import Scheme
+from subdiv.refinement.stencil import StencilTable, refinement_table
 
 __all__ = [
     "LimitError",
@@ -51,20 +54,13 @@ __all__ = [
     "basic_limit_function",
     "limit_points",
     "limit_stencil",
+    "limit_table",
     "project_to_limit",
 ]
 
 
 class LimitError(AnalysisError):
     """A limit quantity that does not exist for this scheme (not smooth enough), or bad input."""
-
-
-def _as_mask(scheme: Scheme | Mask | str) -> Mask:
-    from .regularity import _as_mask as conv
-
-    mask = conv(scheme)
-    mask.require_bound()
-    return mask
 
 
 def _rational(mask: Mask) -> bool:
@@ -152,7 +148,7 @@ class Stencil:
 
 
 def _check_smooth(mask: Mask, n: int) -> None:
-    from .regularity import hoelder_regularity
+    from subdiv.analysis.regularity import hoelder_regularity
 
     reg = hoelder_regularity(mask)
     if reg.alpha is None or reg.upper <= n:
@@ -179,12 +175,12 @@ def limit_stencil(scheme: Scheme | Mask | str, order: int = 0, check: bool = Tru
 
     Examples
     --------
-    >>> from subdiv.catalog import scheme
+    >>> from subdiv.core.catalog import scheme
     >>> st = limit_stencil(scheme("four-point", w="1/16"), 1)
     >>> st.offsets, [str(w) for w in st.weights]
     ((2, 1, -1, -2), ['-1/12', '2/3', '-2/3', '1/12'])
     """
-    mask = _as_mask(scheme)
+    mask = as_mask(scheme)
     if order < 0:
         raise LimitError(f"the derivative order must be >= 0, got {order}")
     if check:
@@ -285,7 +281,7 @@ def project_to_limit(scheme: Scheme | Mask | str, refined_points: Any, levels: i
     >>> project_to_limit("b-spline", sq)[0].round(12).tolist()
     [0.166666666667, 0.166666666667]
     """
-    from ..plan import BOUNDARY_MODES
+    from subdiv.refinement.plan import BOUNDARY_MODES
 
     if boundary not in BOUNDARY_MODES:
         raise LimitError(f"unknown boundary {boundary!r}; choose {', '.join(BOUNDARY_MODES)}")
@@ -331,9 +327,9 @@ def limit_points(scheme: Scheme | Mask | str, points: Any, closed: bool = True,
     >>> limit_points("b-spline", line, closed=False).tangents[1].tolist()
     [1.0, 2.0]
     """
-    from .regularity import hoelder_regularity
+    from subdiv.analysis.regularity import hoelder_regularity
 
-    mask = _as_mask(scheme)
+    mask = as_mask(scheme)
     arr = np.asarray(points, dtype=float)
     if arr.ndim != 2 or arr.shape[0] < 1 or not np.all(np.isfinite(arr)):
         raise LimitError(f"points must be a finite (n, d) array, got shape {arr.shape}")
@@ -373,7 +369,7 @@ def basic_limit_function(scheme: Scheme | Mask | str, level: int = 4, derivative
     >>> dict(zip(x.tolist(), y.round(6).tolist()))[0.0]
     0.666667
     """
-    mask = _as_mask(scheme)
+    mask = as_mask(scheme)
     if level < 0 or level > 16:
         raise LimitError(f"level must be in 0..16, got {level}")
     if derivative < 0:
@@ -415,3 +411,35 @@ def basic_limit_function(scheme: Scheme | Mask | str, level: int = 4, derivative
         vals.append(float(total * scale))
     mu = float(mask.grid_shift())
     return ls / m**level - mu, np.array(vals)
+
+
+def limit_table(
+    scheme: Scheme | Mask | str,
+    n: int,
+    levels: int = 0,
+    order: int = 0,
+    stencil: tuple[Sequence[int], Sequence[Any]] | None = None,
+) -> StencilTable:
+    """Limit positions (``order=0``) or derivatives of a closed ``n``-gon refined ``levels``
+    times, at every point of that level, as one table.
+
+    The local limit stencil comes from :func:`subdiv.analysis.limit.limit_stencil` unless
+    ``stencil=(offsets, weights)`` is given; it is repeated around the level-k polygon and
+    composed with the k-level refinement table. Derivatives are per unit of the level-k
+    parameter spacing, as the local stencil gives them. Open polygons: build the limit matrix
+    for your boundary treatment and use :meth:`StencilTable.from_matrix`.
+
+    Examples
+    --------
+    >>> t = limit_table("b-spline", 4, levels=1, stencil=([-1, 0, 1], [1/6, 2/3, 1/6]))
+    >>> t.shape
+    (8, 4)
+    """
+    if stencil is None:
+        st = limit_stencil(scheme, order)
+        offsets, weights = st.offsets, st.weights
+    else:
+        offsets, weights = stencil
+    refined = refinement_table(scheme, n, levels, closed=True)
+    local = StencilTable.from_local(offsets, weights, refined.shape[0])
+    return local @ refined

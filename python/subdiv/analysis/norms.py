@@ -13,7 +13,7 @@ Norms are exact (rational) when the mask is rational, and floats otherwise.
 
 Examples
 --------
->>> from subdiv.catalog import scheme
+>>> from subdiv.core.catalog import scheme
 >>> cert = certify(scheme("b-spline", degree=3).mask)
 >>> cert.smoothness, str(cert.witness.norm)
 (2, '1/2')
@@ -29,9 +29,9 @@ from typing import Any
 import numpy as np
 import sympy
 
-from ..mask import Mask
-from .errors import LmaxError
-from .symbols import analyse_symbol, difference_mask
+from subdiv.analysis.errors import LmaxError
+from subdiv.analysis.symbols import analyse_symbol, difference_mask
+from subdiv.core.mask import Mask
 
 __all__ = ["DEFAULT_LMAX", "LMAX_CAP", "Certificate", "Witness", "certify", "lstep_norm",
            "lstep_norm_values"]
@@ -125,7 +125,7 @@ def lstep_norm(mask: Mask, n: int, levels: int) -> Number:
 
     Examples
     --------
-    >>> from subdiv.catalog import scheme
+    >>> from subdiv.core.catalog import scheme
     >>> lstep_norm(scheme("four-point", w="1/16").mask, 1, 2)
     Fraction(3, 4)
     """
@@ -230,7 +230,7 @@ def certify(mask: Mask, lmax: int = DEFAULT_LMAX) -> Certificate:
 
     Examples
     --------
-    >>> from subdiv.catalog import scheme
+    >>> from subdiv.core.catalog import scheme
     >>> c = certify(scheme("four-point", w="1/16").mask)
     >>> c.smoothness, c.witness.levels
     (1, 2)

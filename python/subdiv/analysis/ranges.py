@@ -27,7 +27,7 @@ All of this is a **sufficient** condition for C^n.
 
 Examples
 --------
->>> from subdiv.catalog import scheme
+>>> from subdiv.core.catalog import scheme
 >>> rep = one_parameter_ranges(scheme("wang-li-2018").mask, lmax=1, nmax=0)
 >>> str(rep.orders[0].exact[0])
 '(3 - 2*sqrt(11))/7 < t < (1 + sqrt(89))/8'
@@ -45,11 +45,11 @@ from typing import Any
 import numpy as np
 import sympy
 
-from ..mask import Mask, exact_value
-from ..parse import parse_expression
-from .errors import RangeError
-from .norms import DEFAULT_LMAX, check_lmax, lstep_norm, lstep_norm_values
-from .symbols import analyse_symbol, difference_mask, exact_text
+from subdiv.analysis.errors import RangeError
+from subdiv.analysis.norms import DEFAULT_LMAX, check_lmax, lstep_norm, lstep_norm_values
+from subdiv.analysis.symbols import analyse_symbol, difference_mask, exact_text
+from subdiv.core.mask import Mask, exact_value
+from subdiv.core.parse import parse_expression
 
 __all__ = [
     "BRACKET",
@@ -546,7 +546,7 @@ def one_parameter_ranges(mask: Mask, parameter: str | None = None, lmax: int = D
 
     Examples
     --------
-    >>> from subdiv.catalog import scheme
+    >>> from subdiv.core.catalog import scheme
     >>> r = one_parameter_ranges(scheme("four-point").mask, "w", lmax=1, nmax=0)
     >>> str(r.orders[0].exact[0])
     '-1/4 < w < 1/4'
@@ -615,7 +615,7 @@ def restrict_to_line(mask: Mask, line: str) -> tuple[Mask, str]:
 
     Examples
     --------
-    >>> from subdiv.catalog import scheme
+    >>> from subdiv.core.catalog import scheme
     >>> restrict_to_line(scheme("tan-wang-shi-2017").mask, "u=1-v")[0].parameters
     ('v',)
     """
@@ -804,7 +804,7 @@ def two_parameter_regions(mask: Mask, names: tuple[str, str] | None = None,
 
     Examples
     --------
-    >>> from subdiv.catalog import scheme
+    >>> from subdiv.core.catalog import scheme
     >>> r = two_parameter_regions(scheme("tan-wang-shi-2017").mask, lmax=1, grid=(5, 5))
     >>> r.polygon(0).bounded
     True

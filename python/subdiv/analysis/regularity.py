@@ -46,7 +46,7 @@ exponent. Bounds come from :func:`.jsr.joint_spectral_radius` in floating point.
 
 Examples
 --------
->>> from subdiv.catalog import scheme
+>>> from subdiv.core.catalog import scheme
 >>> r = hoelder_regularity(scheme("four-point", w="1/16"))
 >>> round(r.alpha, 9), r.exact
 (2.0, True)
@@ -65,12 +65,12 @@ from typing import Any
 import numpy as np
 import sympy
 
-from ..errors import ParameterError
-from ..mask import Mask, exact_value
-from ..parse import to_text
-from ..scheme import Scheme
-from .errors import AnalysisError
-from .jsr import JSRBudget, JSRResult, joint_spectral_radius
+from subdiv.analysis.jsr import JSRBudget, JSRResult, joint_spectral_radius
+from subdiv.core.convert import as_mask
+from subdiv.core.errors import ParameterError
+from subdiv.core.mask import Mask, exact_value
+from subdiv.core.parse import to_text
+from subdiv.core.scheme import Scheme
 
 __all__ = [
     "BRACKET_TOL",
@@ -94,19 +94,6 @@ DEFAULT_SWEEP_BUDGET = JSRBudget(max_length=12, max_time=3.0, max_vertices=120,
                                  candidates=2)
 """Budget per point of a parameter sweep (a single analysis uses :class:`JSRBudget()`)."""
 NO_LIMIT = "no continuous limit"
-
-
-def _as_mask(scheme: Scheme | Mask | str) -> Mask:
-    if isinstance(scheme, str):
-        from ..catalog import scheme as lookup
-
-        scheme = lookup(scheme)
-    if isinstance(scheme, Scheme):
-        return scheme.mask
-    if isinstance(scheme, Mask):
-        return scheme
-    raise AnalysisError(f"expected a Scheme, Mask or catalogue name, got "
-                        f"{type(scheme).__name__}")
 
 
 def _float_division(coeffs: np.ndarray, m: int) -> tuple[int, np.ndarray]:
@@ -283,7 +270,7 @@ def hoelder_regularity(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
 
     Examples
     --------
-    >>> from subdiv.catalog import scheme
+    >>> from subdiv.core.catalog import scheme
     >>> hoelder_regularity(scheme("b-spline", degree=3)).alpha
     3.0
     >>> hoelder_regularity(Mask.from_text("[1, 1, 1]")).message
@@ -291,7 +278,7 @@ def hoelder_regularity(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
     """
     label = scheme.label if isinstance(scheme, Scheme) else (
         scheme if isinstance(scheme, str) else "custom")
-    mask = _as_mask(scheme)
+    mask = as_mask(scheme, bound=False)
     mask.require_bound()
     m = mask.arity
     sums = mask.submask_sums()
@@ -433,7 +420,7 @@ def regularity_sweep(scheme: Scheme | Mask | str, parameter: str, values: Sequen
     >>> [round(float(a), 6) for a in s.alpha]
     [1.0, 2.0]
     """
-    mask = _as_mask(scheme)
+    mask = as_mask(scheme, bound=False)
     _check_parameter(mask, [parameter])
     label = scheme.label if isinstance(scheme, Scheme) else str(scheme) if isinstance(
         scheme, str) else "custom"
@@ -481,7 +468,7 @@ def regularity_grid(scheme: Scheme | Mask | str, parameters: tuple[str, str],
     >>> [round(float(a), 6) for a in g.alpha[0]]
     [2.0, 8.0]
     """
-    mask = _as_mask(scheme)
+    mask = as_mask(scheme, bound=False)
     _check_parameter(mask, parameters)
     label = scheme.label if isinstance(scheme, Scheme) else str(scheme) if isinstance(
         scheme, str) else "custom"
@@ -615,8 +602,8 @@ class RegularityRanges:
 
 def _stated_claims(label: str, parameter: str) -> dict[int, str]:
     """C^k ranges the catalogue records as stated by the scheme's source."""
-    from ..catalog import entry
-    from ..errors import UnknownSchemeError
+    from subdiv.core.catalog import entry
+    from subdiv.core.errors import UnknownSchemeError
 
     try:
         found = entry(label.split("(")[0])
@@ -627,7 +614,7 @@ def _stated_claims(label: str, parameter: str) -> dict[int, str]:
 
 def _norm_ranges(mask: Mask, name: str, orders: Sequence[int], label: str) -> Any:
     try:
-        from .ranges import one_parameter_ranges
+        from subdiv.analysis.ranges import one_parameter_ranges
     except ImportError:  # the norm-criterion module is optional here
         return None
     try:
@@ -655,7 +642,7 @@ def regularity_ranges(scheme: Scheme | Mask | str, parameter: str | None = None,
     >>> str(r.intervals[1][0])
     '(0.000000, 0.125]'
     """
-    mask = _as_mask(scheme)
+    mask = as_mask(scheme, bound=False)
     if parameter is None:
         if len(mask.parameters) != 1:
             raise ParameterError(f"give the parameter; the scheme has "

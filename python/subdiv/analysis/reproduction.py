@@ -25,7 +25,7 @@ jumps are solved exactly with sympy.
 
 Examples
 --------
->>> from subdiv.catalog import scheme
+>>> from subdiv.core.catalog import scheme
 >>> r = reproduction_report(scheme("wang-li-2018"))
 >>> r.generation_degree, r.reproduction_degree
 (3, 1)
@@ -40,20 +40,15 @@ from typing import Any
 
 import sympy
 
-from ..mask import Mask, Z
-from ..parse import to_text
-from ..scheme import Scheme
+from subdiv.core.convert import as_mask
+from subdiv.core.mask import Mask, Z
+from subdiv.core.parse import to_text
+from subdiv.core.scheme import Scheme
 
 __all__ = ["Jump", "ReproductionReport", "reproduction_conditions", "reproduction_report"]
 
 MAX_DEGREE = 32
 """Highest degree examined."""
-
-
-def _as_mask(scheme: Scheme | Mask | str) -> Mask:
-    from .regularity import _as_mask as conv
-
-    return conv(scheme)
 
 
 def _poly(mask: Mask) -> sympy.Expr:
@@ -223,12 +218,12 @@ def reproduction_report(scheme: Scheme | Mask | str) -> ReproductionReport:
 
     Examples
     --------
-    >>> from subdiv.catalog import scheme
+    >>> from subdiv.core.catalog import scheme
     >>> r = reproduction_report(scheme("four-point", w="1/16"))
     >>> r.reproduction_degree, r.approximation_order, r.interpolatory
     (3, 4, True)
     """
-    mask = _as_mask(scheme)
+    mask = as_mask(scheme, bound=False)
     label = scheme.label if isinstance(scheme, Scheme) else (
         scheme if isinstance(scheme, str) else "custom")
     gen = _degree(mask, _generation_conditions)

@@ -22,7 +22,7 @@ conditions on the parameters solved below.
 
 Examples
 --------
->>> from subdiv.catalog import scheme
+>>> from subdiv.core.catalog import scheme
 >>> info = analyse_symbol(scheme("wang-li-2018").mask)
 >>> info.multiplicity, [str(s) for s in info.higher]
 (4, ['t = 1/2: multiplicity 6', 't = 1: multiplicity 5'])
@@ -35,9 +35,9 @@ from typing import Any
 
 import sympy
 
-from ..mask import Mask, Z, exact_value
-from ..parse import to_text
-from .errors import NotConvergentError
+from subdiv.analysis.errors import NotConvergentError
+from subdiv.core.mask import Mask, Z, exact_value
+from subdiv.core.parse import to_text
 
 __all__ = [
     "SpecialValue",

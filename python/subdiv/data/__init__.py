@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..errors import PointsFileError
+from subdiv.core.errors import PointsFileError
 
 __all__ = ["data_path", "names"]
 

@@ -20,11 +20,12 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from .errors import MemoryBudgetError
-from .mask import Mask
-from .plan import GHOST_MODE_CODES, LevelPlan, make_plan
-from .refine import DEFAULT_MEMORY_LIMIT, as_mask
-from .scheme import Scheme
+from subdiv.core.convert import as_mask
+from subdiv.core.errors import MemoryBudgetError
+from subdiv.core.mask import Mask
+from subdiv.core.scheme import Scheme
+from subdiv.refinement.plan import GHOST_MODE_CODES, LevelPlan, make_plan
+from subdiv.refinement.refine import DEFAULT_MEMORY_LIMIT
 
 __all__ = ["subdivision_matrix"]
 

@@ -3,8 +3,8 @@
 Examples
 --------
 >>> import numpy as np
->>> from subdiv.catalog import scheme
->>> from subdiv.plan import make_plan
+>>> from subdiv.core.catalog import scheme
+>>> from subdiv.refinement.plan import make_plan
 >>> mask = scheme("chaikin").mask
 >>> plan = make_plan(mask, 3, 1, closed=True)
 >>> refine_closed(np.eye(3), mask.to_numpy(), mask.start, 2, 1).shape
@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..plan import RefinementPlan
+from subdiv.refinement.plan import RefinementPlan
 
 __all__ = ["extend_with_ghosts", "refine_closed", "refine_open", "run_plan"]
 

@@ -24,24 +24,23 @@ from typing import Any, Literal
 
 import numpy as np
 
-from .backends import numpy_backend
-from .catalog import scheme as catalogue_scheme
-from .errors import (
+from subdiv.core.convert import as_mask
+from subdiv.core.errors import (
     InvalidArgumentError,
     InvalidPointsError,
     MemoryBudgetError,
     OutputBufferError,
     SchemeError,
 )
-from .mask import Mask
-from .plan import GHOST_MODE_CODES, RefinementPlan, make_plan
-from .scheme import Scheme
+from subdiv.core.mask import Mask
+from subdiv.core.scheme import Scheme
+from subdiv.refinement import numpy_backend
+from subdiv.refinement.plan import GHOST_MODE_CODES, RefinementPlan, make_plan
 
 __all__ = [
     "DEFAULT_MEMORY_LIMIT",
     "InvalidArgumentError",
     "OutputBufferError",
-    "as_mask",
     "estimate_bytes",
     "refine",
     "rust_available",
@@ -54,7 +53,7 @@ DEFAULT_MEMORY_LIMIT = int(os.environ.get("SUBDIV_MEMORY_LIMIT", 2 * 1024**3))
 Backend = Literal["auto", "numpy", "rust"]
 
 try:  # the compiled kernel is optional at import time; numpy is always there
-    from . import _kernel  # type: ignore[attr-defined]
+    from subdiv import _kernel  # type: ignore[attr-defined]
 except ImportError:  # pragma: no cover - exercised only without the built extension
     _kernel = None
 
@@ -71,22 +70,6 @@ def rust_available() -> bool:
     True
     """
     return _kernel is not None
-
-
-def as_mask(scheme: Scheme | Mask | str) -> Mask:
-    """The bound mask of a Scheme, a Mask, or a catalogue name."""
-    if isinstance(scheme, str):
-        scheme = catalogue_scheme(scheme)
-    if isinstance(scheme, Scheme):
-        mask = scheme.mask
-    elif isinstance(scheme, Mask):
-        mask = scheme
-    else:
-        raise SchemeError(
-            f"expected a Scheme, a Mask or a catalogue name, got {type(scheme).__name__}"
-        )
-    mask.require_bound()
-    return mask
 
 
 def validate_points(points: Any, dtype: Any = np.float64) -> np.ndarray:
@@ -112,7 +95,7 @@ def validate_points(points: Any, dtype: Any = np.float64) -> np.ndarray:
     >>> validate_points([[[0.0, 1.0]], [[2.0, 3.0], [4.0, 5.0]]])
     Traceback (most recent call last):
     ...
-    subdiv.errors.InvalidPointsError: ragged batch: the curves have different shapes ...
+    subdiv.core.errors.InvalidPointsError: ragged batch: the curves have different shapes ...
     """
     _reject_ragged(points)
     raw = points if isinstance(points, np.ndarray) else None
@@ -183,7 +166,7 @@ def estimate_bytes(plan: RefinementPlan, columns: int, itemsize: int = 8,
 
     Examples
     --------
-    >>> from subdiv.catalog import scheme
+    >>> from subdiv.core.catalog import scheme
     >>> plan = make_plan(scheme("chaikin").mask, 4, 2)
     >>> estimate_bytes(plan, 2), estimate_bytes(plan, 2, fused=True)
     (384, 256)
@@ -230,7 +213,6 @@ def refine(
     out: np.ndarray | None = None,
     threads: int | None = None,
     dtype: Any = None,
-    to_limit: bool = False,
 ) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
     """Refine a control polygon (or a batch of them) ``levels`` times.
 
@@ -262,12 +244,6 @@ def refine(
     dtype : float64 or float32, optional
         Floating-point type of the computation and the result (default float64; with
         ``out`` given, ``out.dtype`` must equal it).
-    to_limit : bool
-        Move every refined point onto the limit curve with the scheme's limit (position)
-        stencil (:func:`subdiv.analysis.limit.project_to_limit`). Exact for closed polygons;
-        near the ends of open ones the stencil is applied to the level's ghost-extended
-        polygon, which approximates the limit of the per-level boundary treatment. Needs a
-        scheme with a continuous limit (checked before any work).
 
     Returns
     -------
@@ -277,7 +253,7 @@ def refine(
     Raises
     ------
     InvalidPointsError
-        Bad points (shape, NaN, ragged batch); :class:`~subdiv.errors.BoundaryError` for a
+        Bad points (shape, NaN, ragged batch); :class:`~subdiv.core.errors.BoundaryError` for a
         polygon too short for the scheme and mode.
     OutputBufferError
         ``out`` of the wrong type, shape, dtype, layout, read-only or overlapping ``points``.
@@ -316,10 +292,6 @@ def refine(
     shape = (b, plan.output_size, d) if batched else (plan.output_size, d)
     if out is not None:
         _check_out(out, shape, kind, arr)
-    if to_limit:
-        from .analysis.limit import limit_stencil, project_to_limit
-
-        limit_stencil(mask, 0)  # raises for a scheme without a continuous limit
     use_rust = backend == "rust" or (backend == "auto" and _kernel is not None)
     if use_rust and _kernel is None:
         raise SchemeError("the Rust kernel is not built; install subdiv with maturin")
@@ -341,8 +313,6 @@ def refine(
             out = np.ascontiguousarray(result, dtype=kind)
         else:
             out[...] = result
-    if to_limit:
-        out[...] = project_to_limit(mask, out, levels, closed, boundary)
     if return_parameters:
         return out, plan.parameters()
     return out

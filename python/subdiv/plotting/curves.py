@@ -24,9 +24,10 @@ from typing import Any
 
 import numpy as np
 
-from .mask import Mask
-from .refine import as_mask, refine, validate_points
-from .scheme import Scheme
+from subdiv.core.convert import as_mask
+from subdiv.core.mask import Mask
+from subdiv.core.scheme import Scheme
+from subdiv.refinement.refine import refine, validate_points
 
 __all__ = [
     "basic_limit_function",
@@ -99,7 +100,7 @@ def plot_family(scheme: Scheme, parameter: str, values: Iterable[Any], points: A
     --------
     >>> import matplotlib
     >>> matplotlib.use("Agg")
-    >>> from subdiv.catalog import scheme
+    >>> from subdiv.core.catalog import scheme
     >>> lines = plot_family(scheme("four-point"), "w", ["0", "1/16"], [[0, 0], [1, 0], [0, 1]])
     >>> [ln.get_label() for ln in lines]
     ['w = 0', 'w = 1/16', 'control polygon']

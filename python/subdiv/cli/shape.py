@@ -3,7 +3,7 @@
 Examples
 --------
 >>> from click.testing import CliRunner
->>> from subdiv.cli import main
+>>> from subdiv.cli.main import main
 >>> from subdiv.data import data_path
 >>> out = CliRunner().invoke(main, ["shape", "tws-four-point", "-i",
 ...                                 str(data_path("monotone-increasing.csv"))]).output
@@ -22,7 +22,7 @@ __all__ = ["register"]
 
 def register(main: click.Group) -> None:
     """Add ``subdiv shape`` to the command group."""
-    from .cli import _one_line_errors, _scheme_options, resolve_scheme
+    from subdiv.cli.options import _one_line_errors, _scheme_options, resolve_scheme
 
     @main.command("shape")
     @_scheme_options
@@ -44,9 +44,9 @@ def register(main: click.Group) -> None:
                       input_path: str, levels: int, exact: bool, boundary: str,
                       with_bounds: bool, as_json: bool) -> None:
         """Check monotonicity/convexity preservation for data (x_i, f_i)."""
-        from .errors import ShapeDataError
-        from .io import read_points
-        from .shape import check, preservation_bound, verify
+        from subdiv.analysis.shape import check, preservation_bound, verify
+        from subdiv.core.errors import ShapeDataError
+        from subdiv.io.points import read_points
 
         scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
         data = read_points(input_path)

@@ -13,69 +13,29 @@ Examples
 
 from __future__ import annotations
 
-import functools
 import json
-import sys
-from collections.abc import Callable, Sequence
-from typing import Any, TypeVar
+from typing import Any
 
 import click
 import sympy
 
-from . import catalog
-from .analysis import norms as _analysis_norms
-from .analysis import ranges as _analysis_ranges
-from .analysis import symbols as _analysis_symbols
-from .errors import ParameterError, SubdivError
-from .io import FORMATS, read_points, write_points
-from .parse import parse_assignment, to_text
-from .plan import BOUNDARY_MODES
-from .refine import refine as refine_points
-from .scheme import Scheme
-
-F = TypeVar("F", bound=Callable[..., Any])
-
-
-def _one_line_errors(func: F) -> F:
-    @functools.wraps(func)
-    def wrapper(*args: Any, **kwargs: Any) -> Any:
-        try:
-            return func(*args, **kwargs)
-        except SubdivError as err:
-            message = " ".join(str(err).split())
-            click.echo(f"error: {message}", err=True)
-            sys.exit(2)
-        except OSError as err:
-            click.echo(f"error: {err.strerror or err}", err=True)
-            sys.exit(2)
-
-    return wrapper  # type: ignore[return-value]
-
-
-def _parameter_values(pairs: Sequence[str]) -> dict[str, str]:
-    values: dict[str, str] = {}
-    for pair in pairs:
-        name, _ = parse_assignment(pair)  # validates the name and the value's grammar
-        if name in values:
-            raise ParameterError(f"parameter {name!r} is given twice (-p {name}=...)")
-        values[name] = pair.split("=", 1)[1].strip()
-    return values
-
-
-def resolve_scheme(name: str | None, mask_text: str | None, params: Sequence[str],
-                   offset: int | None, arity: int, mask_params: str | None) -> Scheme:
-    """The scheme named on the command line (catalogue name or ``--mask``), bound."""
-    values = _parameter_values(params)
-    if (name is None) == (mask_text is None):
-        raise click.UsageError("give a scheme NAME or --mask TEXT (exactly one)")
-    if mask_text is not None:
-        declared = [p.strip() for p in (mask_params or "").split(",") if p.strip()]
-        declared = sorted(set(declared) | set(values))
-        scheme = Scheme.from_mask(mask_text, offset=offset, arity=arity, params=declared,
-                                  name="custom")
-        return scheme.bind(values) if values else scheme
-    assert name is not None
-    return catalog.scheme(name, **values)
+from subdiv.analysis import norms as _analysis_norms
+from subdiv.analysis import ranges as _analysis_ranges
+from subdiv.analysis import symbols as _analysis_symbols
+from subdiv.analysis.limit import project_to_limit
+from subdiv.cli.options import (
+    _one_line_errors,
+    _OneLineErrors,
+    _polygon_end_options,
+    _polygon_input_option,
+    _scheme_options,
+    resolve_scheme,
+)
+from subdiv.core import catalog
+from subdiv.core.parse import to_text
+from subdiv.core.scheme import Scheme
+from subdiv.io.points import FORMATS, read_points, write_points
+from subdiv.refinement.refine import refine as refine_points
 
 
 def _short_citation(citation: str) -> str:
@@ -85,27 +45,8 @@ def _short_citation(citation: str) -> str:
     return f"{head} {year}".strip()
 
 
-class _OneLineErrors(click.Group):
-    """A command group whose usage errors, like library errors, print one line."""
-
-    def main(self, *args: Any, **kwargs: Any) -> Any:
-        kwargs["standalone_mode"] = False
-        try:
-            result = super().main(*args, **kwargs)
-        except click.ClickException as err:  # bad options, missing arguments, ...
-            message = " ".join(err.format_message().split())
-            click.echo(f"error: {message} (see --help)", err=True)
-            sys.exit(err.exit_code)
-        except click.Abort:
-            click.echo("error: aborted", err=True)
-            sys.exit(1)
-        if isinstance(result, int) and result:
-            sys.exit(result)
-        return result
-
-
 @click.group(cls=_OneLineErrors, context_settings={"help_option_names": ["-h", "--help"]})
-@click.version_option(package_name="subdiv")
+@click.version_option(package_name="subdiv", prog_name="subdiv", message="%(prog)s %(version)s")
 def main() -> None:
     """subdiv: design, analyse and evaluate stationary subdivision curves."""
 
@@ -138,35 +79,6 @@ def schemes_command(as_json: bool) -> None:
     click.echo("  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True)).rstrip())
     for t in table:
         click.echo("  ".join(c.ljust(w) for c, w in zip(t, widths, strict=True)).rstrip())
-
-
-def _scheme_options(func: F) -> F:
-    func = click.option("--mask-params", default=None,
-                        help="Comma-separated parameter names used in --mask text.")(func)
-    func = click.option("--arity", type=int, default=2, show_default=True,
-                        help="Arity of a --mask scheme.")(func)
-    func = click.option("--offset", type=int, default=None,
-                        help="Exponent of the first --mask coefficient (default: centred).")(
-        func)
-    func = click.option("-p", "--param", "params", multiple=True, metavar="NAME=VALUE",
-                        help="Bind a parameter, e.g. -p t=1/2 (exact) or -p w=0.05.")(func)
-    func = click.option("--mask", "mask_text", default=None, metavar="TEXT",
-                        help="A mask such as '[-1, 0, 9, 16, 9, 0, -1]/16'.")(func)
-    return click.argument("name", required=False)(func)
-
-
-def _polygon_input_option(func: F) -> F:
-    """``-i/--input``, the control polygon file, shared by ``refine`` and ``limit``."""
-    return click.option("-i", "--input", "input_path", required=True, metavar="FILE",
-                        help="Control polygon (.csv, .tsv, .json, .npy, or - for stdin).")(func)
-
-
-def _polygon_end_options(func: F) -> F:
-    """``--open/--closed`` and ``--boundary``, shared by every command that refines."""
-    func = click.option("--boundary", type=click.Choice(BOUNDARY_MODES), default="reflect",
-                        show_default=True, help="End treatment of open polygons.")(func)
-    return click.option("--open/--closed", "is_open", default=False,
-                        help="Open or closed (periodic) polygon.  [default: closed]")(func)
 
 
 def describe(scheme: Scheme) -> dict[str, Any]:
@@ -261,8 +173,10 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
     limit = None if memory_limit is None else int(memory_limit * 2**20)
     result = refine_points(scheme, points, levels=levels, closed=not is_open,
                            boundary=boundary, backend=backend,  # type: ignore[arg-type]
-                           return_parameters=True, memory_limit=limit, to_limit=to_limit)
+                           return_parameters=True, memory_limit=limit)
     refined, parameters = result
+    if to_limit:
+        refined = project_to_limit(scheme, refined, levels, not is_open, boundary)
     write_points(output_path, refined, fmt, control=points, closed=not is_open,
                  parameters=parameters if with_parameters else None)
     if output_path != "-":
@@ -302,9 +216,9 @@ def analyze_command(name: str | None, mask_text: str | None, params: tuple[str, 
     scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
     _analysis_norms.check_lmax(lmax, scheme.arity)
     info = _analysis_symbols.analyse_symbol(scheme.mask)
-    from .analysis.regularity import hoelder_regularity
-    from .analysis.reproduction import reproduction_report
-    from .cli_regularity import regularity_summary
+    from subdiv.analysis.regularity import hoelder_regularity
+    from subdiv.analysis.reproduction import reproduction_report
+    from subdiv.cli.regularity import regularity_summary
 
     if as_json:
         report = _analysis_report(scheme, lmax)
@@ -338,7 +252,7 @@ def _pair(text: str, what: str) -> tuple[str, str]:
 def _interval(text: str | None) -> tuple[Any, Any] | None:
     if text is None:
         return None
-    from .parse import parse_number
+    from subdiv.core.parse import parse_number
 
     lo, hi = _pair(text, "--interval")
     return parse_number(lo), parse_number(hi)
@@ -400,9 +314,9 @@ def ranges_command(name: str | None, mask_text: str | None, params: tuple[str, .
 
 # Commands defined in their own modules; they reuse the helpers above, so they are
 # registered after them.
-from .cli_plot import register as _register_plot  # noqa: E402
-from .cli_regularity import register as _register_regularity  # noqa: E402
-from .cli_shape import register as _register_shape  # noqa: E402
+from subdiv.cli.plot import register as _register_plot  # noqa: E402
+from subdiv.cli.regularity import register as _register_regularity  # noqa: E402
+from subdiv.cli.shape import register as _register_shape  # noqa: E402
 
 _register_plot(main)
 _register_shape(main)

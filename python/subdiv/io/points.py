@@ -30,7 +30,7 @@ from typing import IO, Any
 
 import numpy as np
 
-from .errors import InvalidPointsError, PointsFileError
+from subdiv.core.errors import InvalidPointsError, PointsFileError
 
 __all__ = ["FORMATS", "detect_format", "read_points", "render_svg", "write_points"]
 

@@ -24,7 +24,7 @@ Boundary modes for open polygons:
 
 Examples
 --------
->>> from subdiv.catalog import scheme
+>>> from subdiv.core.catalog import scheme
 >>> plan = make_plan(scheme("chaikin").mask, n=4, levels=1, closed=False, boundary="interior")
 >>> plan.sizes
 (4, 6)
@@ -40,8 +40,8 @@ from fractions import Fraction
 import numpy as np
 import sympy
 
-from .errors import BoundaryError, InvalidArgumentError
-from .mask import Mask
+from subdiv.core.errors import BoundaryError, InvalidArgumentError
+from subdiv.core.mask import Mask
 
 __all__ = ["BOUNDARY_MODES", "GHOST_MODE_CODES", "LevelPlan", "RefinementPlan", "make_plan"]
 
@@ -159,7 +159,7 @@ def make_plan(
 
     Examples
     --------
-    >>> from subdiv.catalog import scheme
+    >>> from subdiv.core.catalog import scheme
     >>> make_plan(scheme("four-point", w="1/16").mask, 5, 2, closed=False).sizes
     (5, 9, 17)
     """

@@ -6,7 +6,8 @@ map from control points to curve points is such a table, so one type serves
 
 * refinement: :func:`refinement_table` composes the k-level subdivision matrix
   (:func:`subdiv.subdivision_matrix`) for a fixed scheme, polygon size and boundary mode;
-* limit stencils: :func:`limit_table` (closed polygons) or, for any limit-stencil matrix
+* limit stencils: :func:`subdiv.analysis.limit.limit_table` (closed polygons) or, for any
+  limit-stencil matrix
   built elsewhere (e.g. from :mod:`subdiv.analysis.limit`), :meth:`StencilTable.from_matrix`;
 * local stencils repeated around a closed polygon: :meth:`StencilTable.from_local`.
 
@@ -35,13 +36,19 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 
-from .errors import InvalidPointsError
-from .mask import Mask
-from .matrix import subdivision_matrix
-from .refine import _check_dtype, _check_out, _check_threads, _kernel, validate_points
-from .scheme import Scheme
+from subdiv.core.errors import InvalidPointsError
+from subdiv.core.mask import Mask
+from subdiv.core.scheme import Scheme
+from subdiv.refinement.matrix import subdivision_matrix
+from subdiv.refinement.refine import (
+    _check_dtype,
+    _check_out,
+    _check_threads,
+    _kernel,
+    validate_points,
+)
 
-__all__ = ["StencilTable", "limit_table", "refinement_table"]
+__all__ = ["StencilTable", "refinement_table"]
 
 
 class StencilTable:
@@ -213,37 +220,3 @@ def refinement_table(
     S = subdivision_matrix(scheme, n, closed=closed, levels=levels, boundary=boundary,
                            memory_limit=memory_limit)
     return StencilTable.from_matrix(S)
-
-
-def limit_table(
-    scheme: Scheme | Mask | str,
-    n: int,
-    levels: int = 0,
-    order: int = 0,
-    stencil: tuple[Sequence[int], Sequence[Any]] | None = None,
-) -> StencilTable:
-    """Limit positions (``order=0``) or derivatives of a closed ``n``-gon refined ``levels``
-    times, at every point of that level, as one table.
-
-    The local limit stencil comes from :func:`subdiv.analysis.limit.limit_stencil` unless
-    ``stencil=(offsets, weights)`` is given; it is repeated around the level-k polygon and
-    composed with the k-level refinement table. Derivatives are per unit of the level-k
-    parameter spacing, as the local stencil gives them. Open polygons: build the limit matrix
-    for your boundary treatment and use :meth:`StencilTable.from_matrix`.
-
-    Examples
-    --------
-    >>> t = limit_table("b-spline", 4, levels=1, stencil=([-1, 0, 1], [1/6, 2/3, 1/6]))
-    >>> t.shape
-    (8, 4)
-    """
-    if stencil is None:
-        from .analysis.limit import limit_stencil  # optional analysis layer
-
-        st = limit_stencil(scheme, order)
-        offsets, weights = st.offsets, st.weights
-    else:
-        offsets, weights = stencil
-    refined = refinement_table(scheme, n, levels, closed=True)
-    local = StencilTable.from_local(offsets, weights, refined.shape[0])
-    return local @ refined

@@ -5,7 +5,7 @@ Both need the ``plot`` extra (matplotlib). Output files are written atomically.
 Examples
 --------
 >>> from click.testing import CliRunner
->>> from subdiv.cli import main
+>>> from subdiv.cli.main import main
 >>> CliRunner().invoke(main, ["figures", "--list"]).output.splitlines()[0]
 'wang-li-fig1'
 """
@@ -16,7 +16,7 @@ from typing import Any
 
 import click
 
-from .errors import SubdivError
+from subdiv.core.errors import SubdivError
 
 __all__ = ["register"]
 
@@ -39,7 +39,12 @@ def _matplotlib() -> None:
 
 def register(main: click.Group) -> None:
     """Add the plotting commands to the ``subdiv`` command group."""
-    from .cli import _one_line_errors, _polygon_end_options, _scheme_options, resolve_scheme
+    from subdiv.cli.options import (
+        _one_line_errors,
+        _polygon_end_options,
+        _scheme_options,
+        resolve_scheme,
+    )
 
     @main.command("plot")
     @_scheme_options
@@ -73,14 +78,14 @@ def register(main: click.Group) -> None:
         _matplotlib()
         from matplotlib.figure import Figure
 
-        from .figures import save_figure
-        from .io import read_points
-        from .plotting import (
+        from subdiv.io.points import read_points
+        from subdiv.plotting.curves import (
             plot_basic_limit_function,
             plot_curvature,
             plot_curve,
             plot_family,
         )
+        from subdiv.plotting.figures import save_figure
 
         scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
         fig = Figure(figsize=(6, 5), layout="constrained")
@@ -123,7 +128,7 @@ def register(main: click.Group) -> None:
     def figures_command(out_dir: str, fmt: str, only: tuple[str, ...],
                         list_only: bool) -> None:
         """Regenerate the papers' figures (and subdiv's new ones) into DIR."""
-        from .figures import FIGURES, make_figures
+        from subdiv.plotting.figures import FIGURES, make_figures
 
         if list_only:
             for figure_name in FIGURES:
@@ -140,9 +145,9 @@ def _parameter_plot(scheme: Any, kind: str, over: str | None, interval: str, poi
     """alpha over one parameter, or the certified-order map over two."""
     import numpy as np
 
-    from .analysis.errors import RangeError
-    from .parse import parse_number
-    from .plotting import plot_region, plot_regularity
+    from subdiv.analysis.errors import RangeError
+    from subdiv.core.parse import parse_number
+    from subdiv.plotting.curves import plot_region, plot_regularity
 
     names = [n.strip() for n in (over or "").split(",") if n.strip()]
     need = 1 if kind == "alpha" else 2
@@ -158,13 +163,13 @@ def _parameter_plot(scheme: Any, kind: str, over: str | None, interval: str, poi
         raise RangeError(f"--interval must be increasing, got {interval!r}")
     grid = np.linspace(lo, hi, points)
     if kind == "alpha":
-        from .analysis.regularity import regularity_sweep
+        from subdiv.analysis.regularity import regularity_sweep
 
         sweep = regularity_sweep(scheme, names[0], [f"{v:.6g}" for v in grid])
         plot_regularity(grid, sweep.lower, sweep.upper, ax=ax)
         ax.set_xlabel(names[0])
         return
-    from .analysis.ranges import two_parameter_regions
+    from subdiv.analysis.ranges import two_parameter_regions
 
     regions = two_parameter_regions(scheme.mask, (names[0], names[1]), lmax=2,
                                     grid=(points, points), window=((lo, hi), (lo, hi)),

@@ -7,7 +7,7 @@ rules, polynomial reproduction).
 
 Examples
 --------
->>> from subdiv.catalog import scheme, names
+>>> from subdiv.core.catalog import scheme, names
 >>> scheme("four-point", w="1/16").mask == scheme("dubuc-deslauriers", n=2).mask
 True
 >>> "wang-li-2018" in names()
@@ -23,9 +23,9 @@ from fractions import Fraction
 from math import comb
 from typing import Any
 
-from .errors import ParameterError, UnknownSchemeError
-from .mask import Mask, Value
-from .scheme import Scheme
+from subdiv.core.errors import ParameterError, UnknownSchemeError
+from subdiv.core.mask import Mask, Value
+from subdiv.core.scheme import Scheme
 
 __all__ = ["CatalogueEntry", "entries", "entry", "names", "scheme"]
 

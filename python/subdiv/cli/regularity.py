@@ -25,17 +25,17 @@ from typing import Any
 import click
 import numpy as np
 
-from .analysis.regularity import (
+from subdiv.analysis.regularity import (
     JSRBudget,
-    _as_mask,
     _finite,
     hoelder_regularity,
     regularity_grid,
     regularity_ranges,
 )
-from .errors import ParameterError
-from .mask import Mask
-from .scheme import Scheme
+from subdiv.core.convert import as_mask
+from subdiv.core.errors import ParameterError
+from subdiv.core.mask import Mask
+from subdiv.core.scheme import Scheme
 
 __all__ = ["parse_grid", "register", "regularity_summary"]
 
@@ -65,7 +65,7 @@ def parse_grid(text: str | None, count: int = 1, default: str = "-1:2.5:351"
 
 
 def _grid_values(lo: str, hi: str, n: int) -> list[Any]:
-    from .analysis.regularity import exact_grid
+    from subdiv.analysis.regularity import exact_grid
 
     return exact_grid(lo, hi, n)
 
@@ -84,9 +84,9 @@ def regularity_summary(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
     >>> d["alpha"], d["reproduction"]["generation_degree"]
     (2.0, 2)
     """
-    from .analysis.reproduction import reproduction_report
+    from subdiv.analysis.reproduction import reproduction_report
 
-    mask = _as_mask(scheme)
+    mask = as_mask(scheme, bound=False)
     out: dict[str, Any] = {}
     if mask.parameters:
         out["alpha"] = None
@@ -103,14 +103,14 @@ def regularity_summary(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
 
 def register(main: click.Group) -> None:
     """Add the ``regularity`` and ``limit`` commands to the ``subdiv`` group."""
-    from .cli import (
+    from subdiv.cli.options import (
         _one_line_errors,
         _polygon_end_options,
         _polygon_input_option,
         _scheme_options,
         resolve_scheme,
     )
-    from .io import read_points, write_points
+    from subdiv.io.points import read_points, write_points
 
     @main.command("regularity")
     @_scheme_options
@@ -148,7 +148,7 @@ def register(main: click.Group) -> None:
                 click.echo(json.dumps(out, indent=2))
                 return
             click.echo(str(reg))
-            from .analysis.reproduction import reproduction_report
+            from subdiv.analysis.reproduction import reproduction_report
 
             click.echo(str(reproduction_report(scheme)))
             return
@@ -199,7 +199,7 @@ def register(main: click.Group) -> None:
                       input_path: str, output_path: str, is_open: bool, boundary: str,
                       as_json: bool) -> None:
         """Limit points and tangents at the control points (exact limit stencils)."""
-        from .analysis.limit import limit_points
+        from subdiv.analysis.limit import limit_points
 
         scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
         points = read_points(input_path)

@@ -22,7 +22,7 @@ Three questions, from the certificate to the truth:
 
 Examples
 --------
->>> from subdiv.catalog import scheme
+>>> from subdiv.core.catalog import scheme
 >>> five = scheme("tan-wang-shi-2017-four-point")
 >>> result = check(five, [0, 1, 2, 3, 4, 5], [0, 1, 3, 4, 6, 7])
 >>> result.monotone.certified
@@ -40,12 +40,12 @@ from typing import Any
 import numpy as np
 import sympy
 
-from .errors import ShapeDataError
-from .mask import Mask
-from .parse import to_text
-from .plan import make_plan
-from .refine import as_mask
-from .scheme import Scheme
+from subdiv.core.convert import as_mask
+from subdiv.core.errors import ShapeDataError
+from subdiv.core.mask import Mask
+from subdiv.core.parse import to_text
+from subdiv.core.scheme import Scheme
+from subdiv.refinement.plan import make_plan
 
 __all__ = [
     "PAPER_CONVEX_BOUND",
@@ -254,7 +254,7 @@ def check(scheme: Scheme | Mask | str, x: Any, f: Any) -> ShapeCheck:
 
 
 def _is_paper_four_point(mask: Mask) -> bool:
-    from .catalog import scheme as catalogue_scheme
+    from subdiv.core.catalog import scheme as catalogue_scheme
 
     paper = catalogue_scheme(_FOUR_POINT).mask
     return mask.arity == 2 and any(mask == paper.shift(2 * k) for k in range(-3, 4))
@@ -269,7 +269,7 @@ def difference_mask(mask: Mask, order: int) -> Mask:
 
     Examples
     --------
-    >>> from subdiv.catalog import scheme
+    >>> from subdiv.core.catalog import scheme
     >>> difference_mask(scheme("chaikin").mask, 1).coefficients
     (1/4, 1/2, 1/4)
     """
@@ -488,7 +488,7 @@ def _exact_levels(mask: Mask, points: list[list[Fraction]], levels: int,
 
 def _float_levels(mask: Mask, points: np.ndarray, levels: int,
                   boundary: str) -> list[np.ndarray]:
-    from .refine import refine
+    from subdiv.refinement.refine import refine
 
     return [points] + [refine(mask, points, k, closed=False, boundary=boundary)
                        for k in range(1, levels + 1)]
@@ -590,7 +590,7 @@ def _patterns(u: float, max_period: int) -> list[np.ndarray]:
 
 
 def _pattern_survives(b: Mask, ratios: np.ndarray, levels: int) -> bool:
-    from .refine import refine
+    from subdiv.refinement.refine import refine
 
     # A stretch of the bi-infinite difference sequence whose ratios repeat `ratios`: about
     # 24 differences, fewer when the sequence grows so fast that floats would overflow.

@@ -40,7 +40,7 @@ from dataclasses import dataclass
 
 import sympy
 
-from .errors import ParseError
+from subdiv.core.errors import ParseError
 
 __all__ = [
     "MAX_DIGITS",

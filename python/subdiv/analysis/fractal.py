@@ -24,11 +24,12 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InvalidPointsError
-from .mask import Mask
-from .refine import as_mask, validate_points
-from .refine import refine as subdiv_refine
-from .scheme import Scheme
+from subdiv.core.convert import as_mask
+from subdiv.core.errors import InvalidPointsError
+from subdiv.core.mask import Mask
+from subdiv.core.scheme import Scheme
+from subdiv.refinement.refine import refine as subdiv_refine
+from subdiv.refinement.refine import validate_points
 
 __all__ = ["BoxCounting", "FractalReport", "box_counting_dimension", "fractal_report",
            "subdiv_refine"]
@@ -128,8 +129,8 @@ class FractalReport:
 def _theory(mask: Mask) -> tuple[str, str]:
     """(verdict, explanation): the Hoelder exponent alpha from the joint spectral radius
     (:mod:`subdiv.analysis.regularity`), with the norm-criterion certificate beside it."""
-    from .analysis.norms import certify
-    from .analysis.regularity import hoelder_regularity
+    from subdiv.analysis.norms import certify
+    from subdiv.analysis.regularity import hoelder_regularity
 
     if not mask.satisfies_sum_rules():
         return ("no continuous limit",

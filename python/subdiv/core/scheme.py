@@ -2,7 +2,7 @@
 
 Examples
 --------
->>> from subdiv.scheme import Scheme
+>>> from subdiv.core.scheme import Scheme
 >>> s = Scheme.from_mask("[-w, 0, 1/2+w, 1, 1/2+w, 0, -w]", params=["w"], name="dlg")
 >>> s.parameters
 ('w',)
@@ -18,9 +18,9 @@ from typing import Any
 
 import sympy
 
-from .errors import ParameterError, SchemeError
-from .mask import Mask, Value, exact_value
-from .parse import parse_mask, parse_rules, to_text
+from subdiv.core.errors import ParameterError, SchemeError
+from subdiv.core.mask import Mask, Value, exact_value
+from subdiv.core.parse import parse_mask, parse_rules, to_text
 
 __all__ = ["Scheme"]
 

@@ -39,10 +39,10 @@ from typing import Any
 import numpy as np
 import sympy
 
-from .catalog import scheme
-from .data import data_path
-from .errors import PointsFileError
-from .plotting import plot_curve, plot_family, plot_region, plot_regularity
+from subdiv.core.catalog import scheme
+from subdiv.core.errors import PointsFileError
+from subdiv.data import data_path
+from subdiv.plotting.curves import plot_curve, plot_family, plot_region, plot_regularity
 
 __all__ = ["FIGURES", "make_figures"]
 
@@ -82,7 +82,7 @@ def wang_li_fig2() -> Any:
 
 
 def wang_li_fig3() -> Any:
-    from .fractal import fractal_report
+    from subdiv.analysis.fractal import fractal_report
 
     fig, axes = _figure(2)
     star = _load("star.csv")
@@ -110,7 +110,7 @@ def tws_fig1() -> Any:
 
 def _shape_data_figure(files: tuple[str, ...], prop: str) -> Any:
     """Scheme (5) on functional data sets, titled with the paper's deciding number."""
-    from .shape import check
+    from subdiv.analysis.shape import check
 
     fig, axes = _figure(len(files))
     s = scheme("tan-wang-shi-2017-four-point")
@@ -149,8 +149,8 @@ def tws_fig4() -> Any:
 
 
 def wang_li_smoothness() -> Any:
-    from .analysis.norms import certify
-    from .analysis.regularity import regularity_sweep
+    from subdiv.analysis.norms import certify
+    from subdiv.analysis.regularity import regularity_sweep
 
     fig, axes = _figure(size=(7.5, 4.4))
     ax = axes[0, 0]
@@ -180,7 +180,7 @@ def wang_li_smoothness() -> Any:
 
 
 def tws_uv_map() -> Any:
-    from .analysis.ranges import two_parameter_regions
+    from subdiv.analysis.ranges import two_parameter_regions
 
     fig, axes = _figure(size=(6.0, 4.5))
     ax = axes[0, 0]
@@ -210,7 +210,7 @@ def tws_uv_map() -> Any:
 
 
 def shape_thresholds() -> Any:
-    from .shape import PAPER_CONVEX_BOUND, PAPER_MONOTONE_BOUND, preservation_bound
+    from subdiv.analysis.shape import PAPER_CONVEX_BOUND, PAPER_MONOTONE_BOUND, preservation_bound
 
     fig, axes = _figure(size=(6.0, 3.8))
     ax = axes[0, 0]

@@ -16,7 +16,7 @@ parameters); floats appear only when the caller supplies floats.
 
 Examples
 --------
->>> from subdiv.mask import Mask
+>>> from subdiv.core.mask import Mask
 >>> dubuc = Mask(["-1/16", 0, "9/16", 1, "9/16", 0, "-1/16"], start=-3)
 >>> dubuc.sum_rules()
 (1, 1)
@@ -34,8 +34,8 @@ from typing import Any
 import numpy as np
 import sympy
 
-from .errors import MaskError, ParameterError
-from .parse import parse_expression, parse_number, to_text
+from subdiv.core.errors import MaskError, ParameterError
+from subdiv.core.parse import parse_expression, parse_number, to_text
 
 __all__ = ["Mask", "exact_value", "to_coefficient"]
 
@@ -187,7 +187,7 @@ class Mask:
         >>> Mask.from_text("[1, 3, 3, 1]/4").support
         (-1, 2)
         """
-        from .parse import parse_mask
+        from subdiv.core.parse import parse_mask
 
         coeffs = parse_mask(text, params)
         if start is None:

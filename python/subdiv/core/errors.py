@@ -5,7 +5,7 @@ itself a :class:`ValueError`, so callers can catch broadly or precisely.
 
 Examples
 --------
->>> from subdiv.errors import SubdivError, ParseError
+>>> from subdiv.core.errors import SubdivError, ParseError
 >>> issubclass(ParseError, SubdivError) and issubclass(SubdivError, ValueError)
 True
 """

@@ -1,0 +1,30 @@
+"""Plotting (matplotlib, imported lazily) and the paper figures.
+
+Examples
+--------
+>>> from subdiv.plotting import plot_curve
+>>> callable(plot_curve)
+True
+"""
+
+from subdiv.plotting.curves import (
+    basic_limit_function,
+    curvature,
+    plot_basic_limit_function,
+    plot_curvature,
+    plot_curve,
+    plot_family,
+    plot_region,
+    plot_regularity,
+)
+
+__all__ = [
+    "basic_limit_function",
+    "curvature",
+    "plot_basic_limit_function",
+    "plot_curvature",
+    "plot_curve",
+    "plot_family",
+    "plot_region",
+    "plot_regularity",
+]

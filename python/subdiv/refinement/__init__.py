@@ -1,0 +1,3 @@
+"""Refinement: plans, the numpy reference backend, the fused Rust kernel, matrices and
+stencil tables. Needs only :mod:`subdiv.core`.
+"""

@@ -1,0 +1,103 @@
+"""The package's folders are its layers, and imports point down only.
+
+Every ``import`` in every module (including imports inside functions) is read from the
+source; a module may import its own package or a package of a lower rank. A new top-level
+package must be given a rank here, so the rule cannot be bypassed by forgetting it.
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+import subdiv
+
+ROOT = Path(subdiv.__file__).parent
+
+# rank of each top-level part of the package; equal ranks may not import each other
+RANKS: dict[str, int] = {
+    "core": 0,
+    "_kernel": 0,
+    "data": 1,
+    "refinement": 2,
+    "analysis": 3,
+    "fit": 4,
+    "surface": 4,
+    "io": 5,
+    "plotting": 6,
+    "cli": 7,
+    "web": 7,
+}
+TOP = 99  # subdiv/__init__.py and __main__.py sit above everything
+
+
+def _part(module_path: Path) -> str:
+    rel = module_path.relative_to(ROOT)
+    return rel.parts[0].removesuffix(".py") if len(rel.parts) > 1 else rel.stem
+
+
+def _rank(part: str) -> int:
+    if part in ("__init__", "__main__"):
+        return TOP
+    if part not in RANKS:
+        raise AssertionError(f"subdiv/{part} has no layer rank in tests/test_layers.py")
+    return RANKS[part]
+
+
+def _imported_parts(path: Path) -> set[str]:
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    package = ["subdiv", *path.relative_to(ROOT).parent.parts]
+    found: set[str] = set()
+    for node in ast.walk(tree):
+        names: list[str] = []
+        if isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package[: len(package) - node.level + 1]
+                full = ".".join(base + ([node.module] if node.module else []))
+                names = [full] if node.module else [f"{full}.{a.name}" for a in node.names]
+            elif node.module:
+                names = [node.module]
+                if node.module == "subdiv":
+                    names = [f"subdiv.{a.name}" for a in node.names]
+        for name in names:
+            parts = name.split(".")
+            if parts[0] == "subdiv" and len(parts) > 1:
+                found.add(parts[1])
+            elif parts == ["subdiv"]:
+                found.add("__init__")
+    return found
+
+
+MODULES = sorted(p for p in ROOT.rglob("*.py") if "__pycache__" not in p.parts)
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(ROOT)))
+def test_imports_point_down(path: Path) -> None:
+    own = _part(path)
+    rank = _rank(own)
+    for target in _imported_parts(path):
+        if target == own:
+            continue
+        assert _rank(target) < rank, (
+            f"{path.relative_to(ROOT)} ({own}, rank {rank}) imports subdiv.{target} "
+            f"(rank {_rank(target)}): imports must point down")
+
+
+def test_no_module_sits_flat_beside_the_layers() -> None:
+    flat = sorted(p.name for p in ROOT.glob("*.py"))
+    assert flat == ["__init__.py", "__main__.py"], flat
+
+
+def test_the_checker_sees_an_upward_import(tmp_path: Path) -> None:
+    # the walker must find lazy imports inside functions, relative and absolute
+    probe = ROOT / "refinement" / "_probe_for_test.py"
+    assert not probe.exists()
+    try:
+        probe.write_text("def f():\n    from ..analysis import limit\n    import subdiv.cli\n")
+        assert _imported_parts(probe) == {"analysis", "cli"}
+    finally:
+        probe.unlink()
