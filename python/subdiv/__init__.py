@@ -1,6 +1,8 @@
 """subdiv: stationary subdivision curves, exact where the mathematics is exact.
 
-The public API is small; everything here is documented in its own module.
+The public API is small; everything here is documented in its own module. Names are
+loaded on first use (PEP 562), so ``import subdiv`` and the command line start without
+importing sympy, numpy or scipy until a name that needs them is touched.
 
 Examples
 --------
@@ -13,98 +15,107 @@ Examples
 
 from __future__ import annotations
 
-from subdiv import plotting
-from subdiv.analysis import fractal, shape
-from subdiv.core.catalog import entries as catalogue_entries
-from subdiv.core.catalog import names as scheme_names
-from subdiv.core.catalog import scheme
-from subdiv.core.errors import (
-    BoundaryError,
-    InvalidPointsError,
-    MaskError,
-    MemoryBudgetError,
-    ParameterError,
-    ParseError,
-    PointsFileError,
-    SchemeError,
-    SubdivError,
-    UnknownSchemeError,
-)
-from subdiv.core.mask import Mask
-from subdiv.core.parse import parse_assignment, parse_expression, parse_mask, parse_rules
-from subdiv.core.scheme import Scheme
-from subdiv.data import data_path
-from subdiv.refinement.matrix import subdivision_matrix
-from subdiv.refinement.plan import BOUNDARY_MODES
-from subdiv.refinement.refine import DEFAULT_MEMORY_LIMIT, refine, rust_available
+import importlib
+from typing import TYPE_CHECKING, Any
 
 __version__ = "0.1.0"
 
-__all__ = [
-    "BOUNDARY_MODES",
-    "DEFAULT_MEMORY_LIMIT",
-    "BoundaryError",
-    "InvalidPointsError",
-    "Mask",
-    "MaskError",
-    "MemoryBudgetError",
-    "ParameterError",
-    "ParseError",
-    "PointsFileError",
-    "Scheme",
-    "SchemeError",
-    "SubdivError",
-    "UnknownSchemeError",
-    "__version__",
-    "catalogue_entries",
-    "data_path",
-    "fractal",
-    "parse_assignment",
-    "parse_expression",
-    "parse_mask",
-    "parse_rules",
-    "plotting",
-    "refine",
-    "rust_available",
-    "scheme",
-    "scheme_names",
-    "shape",
-    "subdivision_matrix",
-]
-from subdiv.analysis.jsr import JSRBudget, JSRResult, joint_spectral_radius
-from subdiv.analysis.limit import (
-    LimitError,
-    basic_limit_function,
-    limit_points,
-    limit_stencil,
-    project_to_limit,
-)
-from subdiv.analysis.regularity import (
-    hoelder_regularity,
-    regularity_grid,
-    regularity_ranges,
-    regularity_sweep,
-)
-from subdiv.analysis.reproduction import reproduction_report
+# public name -> (module, attribute); attribute None means the module itself
+_PUBLIC: dict[str, tuple[str, str | None]] = {
+    "plotting": ("subdiv.plotting", None),
+    "fractal": ("subdiv.analysis.fractal", None),
+    "shape": ("subdiv.analysis.shape", None),
+    "catalogue_entries": ("subdiv.core.catalog", "entries"),
+    "scheme_names": ("subdiv.core.catalog", "names"),
+    "scheme": ("subdiv.core.catalog", "scheme"),
+    "Mask": ("subdiv.core.mask", "Mask"),
+    "Scheme": ("subdiv.core.scheme", "Scheme"),
+    "data_path": ("subdiv.data", "data_path"),
+    "subdivision_matrix": ("subdiv.refinement.matrix", "subdivision_matrix"),
+    "BOUNDARY_MODES": ("subdiv.refinement.plan", "BOUNDARY_MODES"),
+    "DEFAULT_MEMORY_LIMIT": ("subdiv.refinement.refine", "DEFAULT_MEMORY_LIMIT"),
+    "refine": ("subdiv.refinement.refine", "refine"),
+    "rust_available": ("subdiv.refinement.refine", "rust_available"),
+    "StencilTable": ("subdiv.refinement.stencil", "StencilTable"),
+    "refinement_table": ("subdiv.refinement.stencil", "refinement_table"),
+    "JSRBudget": ("subdiv.analysis.jsr", "JSRBudget"),
+    "JSRResult": ("subdiv.analysis.jsr", "JSRResult"),
+    "joint_spectral_radius": ("subdiv.analysis.jsr", "joint_spectral_radius"),
+    "hoelder_regularity": ("subdiv.analysis.regularity", "hoelder_regularity"),
+    "regularity_grid": ("subdiv.analysis.regularity", "regularity_grid"),
+    "regularity_ranges": ("subdiv.analysis.regularity", "regularity_ranges"),
+    "regularity_sweep": ("subdiv.analysis.regularity", "regularity_sweep"),
+    "reproduction_report": ("subdiv.analysis.reproduction", "reproduction_report"),
+}
+for _name in ("parse_assignment", "parse_expression", "parse_mask", "parse_rules"):
+    _PUBLIC[_name] = ("subdiv.core.parse", _name)
+for _name in ("LimitError", "basic_limit_function", "limit_points", "limit_stencil",
+              "limit_table", "project_to_limit"):
+    _PUBLIC[_name] = ("subdiv.analysis.limit", _name)
+for _name in ("BoundaryError", "InvalidArgumentError", "InvalidPointsError", "MaskError",
+              "MemoryBudgetError", "OutputBufferError", "ParameterError", "ParseError",
+              "PointsFileError", "SchemeError", "SubdivError", "UnknownSchemeError"):
+    _PUBLIC[_name] = ("subdiv.core.errors", _name)
 
-__all__ += [
-    "JSRBudget",
-    "JSRResult",
-    "LimitError",
-    "basic_limit_function",
-    "hoelder_regularity",
-    "joint_spectral_radius",
-    "limit_points",
-    "limit_stencil",
-    "project_to_limit",
-    "regularity_grid",
-    "regularity_ranges",
-    "regularity_sweep",
-    "reproduction_report",
-]
-from subdiv.analysis.limit import limit_table  # noqa: E402
-from subdiv.refinement.refine import InvalidArgumentError, OutputBufferError  # noqa: E402
-from subdiv.refinement.stencil import StencilTable, refinement_table  # noqa: E402
+__all__ = sorted([*_PUBLIC, "__version__"])
 
-__all__ += ["InvalidArgumentError", "OutputBufferError", "StencilTable", "limit_table",
-            "refinement_table"]
+
+def __getattr__(name: str) -> Any:
+    try:
+        module_name, attribute = _PUBLIC[name]
+    except KeyError:
+        raise AttributeError(f"module 'subdiv' has no attribute {name!r}") from None
+    module = importlib.import_module(module_name)
+    value = module if attribute is None else getattr(module, attribute)
+    globals()[name] = value  # later look-ups skip this function
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_PUBLIC))
+
+
+if TYPE_CHECKING:  # static checkers see the names the lazy loader gives
+    from subdiv import plotting
+    from subdiv.analysis import fractal, shape
+    from subdiv.analysis.jsr import JSRBudget, JSRResult, joint_spectral_radius
+    from subdiv.analysis.limit import (
+        LimitError,
+        basic_limit_function,
+        limit_points,
+        limit_stencil,
+        limit_table,
+        project_to_limit,
+    )
+    from subdiv.analysis.regularity import (
+        hoelder_regularity,
+        regularity_grid,
+        regularity_ranges,
+        regularity_sweep,
+    )
+    from subdiv.analysis.reproduction import reproduction_report
+    from subdiv.core.catalog import entries as catalogue_entries
+    from subdiv.core.catalog import names as scheme_names
+    from subdiv.core.catalog import scheme
+    from subdiv.core.errors import (
+        BoundaryError,
+        InvalidArgumentError,
+        InvalidPointsError,
+        MaskError,
+        MemoryBudgetError,
+        OutputBufferError,
+        ParameterError,
+        ParseError,
+        PointsFileError,
+        SchemeError,
+        SubdivError,
+        UnknownSchemeError,
+    )
+    from subdiv.core.mask import Mask
+    from subdiv.core.parse import parse_assignment, parse_expression, parse_mask, parse_rules
+    from subdiv.core.scheme import Scheme
+    from subdiv.data import data_path
+    from subdiv.refinement.matrix import subdivision_matrix
+    from subdiv.refinement.plan import BOUNDARY_MODES
+    from subdiv.refinement.refine import DEFAULT_MEMORY_LIMIT, refine, rust_available
+    from subdiv.refinement.stencil import StencilTable, refinement_table
