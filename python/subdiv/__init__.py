@@ -1,3 +1,4 @@
+# ruff: noqa: F401  (the TYPE_CHECKING imports at the end exist for type checkers only)
 """subdiv: stationary subdivision curves, exact where the mathematics is exact.
 
 The public API is small; everything here is documented in its own module. Names are
@@ -76,6 +77,7 @@ def __dir__() -> list[str]:
 
 
 if TYPE_CHECKING:  # static checkers see the names the lazy loader gives
+
     from subdiv import plotting
     from subdiv.analysis import fractal, shape
     from subdiv.analysis.jsr import JSRBudget, JSRResult, joint_spectral_radius
