@@ -47,6 +47,9 @@ Examples
 
 from __future__ import annotations
 
+import os
+import sys
+import threading
 import time
 from dataclasses import dataclass, field
 from typing import Any
@@ -244,17 +247,76 @@ class _PolytopeFailedError(Exception):
         self.reason = reason
 
 
-def _lp_inside(vertices: list[np.ndarray], x: np.ndarray) -> float:
-    """Minkowski norm of x for the symmetric hull of the vertices (inf if outside span)."""
-    from scipy.optimize import linprog
+class _SymmetricHull:
+    """Minkowski norm for the symmetric convex hull of a growing set of vertices.
 
-    V = np.array(vertices).T
-    n = V.shape[1]
-    c = np.ones(2 * n)
-    res = linprog(c, A_eq=np.hstack([V, -V]), b_eq=x, bounds=(0, None), method="highs")
-    if res.status != 0:
-        return float("inf")
-    return float(res.fun)
+    ``norm(x) = min sum(l+ + l-)`` subject to ``V (l+ - l-) = x``, ``l+-`` >= 0, solved by
+    HiGHS (``highspy``). The model is kept between queries: a new vertex adds two columns
+    and a query only changes the right-hand side, so the dual simplex restarts from the
+    previous basis. That is about ten times faster than a fresh ``scipy.optimize.linprog``
+    per query, which dominated a regularity sweep.
+    """
+
+    def __init__(self, dim: int) -> None:
+        self._highs = _new_highs()
+        self._dim = dim
+        self._rows = np.arange(dim, dtype=np.int32)
+        empty_i, empty_v = np.array([], dtype=np.int32), np.array([], dtype=float)
+        for _ in range(dim):
+            self._highs.addRow(0.0, 0.0, 0, empty_i, empty_v)
+
+    def add(self, vertex: np.ndarray) -> None:
+        import highspy
+
+        v = np.ascontiguousarray(vertex, dtype=float)
+        for sign in (1.0, -1.0):
+            self._highs.addCol(1.0, 0.0, highspy.kHighsInf, self._dim, self._rows, sign * v)
+
+    def norm(self, x: np.ndarray) -> float:
+        """The Minkowski norm of x (inf when x is outside the vertices' span)."""
+        import highspy
+
+        rhs = np.ascontiguousarray(x, dtype=float)
+        self._highs.changeRowsBounds(self._dim, self._rows, rhs, rhs)
+        self._highs.run()
+        if self._highs.getModelStatus() != highspy.HighsModelStatus.kOptimal:
+            return float("inf")
+        return float(self._highs.getInfo().objective_function_value)
+
+
+_HIGHS_READY = threading.Lock()
+_highs_banner_shown = False
+
+
+def _new_highs() -> Any:
+    """A silent HiGHS instance.
+
+    The first ``highspy.Highs()`` of a process prints a licence banner on file descriptor 1
+    before any option can be set; it would corrupt ``--json`` output, so descriptor 1 is
+    pointed at /dev/null for that one construction.
+    """
+    import highspy
+
+    global _highs_banner_shown
+    with _HIGHS_READY:
+        if _highs_banner_shown:
+            highs = highspy.Highs()
+        else:
+            sys.stdout.flush()
+            saved = os.dup(1)
+            try:
+                with open(os.devnull, "wb") as sink:
+                    os.dup2(sink.fileno(), 1)
+                    highs = highspy.Highs()
+            finally:
+                os.dup2(saved, 1)
+                os.close(saved)
+            _highs_banner_shown = True
+    highs.setOptionValue("output_flag", False)
+    # the certificate compares LP values with 1 + 1e-10: solve to well below that
+    highs.setOptionValue("primal_feasibility_tolerance", 1e-10)
+    highs.setOptionValue("dual_feasibility_tolerance", 1e-10)
+    return highs
 
 
 def _polytope(mats: np.ndarray, word: tuple[int, ...], lam: float, budget: JSRBudget,
@@ -273,6 +335,8 @@ def _polytope(mats: np.ndarray, word: tuple[int, ...], lam: float, budget: JSRBu
     v = np.real(vecs[:, order[0]])
     v = v / np.max(np.abs(v))
     vertices = [v]
+    hull = _SymmetricHull(v.shape[0])
+    hull.add(v)
     new = [v]
     r = 1.0
     eps = 1e-10
@@ -291,19 +355,33 @@ def _polytope(mats: np.ndarray, word: tuple[int, ...], lam: float, budget: JSRBu
                 if np.linalg.norm(resid) > 1e-9 * max(1.0, np.linalg.norm(w)):
                     value = float("inf")
                 else:
-                    value = _lp_inside(vertices, w)
+                    value = hull.norm(w)
                 if value <= 1 + eps:
                     r = max(r, value)
                     continue
                 vertices.append(w)
+                hull.add(w)
                 nxt.append(w)
                 if len(vertices) > budget.max_vertices:
                     raise _PolytopeFailedError("vertices")
-                q, _ = np.linalg.qr(np.array(vertices).T)
-                rank = int(np.linalg.matrix_rank(np.array(vertices).T, tol=1e-10))
-                basis = q[:, :rank]
+                basis = _extend_basis(basis, w)
         new = nxt
     return r, len(vertices), basis
+
+
+def _extend_basis(basis: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """The orthonormal basis of span(basis, w): one Gram-Schmidt step, twice for accuracy.
+
+    Equivalent to re-orthonormalising all vertices (QR with a rank test at 1e-10), at the
+    cost of two projections instead of a QR of every vertex per new vertex.
+    """
+    scale = float(np.linalg.norm(w))
+    resid = w - basis @ (basis.T @ w)
+    resid = resid - basis @ (basis.T @ resid)
+    size = float(np.linalg.norm(resid))
+    if size <= 1e-10 * max(1.0, scale) or basis.shape[1] >= basis.shape[0]:
+        return basis
+    return np.hstack([basis, (resid / size)[:, None]])
 
 
 def _quotient(mats: np.ndarray, basis: np.ndarray) -> np.ndarray:
@@ -314,7 +392,8 @@ def _quotient(mats: np.ndarray, basis: np.ndarray) -> np.ndarray:
     return np.einsum("ji,qjk,kl->qil", comp, mats, comp)
 
 
-def joint_spectral_radius(matrices: Any, budget: JSRBudget | None = None) -> JSRResult:
+def joint_spectral_radius(matrices: Any, budget: JSRBudget | None = None,
+                          hint: tuple[int, ...] | None = None) -> JSRResult:
     """Bounds on the joint spectral radius of a set of real square matrices.
 
     Parameters
@@ -323,6 +402,10 @@ def joint_spectral_radius(matrices: Any, budget: JSRBudget | None = None) -> JSR
         The matrices ``A_0 .. A_{q-1}``.
     budget : JSRBudget, optional
         Search limits (default :class:`JSRBudget()`).
+    hint : tuple of int, optional
+        A product to try first as the spectrum-maximiser (warm start: the product found
+        at a neighbouring parameter value). It only changes the order in which candidate
+        products are tried for the polytope, never the bounds a certificate gives.
 
     Returns
     -------
@@ -348,10 +431,15 @@ def joint_spectral_radius(matrices: Any, budget: JSRBudget | None = None) -> JSR
         raise JSRError(f"expected a stack of square matrices (q, n, n), got {mats.shape}")
     if not np.all(np.isfinite(mats)):
         raise JSRError("matrices contain NaN or infinite entries")
-    return _jsr(mats, budget, start, deadline)
+    if hint is not None:
+        hint = tuple(int(e) for e in hint)
+        if not hint or min(hint) < 0 or max(hint) >= mats.shape[0]:
+            hint = None  # a hint from another family: ignore rather than fail
+    return _jsr(mats, budget, start, deadline, hint)
 
 
-def _jsr(mats: np.ndarray, budget: JSRBudget, start: float, deadline: float) -> JSRResult:
+def _jsr(mats: np.ndarray, budget: JSRBudget, start: float, deadline: float,
+         hint: tuple[int, ...] | None = None) -> JSRResult:
     n = mats.shape[1]
     if not np.any(mats):
         return JSRResult(0.0, 0.0, True, (0,), "trivial", 1, elapsed=time.monotonic() - start)
@@ -361,6 +449,11 @@ def _jsr(mats: np.ndarray, budget: JSRBudget, start: float, deadline: float) -> 
         return JSRResult(float(vals[i]), float(vals[i]), True, (i,), "trivial", 1,
                          elapsed=time.monotonic() - start)
     found = _search(mats, budget, deadline)
+    if hint is not None:
+        word = _canonical_rotation(_primitive(hint))
+        rad = float(_radius(_product(mats, word)[None])[0]) ** (1.0 / len(word))
+        if rad >= found.lower * (1 - 1e-6):  # still a candidate here: try it first
+            found.words = [(rad, word)] + [c for c in found.words if c[1] != word]
     lower, upper = found.lower, found.upper
     best_word = found.words[0][1] if found.words else (0,)
     notes: list[str] = []

@@ -54,10 +54,11 @@ Examples
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import math
 import os
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
@@ -66,6 +67,7 @@ import numpy as np
 import sympy
 
 from subdiv.analysis.jsr import JSRBudget, JSRResult, joint_spectral_radius
+from subdiv.analysis.sweep import SweepStore, run_chunks
 from subdiv.core.convert import as_mask
 from subdiv.core.errors import ParameterError
 from subdiv.core.mask import Mask, exact_value
@@ -79,6 +81,7 @@ __all__ = [
     "RegularityRanges",
     "RegularitySweep",
     "SmoothInterval",
+    "SweepRun",
     "difference_factor",
     "exact_grid",
     "hoelder_regularity",
@@ -251,8 +254,8 @@ def _log(x: float, m: int) -> float:
     return -math.log(x) / math.log(m) if x > 0 else math.inf
 
 
-def hoelder_regularity(scheme: Scheme | Mask | str, budget: JSRBudget | None = None
-                       ) -> Regularity:
+def hoelder_regularity(scheme: Scheme | Mask | str, budget: JSRBudget | None = None,
+                       hint: tuple[int, ...] | None = None) -> Regularity:
     """The critical Hoelder exponent alpha of a bound scheme, with certified bounds.
 
     Parameters
@@ -261,6 +264,9 @@ def hoelder_regularity(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
         A scheme with all parameters bound (any arity, exact or float coefficients).
     budget : JSRBudget, optional
         Limits of the joint-spectral-radius search.
+    hint : tuple of int, optional
+        A product to try first (see :func:`.jsr.joint_spectral_radius`); sweeps pass the
+        one found at the neighbouring parameter value.
 
     Returns
     -------
@@ -288,7 +294,7 @@ def hoelder_regularity(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
                           f"{NO_LIMIT}: the sub-mask sums {sums_text} are not all 1")
     n, b, exact_b = difference_factor(mask)
     mats = transition_matrices(b, m)
-    res = joint_spectral_radius(mats, budget)
+    res = joint_spectral_radius(mats, budget, hint=hint)
     alpha, lower, upper = _log(res.lower, m), _log(res.upper, m), _log(res.lower, m)
     if upper <= 0:
         conv: bool | None = False
@@ -330,22 +336,102 @@ def exact_grid(lo: Any, hi: Any, count: int) -> list[sympy.Expr]:
     return [a + (b - a) * sympy.Rational(i, count - 1) for i in range(count)]
 
 
-def _alpha_point(mask: Mask, values: dict[str, sympy.Expr], budget: JSRBudget
-                 ) -> tuple[float | None, float | None, float | None, bool]:
-    bound = mask.subs(values)
-    r = hoelder_regularity(bound, budget)
-    return r.alpha, r.lower, r.upper, r.exact
+def _alpha_point(mask: Mask, values: dict[str, sympy.Expr], budget: JSRBudget,
+                 hint: tuple[int, ...] | None = None
+                 ) -> tuple[float | None, float | None, float | None, bool, list[int]]:
+    r = hoelder_regularity(mask.subs(values), budget, hint)
+    return r.alpha, r.lower, r.upper, r.exact, list(r.product)
 
 
-def _run(func: Callable[..., Any], tasks: list[tuple[Any, ...]], workers: int | None
-         ) -> list[Any]:
-    cores = os.cpu_count() or 1
-    workers = cores if workers is None else max(1, int(workers))
-    if workers == 1 or len(tasks) < 4:
-        return [func(*t) for t in tasks]
-    with ProcessPoolExecutor(max_workers=min(workers, len(tasks))) as pool:
-        chunk = max(1, len(tasks) // (4 * workers))
-        return list(pool.map(func, *zip(*tasks, strict=True), chunksize=chunk))
+def _alpha_chunk(mask: Mask, names: tuple[str, ...], budget: JSRBudget,
+                 points: list[tuple[sympy.Expr, ...]]) -> list[list[Any]]:
+    """alpha at consecutive points, each warm-started from the product of the one before."""
+    out: list[list[Any]] = []
+    hint: tuple[int, ...] | None = None
+    for values in points:
+        res = _alpha_point(mask, dict(zip(names, values, strict=True)), budget, hint)
+        hint = tuple(res[4]) or None
+        out.append(list(res))
+    return out
+
+
+def _sweep_header(mask: Mask, label: str, names: Sequence[str], budget: JSRBudget
+                  ) -> dict[str, Any]:
+    return {"analysis": "hoelder-regularity", "scheme": label, "arity": mask.arity,
+            "start": mask.start, "mask": [to_text(c) for c in mask.coefficients],
+            "parameters": list(names), "budget": dataclasses.asdict(budget)}
+
+
+def _key(values: Sequence[sympy.Expr]) -> str:
+    return ",".join(to_text(v) for v in values)
+
+
+def _alpha_points(mask: Mask, names: tuple[str, ...], points: list[tuple[sympy.Expr, ...]],
+                  budget: JSRBudget, run: SweepRun, store: SweepStore | None
+                  ) -> list[list[Any] | None]:
+    """alpha at every point, through the sweep engine, recorded in ``store``."""
+    keys = [_key(p) for p in points]
+    known = store.done if store is not None else {}
+    todo = [i for i, k in enumerate(keys) if k not in known]
+    before = len(points) - len(todo)
+
+    def record(item: tuple[sympy.Expr, ...], result: list[Any]) -> None:
+        if store is not None:
+            store.append(_key(item), result)
+
+    def progress(done: int, _total: int) -> None:
+        if run.progress is not None:
+            run.progress(before + done, len(points))
+
+    computed = run_chunks(functools.partial(_alpha_chunk, mask, names, budget),
+                          [points[i] for i in todo], run.workers, run.scheduler, progress,
+                          run.time_limit, record)
+    results: list[list[Any] | None] = [known.get(k) for k in keys]
+    for i, res in zip(todo, computed, strict=True):
+        results[i] = res
+    return results
+
+
+@dataclass(frozen=True)
+class SweepRun:
+    """How a sweep runs: workers, Dask scheduler, results file, progress and time limit.
+
+    Attributes
+    ----------
+    workers : int, optional
+        Local processes (default: all cores; 1 runs serially in this process).
+    scheduler : str or distributed.Client, optional
+        Dask scheduler address (``tcp://host:8786``); default ``$SUBDIV_SCHEDULER``, else
+        local processes. Results are identical to a local run.
+    results : path-like, optional
+        A JSON Lines file that every finished point is appended to
+        (:class:`.sweep.SweepStore`).
+    resume : bool
+        Continue an existing results file (recompute nothing that is in it).
+    progress : callable, optional
+        ``progress(done, total)`` after each finished chunk of points.
+    time_limit : float, optional
+        Seconds before the sweep stops with what it finished (default
+        :data:`.sweep.DEFAULT_TIME_LIMIT`, 6 hours).
+
+    Examples
+    --------
+    >>> SweepRun(workers=1).workers
+    1
+    """
+
+    workers: int | None = None
+    scheduler: Any = None
+    results: str | os.PathLike[str] | None = None
+    resume: bool = False
+    progress: Callable[[int, int], None] | None = None
+    time_limit: float | None = None
+
+    def store(self, header: dict[str, Any]) -> SweepStore | None:
+        """The results file for a sweep with this header (None without one)."""
+        if self.results is None:
+            return None
+        return SweepStore(self.results, header, self.resume)
 
 
 @dataclass(frozen=True)
@@ -359,6 +445,8 @@ class RegularitySweep:
     alpha, lower, upper : numpy.ndarray
         Estimate and bounds (NaN where the sum rules fail).
     exact : numpy.ndarray of bool
+    missing : int
+        Points not computed because the time limit was reached (NaN in the arrays).
     """
 
     label: str
@@ -368,10 +456,17 @@ class RegularitySweep:
     lower: np.ndarray
     upper: np.ndarray
     exact: np.ndarray
+    missing: int = 0
+
+    @property
+    def complete(self) -> bool:
+        """False when the time limit stopped the sweep before every point was done."""
+        return self.missing == 0
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form."""
-        return {"parameter": self.parameter,
+        return {"parameter": self.parameter, "complete": self.complete,
+                "missing": self.missing,
                 "points": [{"value": to_text(v), "value_float": float(v),
                             "alpha": _nan(a), "alpha_lower": _nan(lo),
                             "alpha_upper": _nan(up), "exact": bool(ex)}
@@ -397,8 +492,8 @@ def _check_parameter(mask: Mask, names: Sequence[str]) -> None:
 
 
 def regularity_sweep(scheme: Scheme | Mask | str, parameter: str, values: Sequence[Any],
-                     budget: JSRBudget | None = None, workers: int | None = None
-                     ) -> RegularitySweep:
+                     budget: JSRBudget | None = None, workers: int | None = None,
+                     run: SweepRun | None = None) -> RegularitySweep:
     """alpha at each value of one parameter, the points computed in parallel.
 
     Parameters
@@ -412,7 +507,9 @@ def regularity_sweep(scheme: Scheme | Mask | str, parameter: str, values: Sequen
     budget : JSRBudget, optional
         Per-point budget (default :data:`DEFAULT_SWEEP_BUDGET`).
     workers : int, optional
-        Processes (default: all cores; 1 runs serially).
+        Processes (default: all cores; 1 runs serially). Same as ``run.workers``.
+    run : SweepRun, optional
+        Dask scheduler, results file and resume, progress callback, time limit.
 
     Examples
     --------
@@ -422,15 +519,35 @@ def regularity_sweep(scheme: Scheme | Mask | str, parameter: str, values: Sequen
     """
     mask = as_mask(scheme, bound=False)
     _check_parameter(mask, [parameter])
-    label = scheme.label if isinstance(scheme, Scheme) else str(scheme) if isinstance(
-        scheme, str) else "custom"
+    label = _label(scheme)
     budget = budget or DEFAULT_SWEEP_BUDGET
+    run = _with_workers(run, workers)
     exact = [_exact_number(v) for v in values]
-    out = _run(_alpha_point, [(mask, {parameter: v}, budget) for v in exact], workers)
-    arr = np.array([[np.nan if x is None else x for x in o[:3]] for o in out], dtype=float)
-    arr = arr.reshape(len(out), 3)
-    return RegularitySweep(label, parameter, tuple(exact), arr[:, 0], arr[:, 1], arr[:, 2],
-                           np.array([o[3] for o in out], dtype=bool))
+    store = run.store(_sweep_header(mask, label, (parameter,), budget))
+    out = _alpha_points(mask, (parameter,), [(v,) for v in exact], budget, run, store)
+    return RegularitySweep(label, parameter, tuple(exact), *_columns(out, (len(out),)))
+
+
+def _label(scheme: Any) -> str:
+    return scheme.label if isinstance(scheme, Scheme) else str(scheme) if isinstance(
+        scheme, str) else "custom"
+
+
+def _with_workers(run: SweepRun | None, workers: int | None) -> SweepRun:
+    run = run or SweepRun()
+    return dataclasses.replace(run, workers=workers) if workers is not None else run
+
+
+def _columns(out: list[list[Any] | None], shape: tuple[int, ...]
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+    """alpha, lower, upper, exact arrays of this shape, and the count of missing points."""
+    nan = [np.nan] * 3
+    arr = np.array([[np.nan if x is None else x for x in o[:3]] if o is not None else nan
+                    for o in out], dtype=float).reshape(len(out), 3)
+    exact = np.array([bool(o[3]) if o is not None else False for o in out], dtype=bool)
+    missing = sum(o is None for o in out)
+    return (arr[:, 0].reshape(shape), arr[:, 1].reshape(shape), arr[:, 2].reshape(shape),
+            exact.reshape(shape), missing)
 
 
 @dataclass(frozen=True)
@@ -445,6 +562,12 @@ class RegularityGrid:
     lower: np.ndarray
     upper: np.ndarray
     exact: np.ndarray
+    missing: int = 0
+
+    @property
+    def complete(self) -> bool:
+        """False when the time limit stopped the map before every point was done."""
+        return self.missing == 0
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (rows follow the first parameter)."""
@@ -454,13 +577,18 @@ class RegularityGrid:
                 self.parameters[0]: [to_text(u) for u in self.us],
                 self.parameters[1]: [to_text(v) for v in self.vs],
                 "alpha": rows(self.alpha), "alpha_lower": rows(self.lower),
-                "alpha_upper": rows(self.upper), "exact": self.exact.tolist()}
+                "alpha_upper": rows(self.upper), "exact": self.exact.tolist(),
+                "complete": self.complete, "missing": self.missing}
 
 
 def regularity_grid(scheme: Scheme | Mask | str, parameters: tuple[str, str],
                     us: Sequence[Any], vs: Sequence[Any], budget: JSRBudget | None = None,
-                    workers: int | None = None) -> RegularityGrid:
+                    workers: int | None = None, run: SweepRun | None = None
+                    ) -> RegularityGrid:
     """alpha on the grid ``us x vs`` of two parameters (points in parallel).
+
+    Rows are swept in a serpentine order, so each point's neighbour in the task list is
+    its neighbour in the plane (the warm start). ``run`` as for :func:`regularity_sweep`.
 
     Examples
     --------
@@ -470,18 +598,21 @@ def regularity_grid(scheme: Scheme | Mask | str, parameters: tuple[str, str],
     """
     mask = as_mask(scheme, bound=False)
     _check_parameter(mask, parameters)
-    label = scheme.label if isinstance(scheme, Scheme) else str(scheme) if isinstance(
-        scheme, str) else "custom"
+    label = _label(scheme)
     budget = budget or DEFAULT_SWEEP_BUDGET
+    run = _with_workers(run, workers)
     eu, ev = [_exact_number(u) for u in us], [_exact_number(v) for v in vs]
     p, q = parameters
-    tasks = [(mask, {p: u, q: v}, budget) for u in eu for v in ev]
-    out = _run(_alpha_point, tasks, workers)
-    arr = np.array([[np.nan if x is None else x for x in o[:3]] for o in out], dtype=float)
-    shape = (len(eu), len(ev))
-    return RegularityGrid(label, (p, q), tuple(eu), tuple(ev), arr[:, 0].reshape(shape),
-                          arr[:, 1].reshape(shape), arr[:, 2].reshape(shape),
-                          np.array([o[3] for o in out], dtype=bool).reshape(shape))
+    order = [(i, j if i % 2 == 0 else len(ev) - 1 - j) for i in range(len(eu))
+             for j in range(len(ev))]
+    store = run.store(_sweep_header(mask, label, (p, q), budget))
+    got = _alpha_points(mask, (p, q), [(eu[i], ev[j]) for i, j in order], budget, run, store)
+    out: list[list[Any] | None] = [None] * len(order)
+    for (i, j), res in zip(order, got, strict=True):
+        out[i * len(ev) + j] = res
+    alpha, lower, upper, exact, missing = _columns(out, (len(eu), len(ev)))
+    return RegularityGrid(label, (p, q), tuple(eu), tuple(ev), alpha, lower, upper, exact,
+                          missing)
 
 
 # ---------------------------------------------------------------------------------------
@@ -521,7 +652,7 @@ class SmoothInterval:
 def _decide(mask: Mask, name: str, value: sympy.Expr, k: int, budget: JSRBudget
             ) -> tuple[bool, bool]:
     """(alpha > k by the estimate, decision certified by the bounds)."""
-    alpha, lower, upper, _ = _alpha_point(mask, {name: value}, budget)
+    alpha, lower, upper, _, _ = _alpha_point(mask, {name: value}, budget)
     if alpha is None:
         return False, True
     inside = alpha > k + 1e-9
@@ -543,6 +674,12 @@ def _bisect(mask: Mask, name: str, k: int, good: sympy.Expr, bad: sympy.Expr,
     return float(good), float(bad), certified
 
 
+def _bisect_chunk(mask: Mask, name: str, budget: JSRBudget, tol: float,
+                  tasks: list[tuple[int, sympy.Expr, sympy.Expr]]
+                  ) -> list[tuple[float, float, bool]]:
+    return [_bisect(mask, name, k, good, bad, budget, tol) for k, good, bad in tasks]
+
+
 @dataclass(frozen=True)
 class RegularityRanges:
     """True C^k intervals of a one-parameter family, with the sweep they came from."""
@@ -553,6 +690,7 @@ class RegularityRanges:
     sweep: RegularitySweep
     intervals: dict[int, tuple[SmoothInterval, ...]]
     norm_ranges: Any = None
+    note: str = ""
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form."""
@@ -562,6 +700,7 @@ class RegularityRanges:
             "true_intervals": {f"C^{k}": [i.to_dict() for i in ivs]
                                for k, ivs in self.intervals.items()},
             "sweep": self.sweep.to_dict(),
+            "complete": not self.note, "note": self.note or None,
         }
         if self.norm_ranges is not None:
             out["norm_criterion"] = self.norm_ranges.to_dict()
@@ -570,6 +709,8 @@ class RegularityRanges:
     def table(self) -> str:
         """The true intervals next to the norm-criterion (L = 1) ranges and, for catalogue
         schemes, the ranges their source states."""
+        if self.note:
+            return f"{self.label}: {self.note}"
         stated = _stated_claims(self.label, self.parameter)
         lines = [f"{self.label}: where the limit is C^k, over {self.parameter} in "
                  f"[{self.window[0]:g}, {self.window[1]:g}]",
@@ -627,13 +768,18 @@ def regularity_ranges(scheme: Scheme | Mask | str, parameter: str | None = None,
                       window: tuple[Any, Any] = ("-1", "2.5"), points: int = 351,
                       orders: Sequence[int] = (0, 1, 2, 3), tol: float = BRACKET_TOL,
                       budget: JSRBudget | None = None, workers: int | None = None,
-                      compare: bool = True) -> RegularityRanges:
+                      compare: bool = True, run: SweepRun | None = None
+                      ) -> RegularityRanges:
     """True C^k intervals (alpha > k) of a one-parameter family.
 
     alpha is computed on an exact grid; every change of ``alpha > k`` between neighbours is
     bisected (exact rational midpoints) to a bracket of width ``tol``. Intervals narrower
     than the grid step can be missed. With ``compare``, the norm-criterion ranges of
-    :mod:`.ranges` (L = 1, exact) are attached when that module is available.
+    :mod:`.ranges` (L = 1, exact) are attached when that module is available. ``run``
+    (workers, Dask scheduler, results file, progress, time limit) as for
+    :func:`regularity_sweep`; the bisections are recorded in the same results file. When
+    the time limit stops the sweep first, no intervals are reported (a partial sweep
+    would misplace them) and ``note`` says how many points are missing.
 
     Examples
     --------
@@ -657,14 +803,18 @@ def regularity_ranges(scheme: Scheme | Mask | str, parameter: str | None = None,
         raise ParameterError("a sweep needs at least 2 points")
     if tol <= 0:
         raise ParameterError("the bracket tolerance must be positive")
-    label = scheme.label if isinstance(scheme, Scheme) else str(scheme) if isinstance(
-        scheme, str) else "custom"
+    label = _label(scheme)
     budget = budget or DEFAULT_SWEEP_BUDGET
+    run = _with_workers(run, workers)
     grid = exact_grid(lo, hi, points)
-    sweep = regularity_sweep(mask, parameter, grid, budget, workers)
-    sweep = RegularitySweep(label, *[getattr(sweep, f) for f in
-                                     ("parameter", "values", "alpha", "lower", "upper",
-                                      "exact")])
+    store = run.store(_sweep_header(mask, label, (parameter,), budget))
+    out = _alpha_points(mask, (parameter,), [(v,) for v in grid], budget, run, store)
+    sweep = RegularitySweep(label, parameter, tuple(grid), *_columns(out, (points,)))
+    flo, fhi = float(lo), float(hi)
+    if not sweep.complete:
+        note = (f"incomplete: {sweep.missing} of {points} sweep points were not computed "
+                "within the time limit; rerun with the same results file and resume")
+        return RegularityRanges(label, parameter, (flo, fhi), sweep, {}, None, note)
     tasks = []
     flags: dict[int, list[tuple[bool, bool]]] = {}
     for k in orders:
@@ -677,13 +827,30 @@ def regularity_ranges(scheme: Scheme | Mask | str, parameter: str | None = None,
             if states[i][0] != states[i + 1][0]:
                 good, bad = (grid[i], grid[i + 1]) if states[i][0] else (grid[i + 1],
                                                                           grid[i])
-                tasks.append((mask, parameter, k, good, bad, budget, tol))
-    ends = _run(_bisect, tasks, workers)
+                tasks.append((k, good, bad))
+    keys = [f"bisect k={k} {to_text(g)} {to_text(b)} tol={tol!r}" for k, g, b in tasks]
+    known = store.done if store is not None else {}
+    todo = [i for i, key in enumerate(keys) if key not in known]
+
+    def record(item: tuple[int, sympy.Expr, sympy.Expr], end: Any) -> None:
+        if store is not None:
+            store.append(f"bisect k={item[0]} {to_text(item[1])} {to_text(item[2])} "
+                         f"tol={tol!r}", list(end))
+
+    found_ends = run_chunks(functools.partial(_bisect_chunk, mask, parameter, budget, tol),
+                            [tasks[i] for i in todo], run.workers, run.scheduler, None,
+                            run.time_limit, record)
+    ends: list[Any] = [known.get(key) for key in keys]
+    for i, end in zip(todo, found_ends, strict=True):
+        ends[i] = end
+    if any(e is None for e in ends):
+        note = ("incomplete: the time limit stopped the bisection of the C^k ends; rerun "
+                "with the same results file and resume")
+        return RegularityRanges(label, parameter, (flo, fhi), sweep, {}, None, note)
     by_k: dict[int, list[tuple[float, float, bool]]] = {k: [] for k in orders}
     for task, end in zip(tasks, ends, strict=True):
-        by_k[task[2]].append(end)
+        by_k[task[0]].append(tuple(end))
     intervals: dict[int, tuple[SmoothInterval, ...]] = {}
-    flo, fhi = float(lo), float(hi)
     for k in orders:
         states = flags[k]
         found: list[SmoothInterval] = []
