@@ -18,3 +18,12 @@ def test_regularity_benchmark_smoke() -> None:
     # grid -1, -0.125, 0.75, 1.625, 2.5: only t = 2.5 is beyond the sweep budget's polytope
     assert re.search(r"sweep: 5 points of wang-li-2018 over t in \[-1, 2.5\] on 1 worker\(s\): "
                      r"[\d.]+ s \(4 exact, 1 with bounds only\)", out), out
+
+
+def test_sweep_scale_benchmark_smoke() -> None:
+    script = SCRIPT.with_name("sweep_scale.py")
+    out = subprocess.run([sys.executable, str(script), "--smoke"], capture_output=True,
+                         text=True, timeout=300, check=True).stdout
+    assert re.search(r"\| local, 2 workers \| [\d.]+ \| [\d.]+ \|", out), out
+    diff = float(re.search(r"between runs: ([\d.e+-]+)", out).group(1))
+    assert diff == 0.0  # every run computes the same points with the same code

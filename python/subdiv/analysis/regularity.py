@@ -85,6 +85,7 @@ __all__ = [
     "difference_factor",
     "exact_grid",
     "hoelder_regularity",
+    "load_results",
     "regularity_grid",
     "regularity_ranges",
     "regularity_sweep",
@@ -613,6 +614,59 @@ def regularity_grid(scheme: Scheme | Mask | str, parameters: tuple[str, str],
     alpha, lower, upper, exact, missing = _columns(out, (len(eu), len(ev)))
     return RegularityGrid(label, (p, q), tuple(eu), tuple(ev), alpha, lower, upper, exact,
                           missing)
+
+
+def load_results(path: str | os.PathLike[str]) -> RegularitySweep | RegularityGrid:
+    """The alpha points of a results file, as a sweep (one parameter) or a map (two).
+
+    The points are the ones the file holds, in increasing parameter order (a map is the
+    grid of every value seen on each axis; points that were never computed are NaN), so
+    a file from an interrupted run gives what was finished.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> path = os.path.join(tempfile.mkdtemp(), "w.jsonl")
+    >>> _ = regularity_sweep("four-point", "w", ["0", "1/16"], workers=1,
+    ...                      run=SweepRun(results=path))
+    >>> [round(float(a), 6) for a in load_results(path).alpha]
+    [1.0, 2.0]
+    """
+    import json
+
+    from subdiv.analysis.sweep import ResultsFileError
+
+    try:
+        with open(path, encoding="utf-8") as fh:
+            lines = fh.read().splitlines()
+        head = json.loads(lines[0])
+    except (OSError, ValueError, IndexError) as err:
+        raise ResultsFileError(f"cannot read results file {path}: {err}") from None
+    if head.get("analysis") != "hoelder-regularity":
+        raise ResultsFileError(f"{path} is not a subdiv regularity results file")
+    names = tuple(head["parameters"])
+    points: dict[tuple[sympy.Expr, ...], list[Any]] = {}
+    for line in lines[1:]:
+        try:
+            rec = json.loads(line)
+        except ValueError:
+            break  # torn last line
+        key = str(rec["key"])
+        if key.startswith("bisect"):
+            continue
+        points[tuple(exact_value(t) for t in key.split(","))] = rec["value"]
+    label = head.get("scheme", "custom")
+    if len(names) == 1:
+        values = sorted(points, key=lambda v: float(v[0]))
+        out = [points[v] for v in values]
+        return RegularitySweep(label, names[0], tuple(v[0] for v in values),
+                               *_columns(out, (len(out),)))
+    us = sorted({v[0] for v in points}, key=float)
+    vs = sorted({v[1] for v in points}, key=float)
+    grid = [points.get((u, v)) for u in us for v in vs]
+    alpha, lower, upper, exact, missing = _columns(grid, (len(us), len(vs)))
+    return RegularityGrid(label, (names[0], names[1]), tuple(us), tuple(vs), alpha, lower,
+                          upper, exact, missing)
 
 
 # ---------------------------------------------------------------------------------------

@@ -112,8 +112,8 @@ class SweepStore:
         if self.path.exists():
             if not resume:
                 raise ResultsFileError(
-                    f"results file {self.path} exists; pass --resume (resume=True) to "
-                    "continue it, or choose another file")
+                    f"results file {self.path} exists; resume it (--resume, resume=True) "
+                    "or choose another results file")
             self._load()
         else:
             try:

@@ -12,9 +12,10 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any, TypeVar
 
 import click
@@ -118,3 +119,61 @@ def _polygon_end_options(func: F) -> F:
                         help="Open or closed (periodic) polygon.  [default: closed]")(func)
 
 
+
+
+@contextlib.contextmanager
+def progress_reporter(what: str, quiet: bool = False
+                      ) -> Iterator[Callable[[int, int], None] | None]:
+    """A ``progress(done, total)`` callback drawing a bar on stderr, or None.
+
+    The bar (rich) shows points done of the total, the rate and an estimate of the time
+    left; it is drawn only when stderr is a terminal and ``--quiet`` is not given, so
+    piped output and logs get nothing extra.
+    """
+    if quiet or not sys.stderr.isatty():
+        yield None
+        return
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    bar = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                   TimeElapsedColumn(), TextColumn("left"), TimeRemainingColumn(),
+                   console=Console(stderr=True), transient=True)
+    task = bar.add_task(what, total=None)
+
+    def update(done: int, total: int) -> None:
+        bar.update(task, completed=done, total=total)
+
+    with bar:
+        yield update
+
+
+def quiet_option(func: F) -> F:
+    """``--quiet``: no progress bar on stderr."""
+    return click.option("-q", "--quiet", is_flag=True,
+                        help="No progress bar on stderr (none is drawn when stderr is not "
+                             "a terminal anyway).")(func)
+
+
+def sweep_options(func: F) -> F:
+    """Where and how a parameter sweep runs: results file, resume, Dask, time limit."""
+    func = click.option("--time-limit", type=click.FloatRange(min=0, min_open=True),
+                        default=None, metavar="SECONDS",
+                        help="Stop the sweep after this long with what it finished "
+                             "[default: 21600, 6 hours].")(func)
+    func = click.option("--scheduler", default=None, metavar="ADDRESS",
+                        help="Run on a Dask cluster, e.g. tcp://host:8786 [default: "
+                             "$SUBDIV_SCHEDULER, else local processes].")(func)
+    func = click.option("--resume", is_flag=True,
+                        help="Continue the --results file of an interrupted sweep "
+                             "(finished points are not recomputed).")(func)
+    return click.option("--results", "results_path", default=None, metavar="FILE",
+                        help="Append every finished point to this JSON Lines file, so "
+                             "the sweep can be resumed.")(func)

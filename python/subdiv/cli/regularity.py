@@ -27,6 +27,7 @@ import numpy as np
 
 from subdiv.analysis.regularity import (
     JSRBudget,
+    SweepRun,
     _finite,
     hoelder_regularity,
     regularity_grid,
@@ -108,7 +109,10 @@ def register(main: click.Group) -> None:
         _polygon_end_options,
         _polygon_input_option,
         _scheme_options,
+        progress_reporter,
+        quiet_option,
         resolve_scheme,
+        sweep_options,
     )
     from subdiv.io.points import read_points, write_points
 
@@ -126,13 +130,16 @@ def register(main: click.Group) -> None:
                   help="JSR time budget per point.")
     @click.option("--max-length", type=int, default=12, show_default=True,
                   help="Longest product in the JSR search.")
+    @sweep_options
+    @quiet_option
     @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
     @_one_line_errors
     def regularity_command(name: str | None, mask_text: str | None, params: tuple[str, ...],
                            offset: int | None, arity: int, mask_params: str | None,
                            over: str | None, grid: str | None, orders: str,
                            workers: int | None, max_time: float | None, max_length: int,
-                           as_json: bool) -> None:
+                           results_path: str | None, resume: bool, scheduler: str | None,
+                           time_limit: float | None, quiet: bool, as_json: bool) -> None:
         """Critical Hoelder exponent alpha: exact where a polytope certifies it."""
         scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
         if max_length < 1 or max_length > 30:
@@ -155,21 +162,32 @@ def register(main: click.Group) -> None:
         names = [n.strip() for n in over.split(",") if n.strip()]
         budget = JSRBudget(max_length=max_length, max_time=max_time or 3.0,
                            max_vertices=120, candidates=2)
+        if workers is not None and workers < 1:
+            raise ParameterError(f"--workers must be at least 1, got {workers}")
+        if resume and results_path is None:
+            raise ParameterError("--resume needs --results FILE (the file to continue)")
+
+        def sweep_run(progress: Any) -> SweepRun:
+            return SweepRun(workers=workers, scheduler=scheduler, results=results_path,
+                            resume=resume, progress=progress, time_limit=time_limit)
         if len(names) == 1:
             try:
                 ks = tuple(int(k) for k in orders.split(","))
             except ValueError:
                 raise ParameterError(f"--orders must be integers, got {orders!r}") from None
             (lo, hi, n), = parse_grid(grid, 1)
-            res = regularity_ranges(scheme, names[0], (lo, hi), n, ks, budget=budget,
-                                    workers=workers)
+            with progress_reporter(f"alpha over {names[0]}", quiet) as progress:
+                res = regularity_ranges(scheme, names[0], (lo, hi), n, ks, budget=budget,
+                                        run=sweep_run(progress))
             click.echo(json.dumps(res.to_dict(), indent=2) if as_json else res.table())
             return
         if len(names) != 2:
             raise ParameterError(f"--over takes one or two parameter names, got {over!r}")
         spec = parse_grid(grid, 2, default="0:1:11")
         us, vs = (_grid_values(*s) for s in spec)
-        res2 = regularity_grid(scheme, (names[0], names[1]), us, vs, budget, workers)
+        with progress_reporter(f"alpha over {names[0]}, {names[1]}", quiet) as progress:
+            res2 = regularity_grid(scheme, (names[0], names[1]), us, vs, budget,
+                                   run=sweep_run(progress))
         if as_json:
             click.echo(json.dumps(res2.to_dict(), indent=2))
             return
