@@ -10,8 +10,10 @@ Examples
 --------
 >>> import numpy as np
 >>> import subdiv.surface as surface
+>>> from subdiv import scheme as subdiv_scheme
 >>> net = surface.torus_net(8, 6)
->>> surface.refine(("wang-li-2018", "chaikin"), net, levels=1).shape  # doctest: +SKIP
+>>> surface.refine((subdiv_scheme("wang-li-2018", t="1/2"), "chaikin"), net, levels=2).shape
+(32, 24, 3)
 """
 
 from __future__ import annotations
@@ -28,6 +30,11 @@ __all__ = [
     "refine",
     "validate_net",
 ]
-from .limit import LimitSurface, SurfaceRegularity, limit_surface, surface_regularity  # noqa: E402
+from .limit import LimitSurface, SurfaceRegularity, limit_surface, surface_regularity
 
 __all__ += ["LimitSurface", "SurfaceRegularity", "limit_surface", "surface_regularity"]
+from .mesh import MESH_FORMATS, grid_faces, vertex_normals, write_mesh  # noqa: E402
+from .nets import read_net, torus_net, write_net  # noqa: E402
+
+__all__ += ["MESH_FORMATS", "grid_faces", "read_net", "torus_net", "vertex_normals",
+            "write_mesh", "write_net"]

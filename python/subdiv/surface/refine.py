@@ -24,7 +24,7 @@ Examples
 >>> net = np.zeros((4, 5, 3))
 >>> refine("chaikin", net, levels=2).shape
 (16, 20, 3)
->>> refine(("chaikin", "four-point"), net, levels=1, closed=(True, False)).shape
+>>> refine(("chaikin", "dubuc-deslauriers"), net, levels=1, closed=(True, False)).shape
 (8, 9, 3)
 """
 
@@ -70,7 +70,7 @@ def as_mask_pair(scheme: SchemeLike | Sequence[SchemeLike]) -> tuple[Mask, Mask]
 
     Examples
     --------
-    >>> mu, mv = as_mask_pair(("chaikin", "four-point"))
+    >>> mu, mv = as_mask_pair(("chaikin", "dubuc-deslauriers"))
     >>> mu.arity, mv.support
     (2, (-3, 3))
     """
@@ -123,13 +123,13 @@ def validate_net(net: Any, dtype: Any = np.float64) -> np.ndarray:
     >>> validate_net(np.zeros((3, 3)))
     Traceback (most recent call last):
     ...
-    subdiv.surface.errors.NetError: a control net must have shape (m, n, d) or (b, m, n, d) ...
+    subdiv.surface.errors.NetError: a control net must have shape (m, n, d) or (b, m, n, d)...; got shape (3, 3)...
     """
     try:
         raw = np.asarray(net)
     except (ValueError, TypeError):
         raw = None
-    if raw is None or raw.dtype == object and raw.ndim < 3:
+    if raw is None or (raw.dtype == object and raw.ndim < 3):
         raise NetError("a control net must be a rectangular numeric array of shape (m, n, d) "
                        "or (b, m, n, d): rows of unequal length (ragged net)")
     if np.iscomplexobj(raw) or raw.dtype == bool:
@@ -162,7 +162,7 @@ def net_plans(masks: tuple[Mask, Mask], shape: tuple[int, int], levels: Any = 1,
 
     Examples
     --------
-    >>> pu, pv = net_plans(as_mask_pair("four-point"), (5, 4), 2, (False, True))
+    >>> pu, pv = net_plans(as_mask_pair("dubuc-deslauriers"), (5, 4), 2, (False, True))
     >>> pu.output_size, pv.output_size
     (17, 16)
     """
@@ -247,14 +247,16 @@ def refine(
     Examples
     --------
     >>> import numpy as np
+    >>> import subdiv
     >>> from subdiv.surface import refine
     >>> plane = np.stack(np.meshgrid(np.arange(4.0), np.arange(5.0), [0.0],
     ...                              indexing="ij"), axis=-1)[:, :, 0, :]
-    >>> fine = refine("four-point", plane, levels=1, closed=False)
+    >>> four = subdiv.scheme("four-point", w="1/16")
+    >>> fine = refine(four, plane, levels=1, closed=False)
     >>> fine.shape, fine[1, 1].tolist()   # the four-point scheme reproduces the plane
     ((7, 9, 3), [0.5, 0.5, 0.0])
     >>> out = np.empty((7, 9, 3), dtype=np.float32)
-    >>> refine("four-point", plane, closed=False, out=out, dtype=np.float32) is out
+    >>> refine(four, plane, closed=False, out=out, dtype=np.float32) is out
     True
     """
     masks = as_mask_pair(scheme)

@@ -1,0 +1,220 @@
+"""Meshes of refined nets: quads or triangles with vertex normals, written as OBJ, PLY, STL
+or glTF (binary ``.glb``) by well-kept libraries.
+
+Triangles are written with trimesh (OBJ with ``vn`` referenced by every face, PLY with
+``nx ny nz`` vertex properties, STL with facet normals, GLB with a ``NORMAL`` attribute);
+quads with meshio (OBJ and PLY; STL and glTF store triangles only). Both come with the
+``mesh`` extra: ``pip install 'subdiv[mesh]'``. Files are written to a temporary name and
+renamed into place, so a failure leaves no partial file.
+
+Faces follow the grid: quad ``(i, j), (i+1, j), (i+1, j+1), (i, j+1)``, wrapping around in
+a closed direction (no duplicated vertices), so face normals point along
+``d/du x d/dv``, the orientation of :func:`subdiv.surface.limit_surface`'s normals. Vertex
+normals default to the normalised sum of the adjacent quads' vector areas.
+
+Examples
+--------
+>>> import os, tempfile
+>>> import numpy as np
+>>> from subdiv.surface import refine, torus_net
+>>> surface = refine("b-spline", torus_net(8, 6), levels=2)
+>>> path = os.path.join(tempfile.mkdtemp(), "torus.ply")
+>>> info = write_mesh(path, surface, closed=(True, True))
+>>> info["vertices"], info["faces"], info["face_kind"]
+(768, 1536, 'triangle')
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .errors import MeshDependencyError, MeshError, NetError
+from .nets import atomic_path
+from .refine import pair, validate_net
+
+__all__ = ["FACE_KINDS", "MESH_FORMATS", "grid_faces", "mesh_format", "vertex_normals",
+           "write_mesh"]
+
+MESH_FORMATS = ("obj", "ply", "stl", "glb")
+FACE_KINDS = ("triangle", "quad")
+INSTALL_HINT = "install the mesh extra: pip install 'subdiv[mesh]' (meshio and trimesh)"
+
+
+def _trimesh() -> Any:
+    try:
+        import trimesh
+    except ImportError:
+        raise MeshDependencyError(f"writing triangle meshes needs trimesh; {INSTALL_HINT}"
+                                  ) from None
+    return trimesh
+
+
+def _meshio() -> Any:
+    try:
+        import meshio
+    except ImportError:
+        raise MeshDependencyError(f"writing quad meshes needs meshio; {INSTALL_HINT}") from None
+    return meshio
+
+
+def mesh_format(path: str | os.PathLike[str], given: str | None = None) -> str:
+    """The mesh format named by ``given`` or by the suffix (``.gltf`` means binary glb).
+
+    Examples
+    --------
+    >>> mesh_format("a.OBJ"), mesh_format("x", "stl"), mesh_format("t.gltf")
+    ('obj', 'stl', 'glb')
+    """
+    fmt = (given or Path(os.fspath(path)).suffix).lower().lstrip(".")
+    fmt = "glb" if fmt == "gltf" else fmt
+    if fmt not in MESH_FORMATS:
+        raise MeshError(f"unknown mesh format {fmt or '(no suffix)'!r} for "
+                        f"{os.fspath(path)!r}; choose one of {', '.join(MESH_FORMATS)}")
+    return fmt
+
+
+def grid_faces(shape: tuple[int, int], closed: Any = (False, False),
+               kind: str = "quad") -> np.ndarray:
+    """Vertex indices (row-major, ``i * N + j``) of the faces of an M x N grid.
+
+    Returns an (F, 4) array of quads, or (2F, 3) triangles (each quad split along its
+    (i, j)-(i+1, j+1) diagonal).
+
+    Examples
+    --------
+    >>> grid_faces((2, 3)).tolist()
+    [[0, 3, 4, 1], [1, 4, 5, 2]]
+    >>> grid_faces((2, 3), closed=(False, True)).shape, grid_faces((2, 3), kind="triangle").shape
+    ((3, 4), (4, 3))
+    """
+    if kind not in FACE_KINDS:
+        raise MeshError(f"unknown face kind {kind!r}; choose one of {', '.join(FACE_KINDS)}")
+    big_m, big_n = shape
+    cu, cv = pair(closed, "closed", (bool, np.bool_))
+    rows = np.arange(big_m if cu and big_m > 2 else big_m - 1)
+    cols = np.arange(big_n if cv and big_n > 2 else big_n - 1)
+    if rows.size == 0 or cols.size == 0:
+        raise NetError(f"a {big_m} x {big_n} grid has no faces; a mesh needs at least 2 x 2 "
+                       "points")
+    i, j = np.meshgrid(rows, cols, indexing="ij")
+    i1, j1 = (i + 1) % big_m, (j + 1) % big_n
+    a, b, c, d = i * big_n + j, i1 * big_n + j, i1 * big_n + j1, i * big_n + j1
+    quads = np.stack([a.ravel(), b.ravel(), c.ravel(), d.ravel()], axis=1).astype(np.int64)
+    if kind == "quad":
+        return quads
+    return np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]], axis=0)
+
+
+def vertex_normals(points: np.ndarray, closed: Any = (False, False)) -> np.ndarray:
+    """Unit vertex normals (M*N, 3) of a grid of 3-D points: the normalised sum of the
+    vector areas ``(c - a) x (d - b) / 2`` of the quads around each vertex (zero where
+    they cancel or vanish).
+
+    Examples
+    --------
+    >>> i, j = np.meshgrid(np.arange(3.0), np.arange(3.0), indexing="ij")
+    >>> plane = np.stack([i, j, 0 * i], axis=-1)
+    >>> vertex_normals(plane)[4].tolist()
+    [0.0, 0.0, 1.0]
+    """
+    big_m, big_n, _ = points.shape
+    flat = points.reshape(-1, 3)
+    quads = grid_faces((big_m, big_n), closed, "quad")
+    p = flat[quads]
+    area = 0.5 * np.cross(p[:, 2] - p[:, 0], p[:, 3] - p[:, 1])
+    total = np.zeros_like(flat)
+    for corner in range(4):
+        np.add.at(total, quads[:, corner], area)
+    length = np.linalg.norm(total, axis=1, keepdims=True)
+    return np.divide(total, length, out=np.zeros_like(total), where=length > 0)
+
+
+def write_mesh(path: str | os.PathLike[str], points: Any, closed: Any = (False, False),
+               faces: str = "triangle", normals: Any = None, format: str | None = None
+               ) -> dict[str, Any]:
+    """Write a grid of points (a refined net) as a mesh file.
+
+    Parameters
+    ----------
+    path : path-like
+        Target file; the suffix chooses the format unless ``format`` is given.
+    points : array_like, shape (M, N, 3) or (M, N, 2)
+        The grid (2-D points get z = 0).
+    closed : bool or (bool, bool)
+        Directions that wrap around (faces join the last row/column to the first).
+    faces : {"triangle", "quad"}
+        Face kind; quads for OBJ and PLY only.
+    normals : array_like, shape (M, N, 3), optional
+        Vertex normals (e.g. from :func:`subdiv.surface.limit_surface`); default
+        :func:`vertex_normals`.
+    format : {"obj", "ply", "stl", "glb"}, optional
+
+    Returns
+    -------
+    dict
+        ``{"path", "format", "face_kind", "vertices", "faces"}``.
+
+    Raises
+    ------
+    MeshError
+        Unknown format or face kind, quads for STL/glTF, an unwritable folder.
+    MeshDependencyError
+        meshio/trimesh missing (the message says how to install them).
+    NetError
+        A grid of the wrong shape.
+
+    Examples
+    --------
+    >>> import os, tempfile, meshio
+    >>> i, j = np.meshgrid(np.arange(3.0), np.arange(4.0), indexing="ij")
+    >>> path = os.path.join(tempfile.mkdtemp(), "patch.obj")
+    >>> write_mesh(path, np.stack([i, j, i * j], axis=-1), faces="quad")["faces"]
+    6
+    >>> meshio.read(path).cells_dict["quad"].shape
+    (6, 4)
+    """
+    fmt = mesh_format(path, format)
+    if faces not in FACE_KINDS:
+        raise MeshError(f"unknown face kind {faces!r}; choose one of {', '.join(FACE_KINDS)}")
+    if faces == "quad" and fmt in ("stl", "glb"):
+        raise MeshError(f"{fmt.upper()} stores triangles only; write quads as OBJ or PLY, or "
+                        "use faces='triangle'")
+    grid = validate_net(points)
+    if grid.ndim != 3 or grid.shape[-1] not in (2, 3):
+        raise NetError(f"a mesh grid has shape (M, N, 3) or (M, N, 2), got {grid.shape}")
+    if grid.shape[-1] == 2:
+        grid = np.concatenate([grid, np.zeros((*grid.shape[:2], 1))], axis=-1)
+    big_m, big_n, _ = grid.shape
+    cells = grid_faces((big_m, big_n), closed, faces)
+    if normals is None:
+        vn = vertex_normals(grid, closed)
+    else:
+        vn = np.asarray(normals, dtype=np.float64)
+        if vn.shape != (big_m, big_n, 3) or not np.all(np.isfinite(vn)):
+            raise NetError(f"normals must be a finite array of shape {(big_m, big_n, 3)}, got "
+                           f"shape {vn.shape}")
+        vn = vn.reshape(-1, 3)
+    vertices = grid.reshape(-1, 3)
+    library = _meshio() if faces == "quad" else _trimesh()
+    with atomic_path(path) as tmp:
+        if faces == "quad":
+            data = ({"obj:vn": vn} if fmt == "obj" else
+                    {"nx": vn[:, 0].copy(), "ny": vn[:, 1].copy(), "nz": vn[:, 2].copy()})
+            # int32 indices: PLY has no 64-bit integer type (meshio would warn and cast)
+            mesh = library.Mesh(vertices, [("quad", cells.astype(np.int32))], point_data=data)
+            library.write(tmp, mesh, file_format=fmt)
+        else:
+            mesh = library.Trimesh(vertices=vertices, faces=cells, vertex_normals=vn,
+                                   process=False)
+            if fmt == "obj":
+                mesh.export(tmp, file_type="obj", include_normals=True)
+            elif fmt == "ply":
+                mesh.export(tmp, file_type="ply", vertex_normal=True)
+            else:
+                mesh.export(tmp, file_type=fmt)
+    return {"path": os.fspath(path), "format": fmt, "face_kind": faces,
+            "vertices": int(vertices.shape[0]), "faces": int(cells.shape[0])}
