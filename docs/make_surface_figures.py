@@ -14,7 +14,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-from subdiv.plotting_surface import torus_figure
+from subdiv.plotting.surface import torus_figure
 
 
 def main() -> None:

@@ -15,5 +15,5 @@ def test_surface_benchmark_smoke() -> None:
                          text=True, timeout=120, check=True).stdout
     assert re.search(r"torus wang-li: net 12 x 10, 2 levels -> 48 x 40 = 1,920 points", out)
     assert len(re.findall(r"speed-up of surface out= over axis-by-axis: [\d.]+x", out)) == 2
-    assert len(re.findall(r"of write bandwidth \(copyto\): \d+%", out)) == 2
+    assert len(re.findall(r"out= / write bandwidth \(copyto\): \d+%", out)) == 2
     assert "not measured (smoke sizes)" in out

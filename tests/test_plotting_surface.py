@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import subdiv
-from subdiv.plotting_surface import (
+from subdiv.plotting.surface import (
     plot_net,
     plot_surface,
     set_equal_aspect,

@@ -11,7 +11,7 @@ import pytest
 
 import subdiv
 from subdiv.analysis.limit import LimitError
-from subdiv.errors import InvalidArgumentError
+from subdiv.core.errors import InvalidArgumentError
 from subdiv.surface import NetError, limit_surface, refine, surface_regularity
 
 

@@ -11,14 +11,14 @@ from hypothesis import strategies as st
 
 import subdiv
 from conftest import TEST_SCHEMES, make_scheme
-from subdiv.errors import (
+from subdiv.core.errors import (
     BoundaryError,
     InvalidArgumentError,
     MemoryBudgetError,
     OutputBufferError,
     ParameterError,
 )
-from subdiv.mask import Mask
+from subdiv.core.mask import Mask
 from subdiv.surface import NetError, refine
 
 

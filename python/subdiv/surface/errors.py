@@ -2,14 +2,14 @@
 
 Examples
 --------
->>> from subdiv.errors import InvalidPointsError, PointsFileError
+>>> from subdiv.core.errors import InvalidPointsError, PointsFileError
 >>> issubclass(NetError, InvalidPointsError), issubclass(MeshError, PointsFileError)
 (True, True)
 """
 
 from __future__ import annotations
 
-from ..errors import InvalidPointsError, PointsFileError
+from subdiv.core.errors import InvalidPointsError, PointsFileError
 
 __all__ = ["MeshDependencyError", "MeshError", "NetError"]
 

@@ -44,14 +44,14 @@ from typing import Any
 import numpy as np
 import sympy
 
-from ..analysis.limit import LimitError, Stencil, limit_stencil
-from ..analysis.regularity import Regularity, hoelder_regularity
-from ..errors import InvalidArgumentError
-from ..mask import Mask
-from ..plan import BOUNDARY_MODES
-from ..scheme import Scheme
-from .errors import NetError
-from .refine import SchemeLike, as_mask_pair, pair, validate_net
+from subdiv.analysis.limit import LimitError, Stencil, limit_stencil
+from subdiv.analysis.regularity import Regularity, hoelder_regularity
+from subdiv.core.errors import InvalidArgumentError
+from subdiv.core.mask import Mask
+from subdiv.core.scheme import Scheme
+from subdiv.refinement.plan import BOUNDARY_MODES
+from subdiv.surface.errors import NetError
+from subdiv.surface.refine import SchemeLike, as_mask_pair, pair, validate_net
 
 __all__ = ["LimitSurface", "SurfaceRegularity", "limit_surface", "surface_regularity"]
 

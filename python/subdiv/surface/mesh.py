@@ -32,9 +32,9 @@ from typing import Any
 
 import numpy as np
 
-from .errors import MeshDependencyError, MeshError, NetError
-from .nets import atomic_path
-from .refine import pair, validate_net
+from subdiv.surface.errors import MeshDependencyError, MeshError, NetError
+from subdiv.surface.nets import atomic_path
+from subdiv.surface.refine import pair, validate_net
 
 __all__ = ["FACE_KINDS", "MESH_FORMATS", "grid_faces", "mesh_format", "vertex_normals",
            "write_mesh"]

@@ -30,8 +30,8 @@ from typing import Any
 
 import numpy as np
 
-from .errors import MeshError, NetError
-from .refine import validate_net
+from subdiv.surface.errors import MeshError, NetError
+from subdiv.surface.refine import validate_net
 
 __all__ = ["MAX_NET_BYTES", "NET_FORMATS", "atomic_path", "read_net", "torus_net", "write_net"]
 

@@ -35,17 +35,17 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InvalidArgumentError, MemoryBudgetError, OutputBufferError
-from ..mask import Mask
-from ..plan import RefinementPlan, make_plan
-from ..refine import as_mask, check_memory_limit
-from ..refine import refine as refine_curves
-from ..scheme import Scheme
-from .errors import NetError
+from subdiv.core.convert import SchemeLike, as_mask
+from subdiv.core.errors import InvalidArgumentError, MemoryBudgetError, OutputBufferError
+from subdiv.core.mask import Mask
+from subdiv.core.scheme import Scheme
+from subdiv.refinement.plan import RefinementPlan, make_plan
+from subdiv.refinement.refine import check_memory_limit
+from subdiv.refinement.refine import refine as refine_curves
+from subdiv.surface.errors import NetError
 
 __all__ = ["SchemeLike", "as_mask_pair", "net_plans", "pair", "refine", "validate_net"]
 
-SchemeLike = Scheme | Mask | str
 _DTYPES = (np.dtype(np.float64), np.dtype(np.float32))
 
 

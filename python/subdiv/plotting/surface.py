@@ -1,7 +1,7 @@
 """3-D plots of tensor-product subdivision surfaces, drawn with matplotlib.
 
 matplotlib is imported only when a function here is called (the ``plot`` extra). Like
-:mod:`subdiv.plotting`, every function takes ``ax=None`` (a new 3-D axes is made), forwards
+:mod:`subdiv.plotting.curves`, every function takes ``ax=None`` (a new 3-D axes is made), forwards
 extra keyword arguments to the main matplotlib call and returns the artists it created.
 
 Examples
@@ -21,8 +21,9 @@ from typing import Any
 
 import numpy as np
 
-from .surface.refine import SchemeLike, pair, validate_net
-from .surface.refine import refine as refine_net
+from subdiv.surface.errors import NetError
+from subdiv.surface.refine import SchemeLike, pair, validate_net
+from subdiv.surface.refine import refine as refine_net
 
 __all__ = ["WANG_LI_TORUS_T", "plot_net", "plot_surface", "set_equal_aspect", "torus_figure"]
 
@@ -83,8 +84,6 @@ def plot_net(net: Any, closed: Any = (True, True), ax: Any = None, **kwargs: Any
     """
     grid = validate_net(net)
     if grid.ndim != 3 or grid.shape[-1] != 3:
-        from .surface.errors import NetError
-
         raise NetError(f"plot_net takes a net of shape (m, n, 3), got {grid.shape}")
     ax = _axes3d(ax)
     closed_pair = pair(closed, "closed", (bool, np.bool_))
@@ -123,8 +122,6 @@ def plot_surface(scheme: SchemeLike | tuple[SchemeLike, SchemeLike], net: Any,
     """
     grid = refine_net(scheme, net, levels, closed, boundary)
     if grid.ndim != 3 or grid.shape[-1] != 3:
-        from .surface.errors import NetError
-
         raise NetError(f"plot_surface takes a net of shape (m, n, 3), got {grid.shape}")
     new_axes = ax is None
     ax = _axes3d(ax)
@@ -174,9 +171,9 @@ def torus_figure(path: Any = None, t_values: tuple[str, ...] = WANG_LI_TORUS_T,
     """
     import matplotlib.pyplot as plt
 
-    from .catalog import scheme as catalogue_scheme
-    from .surface.limit import surface_regularity
-    from .surface.nets import torus_net
+    from subdiv.core.catalog import scheme as catalogue_scheme
+    from subdiv.surface.limit import surface_regularity
+    from subdiv.surface.nets import torus_net
 
     net = torus_net(*net_shape, major=2.0, minor=0.9)
     cols = min(2, len(t_values))
