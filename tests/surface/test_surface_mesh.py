@@ -191,3 +191,9 @@ def test_a_failing_writer_leaves_the_old_file_untouched(tmp_path, monkeypatch) -
     with pytest.raises(OSError, match="disk full"):
         write_mesh(str(target), grid("patch"))
     assert target.read_text() == "old" and sorted(os.listdir(tmp_path)) == ["keep.obj"]
+
+
+def test_vertex_bound_is_checked_before_building(tmp_path) -> None:
+    with pytest.raises(MeshError, match="fewer levels"):
+        write_mesh(str(tmp_path / "big.obj"), np.zeros((30, 30, 3)), max_vertices=899)
+    assert os.listdir(tmp_path) == []

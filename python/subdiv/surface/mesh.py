@@ -36,12 +36,24 @@ from subdiv.surface.errors import MeshDependencyError, MeshError, NetError
 from subdiv.surface.nets import atomic_path
 from subdiv.surface.refine import pair, validate_net
 
-__all__ = ["FACE_KINDS", "MESH_FORMATS", "grid_faces", "mesh_format", "vertex_normals",
-           "write_mesh"]
+__all__ = ["FACE_KINDS", "MAX_MESH_VERTICES", "MESH_FORMATS", "grid_faces", "mesh_format",
+           "require_mesh_libraries", "vertex_normals", "write_mesh"]
 
 MESH_FORMATS = ("obj", "ply", "stl", "glb")
 FACE_KINDS = ("triangle", "quad")
 INSTALL_HINT = "install the mesh extra: pip install 'subdiv[mesh]' (meshio and trimesh)"
+MAX_MESH_VERTICES = 4_000_000
+"""Default bound on the vertices of one mesh file (a text OBJ of that size is ~300 MB)."""
+
+
+def require_mesh_libraries(faces: str = "triangle") -> None:
+    """Raise :class:`MeshDependencyError` now (before any work) if the writer is missing.
+
+    Examples
+    --------
+    >>> require_mesh_libraries("quad")
+    """
+    _meshio() if faces == "quad" else _trimesh()
 
 
 def _trimesh() -> Any:
@@ -134,8 +146,8 @@ def vertex_normals(points: np.ndarray, closed: Any = (False, False)) -> np.ndarr
 
 
 def write_mesh(path: str | os.PathLike[str], points: Any, closed: Any = (False, False),
-               faces: str = "triangle", normals: Any = None, format: str | None = None
-               ) -> dict[str, Any]:
+               faces: str = "triangle", normals: Any = None, format: str | None = None,
+               max_vertices: int = MAX_MESH_VERTICES) -> dict[str, Any]:
     """Write a grid of points (a refined net) as a mesh file.
 
     Parameters
@@ -152,6 +164,8 @@ def write_mesh(path: str | os.PathLike[str], points: Any, closed: Any = (False, 
         Vertex normals (e.g. from :func:`subdiv.surface.limit_surface`); default
         :func:`vertex_normals`.
     format : {"obj", "ply", "stl", "glb"}, optional
+    max_vertices : int
+        Refuse grids of more points (checked before anything is built).
 
     Returns
     -------
@@ -161,7 +175,8 @@ def write_mesh(path: str | os.PathLike[str], points: Any, closed: Any = (False, 
     Raises
     ------
     MeshError
-        Unknown format or face kind, quads for STL/glTF, an unwritable folder.
+        Unknown format or face kind, quads for STL/glTF, too many vertices, an unwritable
+        folder.
     MeshDependencyError
         meshio/trimesh missing (the message says how to install them).
     NetError
@@ -189,6 +204,9 @@ def write_mesh(path: str | os.PathLike[str], points: Any, closed: Any = (False, 
     if grid.shape[-1] == 2:
         grid = np.concatenate([grid, np.zeros((*grid.shape[:2], 1))], axis=-1)
     big_m, big_n, _ = grid.shape
+    if big_m * big_n > max_vertices:
+        raise MeshError(f"a {big_m} x {big_n} grid has {big_m * big_n:,} vertices, more than "
+                        f"the {max_vertices:,} allowed in one mesh file; use fewer levels")
     cells = grid_faces((big_m, big_n), closed, faces)
     if normals is None:
         vn = vertex_normals(grid, closed)

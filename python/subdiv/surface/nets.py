@@ -33,14 +33,22 @@ import numpy as np
 from subdiv.surface.errors import MeshError, NetError
 from subdiv.surface.refine import validate_net
 
-__all__ = ["MAX_NET_BYTES", "NET_FORMATS", "atomic_path", "read_net", "torus_net", "write_net"]
+__all__ = ["MAX_NET_BYTES", "NET_FORMATS", "atomic_path", "net_format", "read_net", "torus_net",
+           "write_net"]
 
 NET_FORMATS = ("npy", "csv")
 MAX_NET_BYTES = 256 * 1024**2
 """Largest net file read (256 MiB): a control net is small, its refinement is large."""
 
 
-def _net_format(path: str | os.PathLike[str], given: str | None) -> str:
+def net_format(path: str | os.PathLike[str], given: str | None = None) -> str:
+    """The net format named by ``given`` or by the suffix (``.txt``/``.tsv`` read as CSV).
+
+    Examples
+    --------
+    >>> net_format("net.NPY"), net_format("grid.txt"), net_format("x", "csv")
+    ('npy', 'csv', 'csv')
+    """
     fmt = (given or Path(os.fspath(path)).suffix).lower().lstrip(".")
     if fmt in ("txt", "tsv"):
         fmt = "csv"
@@ -68,7 +76,7 @@ def read_net(path: str | os.PathLike[str], format: str | None = None) -> np.ndar
     >>> read_net(path)[1, 1].tolist()
     [1.0, 1.0, 1.0]
     """
-    fmt = _net_format(path, format)
+    fmt = net_format(path, format)
     name = os.fspath(path)
     try:
         size = os.path.getsize(name)
@@ -193,7 +201,7 @@ def write_net(path: str | os.PathLike[str], net: Any, format: str | None = None)
     arr = validate_net(net)
     if arr.ndim != 3:
         raise NetError(f"write_net takes one net of shape (m, n, d), got {arr.shape}")
-    fmt = _net_format(path, format)
+    fmt = net_format(path, format)
     writer: Callable[[str], None]
     if fmt == "npy":
         def writer(tmp: str) -> None:
