@@ -1,7 +1,7 @@
 """Tensor-product surface refinement: ``subdiv.surface.refine`` against the alternatives.
 
 For each case (a control net refined k levels, about 10^7 output points, 3-D) it times, best
-of ``repeat`` warm runs in the same process:
+of ``repeat`` warm runs in the same process, the contenders taken in turn:
 
 * ``surface``       ``subdiv.surface.refine`` into a fresh array;
 * ``surface out=``  the same into a preallocated ``out=`` buffer;
@@ -9,6 +9,9 @@ of ``repeat`` warm runs in the same process:
   each level, transpose the net so that its columns are a contiguous batch of curves,
   refine one level along u, transpose back, refine one level along v (every level
   materialised, as a user without the tensor-product function would write it);
+* ``v-pass only``   the curve kernel alone on the last pass (``subdiv.refine`` of the M
+  u-refined rows into ``out=``): the floor of the tensor-product function, which adds the
+  small u pass and the checks;
 * ``copyto``        ``np.copyto`` of an output-sized array into another: the memory write
   bandwidth bound for producing the output (it reads as much as it writes).
 
@@ -37,13 +40,17 @@ BIG = 1 << 62  # memory_limit: the benchmark sizes its own runs
 TARGET = 0.5
 
 
-def best_time(fn: Callable[[], object], repeat: int) -> float:
-    fn()  # warm: page cache, thread pool, allocator
-    best = math.inf
+def best_times(runs: dict[str, Callable[[], object]], repeat: int) -> dict[str, float]:
+    """Best of ``repeat`` warm runs of each, taken in turn (round robin), so that a busy
+    moment of a shared machine does not fall on one contender only."""
+    for fn in runs.values():
+        fn()  # warm: page cache, thread pool, allocator
+    best = dict.fromkeys(runs, math.inf)
     for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t)
+        for name, fn in runs.items():
+            t = time.perf_counter()
+            fn()
+            best[name] = min(best[name], time.perf_counter() - t)
     return best
 
 
@@ -71,14 +78,19 @@ def run_case(label: str, schemes, net_shape: tuple[int, int], levels: int, close
     other = axis_by_axis(schemes, net, levels, closed, threads)
     assert other.shape == ref.shape and np.allclose(other, ref, atol=1e-9), "results differ"
     source = ref.copy()
-    times = {
-        "surface": best_time(lambda: subdiv.surface.refine(schemes, net, levels, **kw), repeat),
-        "surface out=": best_time(lambda: subdiv.surface.refine(schemes, net, levels, out=out,
-                                                                **kw), repeat),
-        "axis-by-axis": best_time(lambda: axis_by_axis(schemes, net, levels, closed, threads),
-                                  repeat),
-        "copyto": best_time(lambda: np.copyto(out, source), repeat),
+    rows = subdiv.surface.refine(schemes, net, (levels, 0), **kw)  # the u-refined temporary
+    rows = rows.reshape(-1, net_shape[1], 3)
+    out_rows = out.reshape(rows.shape[0], -1, 3)
+    runs: dict[str, Callable[[], object]] = {
+        "surface": lambda: subdiv.surface.refine(schemes, net, levels, **kw),
+        "surface out=": lambda: subdiv.surface.refine(schemes, net, levels, out=out, **kw),
+        "axis-by-axis": lambda: axis_by_axis(schemes, net, levels, closed, threads),
+        "v-pass only": lambda: subdiv.refine(schemes[1], rows, levels, closed=closed[1],
+                                             out=out_rows, threads=threads,
+                                             memory_limit=BIG),
+        "copyto": lambda: np.copyto(out, source),
     }
+    times = best_times(runs, repeat)
     rates = {k: points / t / 1e6 for k, t in times.items()}
     gbs = ref.nbytes / times["copyto"] / 1e9
     vs_numpy = times["axis-by-axis"] / times["surface out="]
@@ -90,13 +102,15 @@ def run_case(label: str, schemes, net_shape: tuple[int, int], levels: int, close
         print(f"  {name:13} {r:9.1f} Mpts/s  {times[name] * 1e3:9.2f} ms{extra}")
     print(f"  speed-up of surface out= over axis-by-axis: {vs_numpy:.2f}x")
     print(f"  ratio surface out= / write bandwidth (copyto): {bandwidth:.0%}")
+    print(f"  ratio v-pass only / write bandwidth (copyto): "
+          f"{times['copyto'] / times['v-pass only']:.0%} (the curve kernel's own ceiling)")
     return {"points": points, "vs_numpy": vs_numpy, "bandwidth": bandwidth}
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description="tensor-product surface refinement timing")
     parser.add_argument("--smoke", action="store_true", help="tiny nets, one repeat")
-    parser.add_argument("--repeat", type=int, default=5, help="timed runs per case (best)")
+    parser.add_argument("--repeat", type=int, default=7, help="timed runs per case (best)")
     parser.add_argument("--threads", type=int, default=None, help="kernel threads")
     args = parser.parse_args(argv)
     repeat = 1 if args.smoke else args.repeat
@@ -111,8 +125,8 @@ def main(argv: list[str] | None = None) -> int:
                  ("patch wang-li", (wl, wl), (51, 51), 6, (False, False)),
                  ("cylinder four-point x ternary", (four, tern), (400, 125), 3,
                   (True, False))]
-    print(f"# subdiv.surface.refine, best of {repeat} warm runs, {os.cpu_count()} cores, "
-          f"threads={args.threads or 'all'}; output points are 3-D float64")
+    print(f"# subdiv.surface.refine, best of {repeat} interleaved warm runs, "
+          f"{os.cpu_count()} cores, threads={args.threads or 'all'}; output points are 3-D float64")
     results = [run_case(*case, repeat=repeat, threads=args.threads) for case in cases]
     big = [r for r in results if r["points"] >= 10**7]
     if big:
