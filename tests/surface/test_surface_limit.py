@@ -121,3 +121,12 @@ def test_surface_regularity_is_the_minimum_of_the_directions() -> None:
     assert "\n" not in repr(r) and "alpha" in str(r)
     none = surface_regularity((subdiv.Mask([1, 1, 1]), "chaikin"))
     assert none.alpha is None and none.smoothness is None
+
+
+def test_the_wang_li_table_of_docs_surface_md() -> None:
+    table = {"0": (2.0, 1), "1/2": (4.0, 3), "1": (4.0, 3), "-1": (0.7208, 0)}
+    for t, (alpha, smooth) in table.items():
+        r = surface_regularity(subdiv.scheme("wang-li-2018", t=t))
+        assert r.exact and round(r.alpha, 4) == alpha and r.smoothness == smooth, t
+    mixed = surface_regularity((subdiv.scheme("wang-li-2018", t="1/2"), "chaikin"))
+    assert (mixed.alpha, mixed.exact, mixed.smoothness, mixed.limiting) == (2.0, True, 1, "v")
