@@ -197,3 +197,16 @@ def test_vertex_bound_is_checked_before_building(tmp_path) -> None:
     with pytest.raises(MeshError, match="fewer levels"):
         write_mesh(str(tmp_path / "big.obj"), np.zeros((30, 30, 3)), max_vertices=899)
     assert os.listdir(tmp_path) == []
+
+
+def test_missing_libraries_say_how_to_install(tmp_path, monkeypatch) -> None:
+    import sys
+
+    from subdiv.surface import MeshDependencyError
+
+    monkeypatch.setitem(sys.modules, "trimesh", None)  # import trimesh now raises
+    monkeypatch.setitem(sys.modules, "meshio", None)
+    for faces in ("triangle", "quad"):
+        with pytest.raises(MeshDependencyError, match=r"pip install 'subdiv\[mesh\]'"):
+            write_mesh(str(tmp_path / "a.obj"), grid("patch"), faces=faces)
+    assert os.listdir(tmp_path) == []
