@@ -26,6 +26,7 @@ _PUBLIC: dict[str, tuple[str, str | None]] = {
     "plotting": ("subdiv.plotting", None),
     "fractal": ("subdiv.analysis.fractal", None),
     "shape": ("subdiv.analysis.shape", None),
+    "surface": ("subdiv.surface", None),
     "catalogue_entries": ("subdiv.core.catalog", "entries"),
     "scheme_names": ("subdiv.core.catalog", "names"),
     "scheme": ("subdiv.core.catalog", "scheme"),
