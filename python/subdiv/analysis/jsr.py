@@ -219,14 +219,22 @@ def _search(mats: np.ndarray, budget: JSRBudget, deadline: float) -> _Search:
         new = np.einsum("qij,pjk->pqik", mats, alive).reshape(-1, *mats.shape[1:])
         new_words = [(*w, e) for w in words for e in range(q)]
         formed += new.shape[0]
-        rad = _radius(new) ** (1.0 / depth)
+        nrm = _norm(new) ** (1.0 / depth)
+        # rho(A) <= ||A||: a product whose norm is below the best lower bound can neither
+        # raise it nor be tried as a candidate (candidates need rho >= (1 - 1e-6) lower),
+        # so its eigenvalues are not computed
+        able = np.flatnonzero(nrm >= best * (1 - 1e-6))
+        rad = np.zeros(new.shape[0])
+        if able.size:
+            rad[able] = _radius(new[able]) ** (1.0 / depth)
         top = int(np.argmax(rad))
         if rad[top] > best * (1 + 1e-12):
             best = float(rad[top])
         for i in np.argsort(rad)[::-1][: 4 * budget.candidates]:
+            if rad[i] == 0 and able.size < new.shape[0]:
+                break
             w = _canonical_rotation(_primitive(new_words[int(i)]))
             ranked.setdefault(w, float(rad[i]))
-        nrm = _norm(new) ** (1.0 / depth)
         keep = nrm > best
         alive = new[keep]
         words = [w for w, k in zip(new_words, keep, strict=True) if k]
