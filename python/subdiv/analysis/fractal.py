@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from subdiv.core.convert import as_mask
+from subdiv.core.display import Display, Table
 from subdiv.core.errors import InvalidPointsError
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
@@ -100,8 +101,8 @@ def box_counting_dimension(points: Any, closed: bool = True, scales: int = 8) ->
     return BoxCounting(float(slope), r2, tuple(float(s) for s in sizes), tuple(counts))
 
 
-@dataclass(frozen=True)
-class FractalReport:
+@dataclass(frozen=True, repr=False)
+class FractalReport(Display):
     """What theory and measurement say about a scheme's limit curve for one polygon."""
 
     scheme: str
@@ -124,6 +125,22 @@ class FractalReport:
                f"; box-counting dimension {self.box.dimension:.3f} (r^2 {self.box.r_squared:.4f})")
         rate = f"differences shrink by {self.decay_rate:.4f} per level"
         return f"{self.scheme}: {self.verdict}. {self.theory}; {rate}{box}"
+
+    def _display_summary(self) -> str:
+        box = "" if self.box is None else f", box dimension {self.box.dimension:.4g}"
+        return f"{self.scheme}: {self.verdict}, decay rate {self.decay_rate:.4g}{box}"
+
+    def _display_title(self) -> str:
+        return f"{self.scheme}: {self.verdict}"
+
+    def _display_table(self) -> Table:
+        box = self.box
+        return Table([("verdict", self.verdict), ("theory", self.theory),
+                      ("differences shrink per level by", f"{self.decay_rate:.4f}"),
+                      ("empirical Hoelder exponent", self.empirical_hoelder),
+                      ("box-counting dimension", None if box is None else f"{box.dimension:.3f}"),
+                      ("box-counting r^2", None if box is None else f"{box.r_squared:.4f}"),
+                      ("levels refined", self.levels)])
 
 
 def _theory(mask: Mask) -> tuple[str, str]:

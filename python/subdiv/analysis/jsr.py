@@ -57,6 +57,7 @@ from typing import Any
 import numpy as np
 
 from subdiv.analysis.errors import AnalysisError
+from subdiv.core.display import Display, Table
 
 __all__ = ["JSRBudget", "JSRError", "JSRResult", "joint_spectral_radius"]
 
@@ -99,8 +100,8 @@ class JSRBudget:
             raise JSRError("max_time and tol must be positive")
 
 
-@dataclass(frozen=True)
-class JSRResult:
+@dataclass(frozen=True, repr=False)
+class JSRResult(Display):
     """Bounds ``lower <= rho <= upper`` on a joint spectral radius.
 
     Attributes
@@ -154,6 +155,23 @@ class JSRResult:
                 "length_searched": self.length, "budget_hit": self.budget_hit,
                 "polytope_vertices": self.vertices, "seconds": round(self.elapsed, 4),
                 "notes": list(self.notes)}
+
+    def _display_summary(self) -> str:
+        how = "exact" if self.exact else f"gap {self.gap:.3g}"
+        return (f"rho in [{self.lower:.10g}, {self.upper:.10g}] {how}, {self.method}, "
+                f"product T_{''.join(map(str, self.product))}")
+
+    def _display_title(self) -> str:
+        return "joint spectral radius"
+
+    def _display_table(self) -> Table:
+        return Table([("lower", self.lower), ("upper", self.upper), ("exact", self.exact),
+                      ("relative gap", self.gap), ("method", self.method),
+                      ("spectrum-maximising product", "T_" + "".join(map(str, self.product))),
+                      ("longest product searched", self.length),
+                      ("budget hit", self.budget_hit), ("polytope vertices", self.vertices),
+                      ("seconds", f"{self.elapsed:.3g}"),
+                      *(("note", n) for n in self.notes)])
 
 
 def _radius(mats: np.ndarray) -> np.ndarray:

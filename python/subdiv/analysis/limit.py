@@ -43,6 +43,7 @@ import sympy
 
 from subdiv.analysis.errors import AnalysisError
 from subdiv.core.convert import as_mask
+from subdiv.core.display import DISPLAY_ROWS, Display, Table
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
 from subdiv.refinement.stencil import StencilTable, refinement_table
@@ -295,8 +296,8 @@ def project_to_limit(scheme: Scheme | Mask | str, refined_points: Any, levels: i
     return _apply(stencil, arr, closed, boundary)
 
 
-@dataclass(frozen=True)
-class LimitEvaluation:
+@dataclass(frozen=True, repr=False)
+class LimitEvaluation(Display):
     """Limit positions, first derivatives (tangent vectors) and curvature at control points.
 
     ``tangents`` is None when the limit is not C^1, ``curvature`` None when it is not C^2
@@ -314,6 +315,32 @@ class LimitEvaluation:
             return None if a is None else a.tolist()
         return {"points": lst(self.points), "tangents": lst(self.tangents),
                 "curvature": lst(self.curvature)}
+
+    def _display_summary(self) -> str:
+        n, d = self.points.shape
+        have = [k for k, a in (("tangents", self.tangents), ("curvature", self.curvature))
+                if a is not None]
+        return f"{n} limit points in {d}-D" + "".join(f", {k}" for k in have)
+
+    def _display_title(self) -> str:
+        return "limit points" + ("" if self.tangents is None else ", tangents") + (
+            "" if self.curvature is None else ", curvature")
+
+    def _display_table(self) -> Table:
+        n, d = self.points.shape
+        axes = ["x", "y", "z"][:d] if d <= 3 else [f"x{i}" for i in range(d)]
+        cols = [self.points]
+        head = ["i", *axes]
+        if self.tangents is not None:
+            cols.append(self.tangents)
+            head += [f"d{a}" for a in axes]
+        if self.curvature is not None:
+            cols.append(self.curvature[:, None])
+            head.append("curvature")
+        table = np.hstack(cols)
+        shown = min(n, DISPLAY_ROWS)
+        rows = [(i, *map(float, table[i])) for i in range(shown)]
+        return Table(rows, head, f"first {shown} of {n} rows" if shown < n else "")
 
 
 def limit_points(scheme: Scheme | Mask | str, points: Any, closed: bool = True,

@@ -31,6 +31,7 @@ import sympy
 
 from subdiv.analysis.errors import LmaxError
 from subdiv.analysis.symbols import analyse_symbol, difference_mask
+from subdiv.core.display import Display, Table
 from subdiv.core.mask import Mask
 
 __all__ = ["DEFAULT_LMAX", "LMAX_CAP", "Certificate", "Witness", "certify", "lstep_norm",
@@ -170,8 +171,8 @@ class Witness:
                 f"{number_text(self.norm)} ({float(self.norm):.6g}) < 1")
 
 
-@dataclass(frozen=True)
-class Certificate:
+@dataclass(frozen=True, repr=False)
+class Certificate(Display):
     """Result of the norm criterion for n = 0, 1, ... and L = 1..Lmax.
 
     Attributes
@@ -220,6 +221,20 @@ class Certificate:
         lines += [f"  {w}" for w in self.witnesses]
         lines.append(f"  stopped: {self.reason}")
         return "\n".join(lines)
+
+    def _display_summary(self) -> str:
+        if self.witness is None:
+            return "no smoothness certified"
+        return f"certified C^{self.smoothness} with L={self.witness.levels}"
+
+    def _display_title(self) -> str:
+        return str(self).split("\n", 1)[0]
+
+    def _display_table(self) -> Table:
+        rows = [(f"C^{w.n}", w.levels, number_text(w.norm), f"{float(w.norm):.6g}")
+                for w in self.witnesses]
+        return Table(rows, ("proves", "L", "||((1/m) S_(n+1))^L|| < 1", "float"),
+                     f"stopped: {self.reason}")
 
 
 def certify(mask: Mask, lmax: int = DEFAULT_LMAX) -> Certificate:

@@ -48,6 +48,7 @@ import sympy
 from subdiv.analysis.errors import RangeError
 from subdiv.analysis.norms import DEFAULT_LMAX, check_lmax, lstep_norm, lstep_norm_values
 from subdiv.analysis.symbols import analyse_symbol, difference_mask, exact_text
+from subdiv.core.display import Display, Table
 from subdiv.core.mask import Mask, exact_value
 from subdiv.core.parse import parse_expression
 
@@ -458,8 +459,8 @@ class OrderRange:
         return "\n".join(lines)
 
 
-@dataclass(frozen=True)
-class OneParameterRanges:
+@dataclass(frozen=True, repr=False)
+class OneParameterRanges(Display):
     """Ranges of one parameter where C^n is proven, for n = 0..nmax."""
 
     label: str
@@ -492,6 +493,18 @@ class OneParameterRanges:
             head += (f"\nL=2..{self.lmax} scanned on [{self.window[0]:g}, {self.window[1]:g}]"
                      f" ({GRID_POINTS} points, then bisection)")
         return "\n".join([head, *(str(o) for o in self.orders)])
+
+    def _display_summary(self) -> str:
+        return f"{self.label}: {self.parameter}, C^0..C^{self.orders[-1].n}, L <= {self.lmax}"
+
+    def _display_title(self) -> str:
+        return str(self).split("\n", 1)[0]
+
+    def _display_table(self) -> Table:
+        rows = [(f"C^{o.n}", *line.strip().partition(": ")[::2])
+                for o in self.orders for line in str(o).splitlines()[1:]]
+        head = str(self).split("\nC^", 1)[0].splitlines()[1:]
+        return Table(rows, ("order", "how", f"{self.parameter} where proven"), "; ".join(head))
 
 
 def _check_window(window: tuple[Any, Any] | None) -> tuple[float, float] | None:
@@ -723,8 +736,8 @@ def _polygon(cons: list[tuple[Any, Any, Any]], names: tuple[str, str]) -> Polygo
     return Polygon(tuple(ordered), not unbounded, False, names)
 
 
-@dataclass(frozen=True)
-class TwoParameterRegions:
+@dataclass(frozen=True, repr=False)
+class TwoParameterRegions(Display):
     """L = 1 regions (exact polygons or grid) and a grid map of certified order."""
 
     label: str
@@ -772,6 +785,11 @@ class TwoParameterRegions:
         for row in reversed(self.order_map):
             lines.append("  " + "".join("." if x < 0 else str(min(x, 9)) for x in row))
         return "\n".join(lines)
+
+    def _display_summary(self) -> str:
+        return (f"{self.label}: ({self.names[0]}, {self.names[1]}), {len(self.polygons)} "
+                f"L=1 region(s), {self.grid_shape[1]}x{self.grid_shape[0]} grid, "
+                f"L <= {self.lmax}")
 
 
 def _grid_norms(diff: Mask, names: tuple[str, str], us: np.ndarray, vs: np.ndarray,

@@ -69,6 +69,7 @@ import sympy
 from subdiv.analysis.jsr import JSRBudget, JSRResult, joint_spectral_radius
 from subdiv.analysis.sweep import SweepStore, run_chunks
 from subdiv.core.convert import as_mask
+from subdiv.core.display import Display, Table
 from subdiv.core.errors import ParameterError
 from subdiv.core.mask import Mask, exact_value
 from subdiv.core.parse import to_text
@@ -172,8 +173,8 @@ def transition_matrices(coeffs: Sequence[float], arity: int) -> np.ndarray:
     return out
 
 
-@dataclass(frozen=True)
-class Regularity:
+@dataclass(frozen=True, repr=False)
+class Regularity(Display):
     """The critical Hoelder exponent of one scheme, with bounds.
 
     Attributes
@@ -243,6 +244,25 @@ class Regularity:
         return (f"{self.label}: alpha = {self.alpha:.10g} in [{self.lower:.10g}, "
                 f"{self.upper:.10g}] ({how}); {self.message}; difference order {self.order}"
                 f"; spectrum-maximising product T_{prod}")
+
+    def _display_summary(self) -> str:
+        if self.alpha is None or self.lower is None or self.upper is None:
+            return f"{self.label}: {self.message}"
+        how = "exact" if self.exact else f"in [{self.lower:.6g}, {self.upper:.6g}]"
+        return f"{self.label}: alpha={self.alpha:.6g} {how}, {self.message}"
+
+    def _display_title(self) -> str:
+        return self.label
+
+    def _display_table(self) -> Table | None:
+        if self.alpha is None:
+            return None
+        text = str(self).split("; ")
+        return Table([("alpha", f"{self.alpha:.10g}"),
+                      ("bounds", f"[{self.lower:.10g}, {self.upper:.10g}]"),
+                      ("how", text[0].rsplit("(", 1)[-1].rstrip(")")),
+                      ("verdict", self.message), ("difference order", self.order),
+                      ("spectrum-maximising product", "T_" + "".join(map(str, self.product)))])
 
 
 def _finite(x: float | None) -> float | str | None:
@@ -435,8 +455,8 @@ class SweepRun:
         return SweepStore(self.results, header, self.resume)
 
 
-@dataclass(frozen=True)
-class RegularitySweep:
+@dataclass(frozen=True, repr=False)
+class RegularitySweep(Display):
     """alpha over a grid of one parameter.
 
     Attributes
@@ -474,6 +494,20 @@ class RegularitySweep:
                            for v, a, lo, up, ex in zip(self.values, self.alpha, self.lower,
                                                        self.upper, self.exact,
                                                        strict=True)]}
+
+    def _display_summary(self) -> str:
+        missing = f", {self.missing} missing" if self.missing else ""
+        return f"{self.label}: alpha over {self.parameter}, {len(self.values)} points{missing}"
+
+    def _display_title(self) -> str:
+        return f"{self.label}: alpha over {self.parameter}"
+
+    def _display_table(self) -> Table:
+        rows = [(to_text(v), float(a), float(lo), float(up), bool(ex)) for v, a, lo, up, ex
+                in zip(self.values, self.alpha, self.lower, self.upper, self.exact,
+                       strict=True)]
+        note = f"{self.missing} point(s) not computed (time limit)" if self.missing else ""
+        return Table(rows, (self.parameter, "alpha", "lower", "upper", "exact"), note)
 
 
 def _nan(x: float) -> float | str | None:
@@ -551,8 +585,8 @@ def _columns(out: list[list[Any] | None], shape: tuple[int, ...]
             exact.reshape(shape), missing)
 
 
-@dataclass(frozen=True)
-class RegularityGrid:
+@dataclass(frozen=True, repr=False)
+class RegularityGrid(Display):
     """alpha over a grid of two parameters: ``alpha[i, j]`` at ``(us[i], vs[j])``."""
 
     label: str
@@ -580,6 +614,21 @@ class RegularityGrid:
                 "alpha": rows(self.alpha), "alpha_lower": rows(self.lower),
                 "alpha_upper": rows(self.upper), "exact": self.exact.tolist(),
                 "complete": self.complete, "missing": self.missing}
+
+    def _display_summary(self) -> str:
+        p, q = self.parameters
+        return f"{self.label}: alpha on a {len(self.us)} x {len(self.vs)} grid of ({p}, {q})"
+
+    def _display_title(self) -> str:
+        return f"{self.label}: alpha (rows {self.parameters[0]}, columns {self.parameters[1]})"
+
+    def _display_table(self) -> Table:
+        def cell(a: float, exact: bool) -> str:
+            return "none" if np.isnan(a) else f"{a:.6g}{'' if exact else '*'}"
+        rows = [(to_text(u), *(cell(a, e) for a, e in zip(row, ex, strict=True)))
+                for u, row, ex in zip(self.us, self.alpha, self.exact, strict=True)]
+        head = (f"{self.parameters[0]} \\ {self.parameters[1]}", *map(to_text, self.vs))
+        return Table(rows, head, "* marks bounds that are not exact")
 
 
 def regularity_grid(scheme: Scheme | Mask | str, parameters: tuple[str, str],
@@ -734,8 +783,8 @@ def _bisect_chunk(mask: Mask, name: str, budget: JSRBudget, tol: float,
     return [_bisect(mask, name, k, good, bad, budget, tol) for k, good, bad in tasks]
 
 
-@dataclass(frozen=True)
-class RegularityRanges:
+@dataclass(frozen=True, repr=False)
+class RegularityRanges(Display):
     """True C^k intervals of a one-parameter family, with the sweep they came from."""
 
     label: str
@@ -793,6 +842,29 @@ class RegularityRanges:
 
     def __str__(self) -> str:
         return self.table()
+
+    def _display_summary(self) -> str:
+        ks = ", ".join(f"C^{k}" for k in self.intervals)
+        return (f"{self.label}: {ks} over {self.parameter} in [{self.window[0]:g}, "
+                f"{self.window[1]:g}]" + (f" ({self.note})" if self.note else ""))
+
+    def _display_title(self) -> str:
+        return self.table().split("\n", 1)[0]
+
+    def _display_table(self) -> Table | None:
+        if self.note:
+            return None
+        rows, legend = [], []
+        for line in self.table().splitlines()[1:]:
+            order = ""
+            if line.startswith("C^"):
+                order, _, line = line.partition(":")
+            elif not line.startswith("     "):
+                legend.append(line.strip())
+                continue
+            what, _, where = line.strip().partition(" ")
+            rows.append((order, what, where.strip()))
+        return Table(rows, ("order", "", f"{self.parameter}"), "; ".join(legend))
 
 
 def _stated_claims(label: str, parameter: str) -> dict[int, str]:

@@ -41,6 +41,7 @@ from typing import Any
 import sympy
 
 from subdiv.core.convert import as_mask
+from subdiv.core.display import Display, Table
 from subdiv.core.mask import Mask, Z
 from subdiv.core.parse import to_text
 from subdiv.core.scheme import Scheme
@@ -154,8 +155,8 @@ def _jumps(mask: Mask, what: str, conditions: Any, generic: int, depth: int = 0
     return out
 
 
-@dataclass(frozen=True)
-class ReproductionReport:
+@dataclass(frozen=True, repr=False)
+class ReproductionReport(Display):
     """Generation, reproduction, approximation order, symmetry, support, interpolation."""
 
     label: str
@@ -193,6 +194,24 @@ class ReproductionReport:
                  f"function on [{to_text(self.support[0])}, {to_text(self.support[1])}]"]
         lines += [f"  {j}" for j in self.jumps]
         return "\n".join(lines)
+
+    def _display_summary(self) -> str:
+        return (f"{self.label}: generates {self.generation_degree}, reproduces "
+                f"{self.reproduction_degree}, approximation order {self.approximation_order}")
+
+    def _display_title(self) -> str:
+        return f"{self.label}: polynomial generation and reproduction"
+
+    def _display_table(self) -> Table:
+        kind = str(self).split("; ")[1]
+        rows = [("generation degree", self.generation_degree),
+                ("reproduction degree", self.reproduction_degree), ("tau", self.tau),
+                ("grid shift", self.grid_shift),
+                ("approximation order", self.approximation_order), ("kind", kind),
+                ("symmetric", self.symmetric),
+                ("basic limit function on", f"[{to_text(self.support[0])}, "
+                                            f"{to_text(self.support[1])}]")]
+        return Table(rows + [("higher", str(j)) for j in self.jumps])
 
 
 def _symmetry(mask: Mask) -> tuple[bool, tuple[tuple[tuple[str, sympy.Expr], ...], ...]]:

@@ -41,6 +41,7 @@ import numpy as np
 import sympy
 
 from subdiv.core.convert import as_mask
+from subdiv.core.display import Display, Table
 from subdiv.core.errors import ShapeDataError
 from subdiv.core.mask import Mask
 from subdiv.core.parse import to_text
@@ -98,8 +99,8 @@ def _as_data(x: Any, f: Any, minimum: int = 3) -> tuple[np.ndarray, np.ndarray]:
     return xs, fs
 
 
-@dataclass(frozen=True)
-class Verdict:
+@dataclass(frozen=True, repr=False)
+class Verdict(Display):
     """Whether a sufficient condition certifies preservation, and why.
 
     ``applicable`` is False when the data do not have the shape in question (nothing to
@@ -120,9 +121,21 @@ class Verdict:
                 "certified": self.certified, "reason": self.reason, "value": self.value,
                 "bound": self.bound}
 
+    def status(self) -> str:
+        """``"certified"``, ``"not certified"`` or ``"not applicable"``."""
+        return ("not applicable" if not self.applicable
+                else "certified" if self.certified else "not certified")
 
-@dataclass(frozen=True)
-class ShapeCheck:
+    def _display_summary(self) -> str:
+        return f"{self.property}: {self.status()}"
+
+    def _display_table(self) -> Table:
+        return Table([(self.property, self.status(), self.reason)],
+                     ("property", "verdict", "why"))
+
+
+@dataclass(frozen=True, repr=False)
+class ShapeCheck(Display):
     """The numbers of Tan-Wang-Shi section 4 for one data set, and the two verdicts."""
 
     scheme: str
@@ -156,6 +169,18 @@ class ShapeCheck:
             lines.append(f"  {v.property}: {status} -- {v.reason}")
         lines.extend(f"  note: {n}" for n in self.notes)
         return "\n".join(lines)
+
+    def _display_summary(self) -> str:
+        return (f"{self.scheme}: {self.monotone._display_summary()}, "
+                f"{self.convex._display_summary()}")
+
+    def _display_title(self) -> str:
+        return f"shape check for {self.scheme}"
+
+    def _display_table(self) -> Table:
+        rows = [(v.property, v.status(), v.reason) for v in (self.monotone, self.convex)]
+        rows += [("Q0", self.Q0, ""), ("X0", self.X0, ""), ("R0", self.R0, "")]
+        return Table(rows, ("", "verdict", "why"), "; ".join(f"note: {n}" for n in self.notes))
 
 
 def _ratio_max(values: np.ndarray) -> float:
@@ -280,8 +305,8 @@ def difference_mask(mask: Mask, order: int) -> Mask:
     return b.shift(order * (mask.arity - 1))
 
 
-@dataclass(frozen=True)
-class InductionBound:
+@dataclass(frozen=True, repr=False)
+class InductionBound(Display):
     """Largest u such that ``1/u <= q <= u`` for consecutive difference ratios is invariant.
 
     ``bound`` is exact (sympy algebraic number) when the binding vertex constraint could
@@ -295,6 +320,13 @@ class InductionBound:
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form."""
         return {"order": self.order, "binding": self.binding, **_exact_dict(self.bound)}
+
+    def _display_summary(self) -> str:
+        return f"order {self.order}: u = {to_text(self.bound)} ~ {float(self.bound):.10g}"
+
+    def _display_table(self) -> Table:
+        return Table([("order", self.order), ("bound u", self.bound),
+                      ("as float", float(self.bound)), ("binding constraint", self.binding)])
 
 
 def _ratio_model(b: Mask) -> tuple[list[sympy.Expr], list[sympy.Symbol]]:
@@ -422,8 +454,8 @@ def _solve_exactly(constraints, qs, name, vertex, hi, lo) -> sympy.Expr:
 
 # what actually happens ------------------------------------------------------------------
 
-@dataclass(frozen=True)
-class Verification:
+@dataclass(frozen=True, repr=False)
+class Verification(Display):
     """Shape preserved at every level of a refinement, or the first violation."""
 
     property: str
@@ -441,6 +473,18 @@ class Verification:
                     "level": self.first_violation[0], "index": self.first_violation[1],
                     "value": self.first_violation[2]},
                 "points_per_level": list(self.points_per_level)}
+
+    def _display_summary(self) -> str:
+        what = "preserved" if self.preserved else f"violated at {self.first_violation}"
+        return f"{self.property} {what} over {self.levels} levels" + (
+            " (exact)" if self.exact else " (floats)")
+
+    def _display_table(self) -> Table:
+        bad = self.first_violation
+        return Table([("property", self.property), ("preserved", self.preserved),
+                      ("levels", self.levels), ("exact arithmetic", self.exact),
+                      ("first violation (level, index, value)", bad),
+                      ("points per level", ", ".join(map(str, self.points_per_level)))])
 
 
 def _exact_ghosts(points: list[list[Fraction]], left: int, right: int,
@@ -548,8 +592,8 @@ def verify(scheme: Scheme | Mask | str, x: Any, f: Any, levels: int = 6,
     return Verification(prop, levels, exact, True, None, tuple(len(r) for r in rows))
 
 
-@dataclass(frozen=True)
-class PreservationBound:
+@dataclass(frozen=True, repr=False)
+class PreservationBound(Display):
     """Estimated largest ratio bound under which refinement keeps differences positive."""
 
     order: int
@@ -575,6 +619,17 @@ class PreservationBound:
         return (f"{what}: preserved up to ratio bound ~{self.estimate:.6g} "
                 f"(periodic patterns up to period {self.max_period}, {self.levels} levels); "
                 f"induction proves {float(self.induction.bound):.6g}{paper}")
+
+    def _display_summary(self) -> str:
+        return (f"order {self.order}: ~{self.estimate:.6g}, "
+                f"induction {float(self.induction.bound):.6g}")
+
+    def _display_table(self) -> Table:
+        return Table([("order", self.order), ("estimate", self.estimate),
+                      ("levels", self.levels), ("longest period", self.max_period),
+                      ("worst pattern", self.worst_pattern),
+                      ("induction bound", self.induction.bound),
+                      ("paper bound", self.paper)], note=str(self))
 
 
 def _patterns(u: float, max_period: int) -> list[np.ndarray]:

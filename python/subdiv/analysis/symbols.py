@@ -36,6 +36,7 @@ from typing import Any
 import sympy
 
 from subdiv.analysis.errors import NotConvergentError
+from subdiv.core.display import Display, Table, latex_math
 from subdiv.core.mask import Mask, Z, exact_value
 from subdiv.core.parse import to_text
 
@@ -231,8 +232,8 @@ def _subs_relation(mask: Mask, sol: dict[str, sympy.Expr]) -> Mask:
                 mask.arity, remaining)
 
 
-@dataclass(frozen=True)
-class SymbolAnalysis:
+@dataclass(frozen=True, repr=False)
+class SymbolAnalysis(Display):
     """What the symbol a(z) says: sum rules, factor multiplicity, difference masks.
 
     Attributes
@@ -314,6 +315,27 @@ class SymbolAnalysis:
             lines.append(f"a^({n}) (exponents {d.start}..{d.stop}): "
                          f"[{', '.join(exact_text(c) for c in d.coefficients)}]")
         return "\n".join(lines)
+
+    def _repr_latex_(self) -> str:
+        return f"$a(z) = {sympy.latex(self.factorisation)}$"
+
+    def _display_summary(self) -> str:
+        rules = "sum rules hold" if self.sum_rules_hold else "sum rules FAIL"
+        return f"{rules}, factor multiplicity {self.multiplicity}, a(z) = {self.factorisation}"
+
+    def _display_title(self) -> str:
+        return "symbol a(z)"
+
+    def _display_table(self) -> Table:
+        lines = str(self).splitlines()
+        rows: list[tuple[str, Any]] = [("sub-mask sums", lines[0].partition(": ")[2]),
+                                       ("sum rules", lines[1]), ("factor", lines[2])]
+        rows += [("higher", str(s)) for s in self.higher]
+        rows.append(("a(z)", latex_math(self.factorisation)))
+        rows += [(f"a^({n})", line.partition(" ")[2])
+                 for n, line in enumerate(lines[-len(self.difference_masks):], 1)
+                 if self.difference_masks]
+        return Table(rows)
 
 
 def analyse_symbol(mask: Mask) -> SymbolAnalysis:

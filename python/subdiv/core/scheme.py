@@ -18,6 +18,7 @@ from typing import Any
 
 import sympy
 
+from subdiv.core.display import Display, Table, latex_math
 from subdiv.core.errors import ParameterError, SchemeError
 from subdiv.core.mask import Mask, Value, exact_value
 from subdiv.core.parse import parse_mask, parse_rules, to_text
@@ -25,8 +26,8 @@ from subdiv.core.parse import parse_mask, parse_rules, to_text
 __all__ = ["Scheme"]
 
 
-@dataclass(frozen=True)
-class Scheme:
+@dataclass(frozen=True, repr=False)
+class Scheme(Display):
     """A stationary subdivision scheme.
 
     Parameters
@@ -253,3 +254,106 @@ class Scheme:
 
     def __str__(self) -> str:
         return f"{self.label}: arity {self.arity}, {self.kind}\n{self.rules_text()}"
+
+    # notebooks -------------------------------------------------------------------------
+    def factored_symbol(self) -> sympy.Expr:
+        """``a(z)`` factorised (:func:`sympy.factor`), as ``subdiv show`` prints it.
+
+        Examples
+        --------
+        >>> Scheme.from_mask("[1, 2, 1]/2").factored_symbol()
+        (z + 1)**2/(2*z)
+        """
+        return sympy.factor(self.mask.symbol())
+
+    def _repr_latex_(self) -> str:
+        return f"$a(z) = {sympy.latex(self.factored_symbol())}$"
+
+    def _display_summary(self) -> str:
+        lo, hi = self.mask.support
+        free = f", free {', '.join(self.parameters)}" if self.parameters else ""
+        return f"{self.label}: arity {self.arity}, support {lo}..{hi}{free}"
+
+    def _display_title(self) -> str:
+        return f"{self.label}  ({self.kind}, arity {self.arity})"
+
+    def _display_table(self) -> Table:
+        mask = self.mask
+        sums = ", ".join(to_text(s) for s in mask.submask_sums())
+        verdict = "hold" if mask.satisfies_sum_rules() else "FAIL: not convergent"
+        sigma = "(1+z)" if self.arity == 2 else f"(1+z+...+z^{self.arity - 1})"
+        rows: list[tuple[str, Any]] = [("description", self.description),
+                                        ("source", self.citation),
+                                        ("free parameters", ", ".join(self.parameters))]
+        rows = [r for r in rows if r[1]]
+        rows += [("rules", self.rules_text()),
+                 (f"mask (exponents {mask.support[0]}..{mask.support[1]})",
+                  "[" + ", ".join(to_text(c) for c in mask.coefficients) + "]"),
+                 ("symbol", f"a(z) = {latex_math(self.factored_symbol())}"),
+                 ("sub-mask sums", f"{sums} (sum rules {verdict})"),
+                 (f"{sigma} divides a(z)", f"{mask.sum_factor_multiplicity()} time(s)")]
+        return Table(rows=rows)
+
+    def analyze(self, lmax: int | None = None) -> Any:
+        """Symbol analysis, norm certificate, Hoelder regularity and reproduction, together.
+
+        A convenience entry point: it looks up :func:`subdiv.analysis.report.analyze` by
+        name, because the core does not depend on the analysis layer (the layering is in
+        ``docs/architecture.md``, "Conveniences on Scheme"). The result shows as a table
+        in a notebook and prints what ``subdiv analyze`` prints.
+
+        Examples
+        --------
+        >>> from subdiv.core.catalog import scheme
+        >>> scheme("four-point", w="1/16").analyze().regularity.alpha
+        2.0
+        """
+        import importlib
+
+        report = importlib.import_module("subdiv.analysis.report")
+        return report.analyze(self) if lmax is None else report.analyze(self, lmax=lmax)
+
+    def plot(self, points: Any = None, levels: int = 6, ax: Any = None,
+             closed: bool = True, **kwargs: Any) -> dict[str, Any]:
+        """Draw a control polygon and its refined curve (needs matplotlib).
+
+        A convenience entry point for :func:`subdiv.plotting.plot_curve`, looked up by name
+        because the core does not depend on the plotting layer (see ``docs/architecture.md``,
+        "Conveniences on Scheme").
+
+        Parameters
+        ----------
+        points : array_like, shape (n, 2), optional
+            The control polygon; default :data:`DEFAULT_POLYGON`.
+        levels : int
+            Refinement steps.
+        ax : matplotlib Axes, optional
+            Where to draw; default a new figure.
+        closed : bool
+            Whether the polygon is closed.
+        **kwargs
+            Passed to :func:`subdiv.plotting.plot_curve` (``boundary``, ``control``, line
+            style).
+
+        Returns
+        -------
+        dict
+            ``{"curve": Line2D, "control": Line2D}``.
+
+        Examples
+        --------
+        >>> import matplotlib
+        >>> matplotlib.use("Agg")
+        >>> Scheme.from_mask("[1, 3, 3, 1]/4").plot(levels=2)["curve"].get_xdata().size
+        21
+        """
+        import importlib
+
+        plotting = importlib.import_module("subdiv.plotting")
+        polygon = DEFAULT_POLYGON if points is None else points
+        return plotting.plot_curve(self, polygon, levels=levels, closed=closed, ax=ax, **kwargs)
+
+
+DEFAULT_POLYGON: tuple[tuple[float, float], ...] = (
+    (0.0, 0.0), (2.0, 0.0), (2.5, 1.5), (1.0, 2.5), (-0.5, 1.5))
+"""The control polygon :meth:`Scheme.plot` draws when given none (a closed pentagon)."""

@@ -46,6 +46,7 @@ import sympy
 
 from subdiv.analysis.limit import LimitError, Stencil, limit_stencil
 from subdiv.analysis.regularity import Regularity, hoelder_regularity
+from subdiv.core.display import DISPLAY_ROWS, Display, Table
 from subdiv.core.errors import InvalidArgumentError
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
@@ -138,8 +139,8 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.stack([x, y, z], axis=-1)
 
 
-@dataclass(frozen=True)
-class SurfaceRegularity:
+@dataclass(frozen=True, repr=False)
+class SurfaceRegularity(Display):
     """Hoelder exponent of a tensor-product surface: the smaller of the two directions'.
 
     Attributes
@@ -191,9 +192,22 @@ class SurfaceRegularity:
                    f"; C^{self.smoothness}") + f"; limited by {self.limiting}")
         return "\n".join([head, f"  u: {self.u}", f"  v: {self.v}"])
 
-    def __repr__(self) -> str:
-        return (f"SurfaceRegularity(alpha={self.alpha!r}, exact={self.exact}, "
-                f"smoothness={self.smoothness!r}, u={self.u.label!r}, v={self.v.label!r})")
+    def _display_summary(self) -> str:
+        alpha = "none" if self.alpha is None else f"{self.alpha:.6g}"
+        smooth = "no continuous limit" if self.smoothness is None else f"C^{self.smoothness}"
+        return (f"{self.u.label} x {self.v.label}: alpha={alpha}"
+                f"{' exact' if self.exact else ''}, {smooth}")
+
+    def _display_title(self) -> str:
+        return str(self).split("\n", 1)[0]
+
+    def _display_table(self) -> Table:
+        rows = [(d, r.label, r.alpha, r.lower, r.upper, r.exact, r.message)
+                for d, r in (("u", self.u), ("v", self.v))]
+        rows.append(("surface", "min of u, v", self.alpha, self.lower, self.upper, self.exact,
+                     "none" if self.smoothness is None else f"C^{self.smoothness}"))
+        return Table(rows, ("direction", "scheme", "alpha", "lower", "upper", "exact",
+                            "verdict"), f"limited by {self.limiting}")
 
 
 def _smoothness(reg: Regularity) -> int | None:
@@ -235,8 +249,8 @@ def surface_regularity(scheme: SchemeLike | Sequence[SchemeLike]) -> SurfaceRegu
                              bool(reg_u.exact and reg_v.exact), smooth)
 
 
-@dataclass(frozen=True)
-class LimitSurface:
+@dataclass(frozen=True, repr=False)
+class LimitSurface(Display):
     """Limit points, tangents and normals of a tensor-product surface at control points.
 
     Arrays have shape (m', n', d) and belong to control points
@@ -301,11 +315,27 @@ class LimitSurface:
                 f"control points (d = {d}, {kind}, first at {self.offset}): points"
                 + "".join(f", {h}" for h in have) + f"\n  F{self.offset} = ({shown})")
 
-    def __repr__(self) -> str:
+    def _display_summary(self) -> str:
         m, n, d = self.points.shape
-        return (f"LimitSurface(shape=({m}, {n}, {d}), exact={self.exact}, "
-                f"tangents={self.tangent_u is not None and self.tangent_v is not None}, "
-                f"normals={self.normals is not None}, offset={self.offset})")
+        return (f"{self.schemes[0]} x {self.schemes[1]}: shape=({m}, {n}, {d}), "
+                f"exact={self.exact}, tangents="
+                f"{self.tangent_u is not None and self.tangent_v is not None}, "
+                f"normals={self.normals is not None}, offset={self.offset}")
+
+    def _display_title(self) -> str:
+        return str(self).split("\n", 1)[0]
+
+    def _display_table(self) -> Table:
+        m, n, _ = self.points.shape
+        arrays = [("F", self.points), ("F_u", self.tangent_u), ("F_v", self.tangent_v),
+                  ("normal", self.normals)]
+        arrays = [(k, a) for k, a in arrays if a is not None]
+        cells = [(i, j) for i in range(m) for j in range(n)][:DISPLAY_ROWS]
+        rows = [(f"{(self.offset[0] + i, self.offset[1] + j)}",
+                 *("(" + ", ".join(str(x) for x in a[i, j].tolist()) + ")" for _, a in arrays))
+                for i, j in cells]
+        note = f"first {len(cells)} of {m * n} control points" if len(cells) < m * n else ""
+        return Table(rows, ("control point", *(k for k, _ in arrays)), note)
 
 
 def limit_surface(scheme: SchemeLike | Sequence[SchemeLike], net: Any,

@@ -1,0 +1,220 @@
+"""Notebook display for schemes and results: an HTML table or ``<pre>``, LaTeX, a short repr.
+
+Every class that a notebook shows mixes in :class:`Display` and says what to show with at
+most three small methods:
+
+* ``_display_summary()`` -- the few words of the one-line ``repr``
+  (``<Regularity four-point(w=1/16): alpha=2 exact, C^1>``);
+* ``_display_table()`` -- a :class:`Table` when the result is tabular; without one the
+  HTML is ``str(self)`` (what the command line prints) in a ``<pre>`` block;
+* ``_display_title()`` -- the line above the table (default: the class name).
+
+Everything shown is escaped with :func:`html.escape`; formulas are written as
+``$...$`` (LaTeX), which Jupyter's MathJax typesets inside HTML output. Displaying never
+raises: a failure shows the class name and the error instead, since a notebook cell
+should not die while printing a result it already computed.
+
+A dataclass that uses the mixin is declared with ``repr=False``, or the dataclass
+machinery writes its own ``__repr__`` over the mixin's.
+
+Examples
+--------
+>>> from dataclasses import dataclass
+>>> @dataclass(frozen=True, repr=False)
+... class Pair(Display):
+...     a: int
+...     b: str
+...     def _display_summary(self) -> str:
+...         return f"a={self.a}"
+...     def _display_table(self) -> Table:
+...         return Table(rows=(("a", self.a), ("b", self.b)))
+>>> Pair(1, "<i>")
+<Pair a=1>
+>>> "&lt;i&gt;" in Pair(1, "<i>")._repr_html_()
+True
+>>> print(Pair(1, "x"))
+a  1
+b  x
+"""
+
+from __future__ import annotations
+
+import html
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = ["DISPLAY_ROWS", "REPR_LIMIT", "Display", "Table", "cell_text", "html_table",
+           "latex_math", "one_line", "pre_block", "text_table"]
+
+REPR_LIMIT = 200  # characters of a one-line repr, at most
+DISPLAY_ROWS = 20  # rows of a long array shown in a notebook table
+
+_BOX = "font-size:0.95em;line-height:1.35"
+_PRE = ("background:rgba(127,127,127,0.08);padding:0.5em 0.7em;border-radius:4px;"
+        "white-space:pre-wrap;margin:0.3em 0")
+_TABLE = "border-collapse:collapse;margin:0.3em 0"
+_CELL = "text-align:left;vertical-align:top;padding:0.15em 0.8em 0.15em 0;white-space:pre-wrap"
+
+
+@dataclass(frozen=True)
+class Table:
+    """Rows of cells, with an optional header row and a note under the table.
+
+    Cells are converted with :func:`cell_text`; a cell holding ``$...$`` is LaTeX.
+    """
+
+    rows: Sequence[Sequence[Any]]
+    header: Sequence[str] = ()
+    note: str = ""
+
+
+def cell_text(value: Any) -> str:
+    """Text of one cell: floats to 10 significant digits, exact numbers exactly.
+
+    Examples
+    --------
+    >>> import sympy
+    >>> cell_text(2 / 3), cell_text(sympy.Rational(1, 16)), cell_text(None), cell_text(True)
+    ('0.6666666667', '1/16', 'none', 'yes')
+    """
+    if value is None:
+        return "none"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return f"{value:.10g}"
+    if type(value).__module__.startswith("sympy"):
+        from subdiv.core.parse import to_text
+
+        return to_text(value)
+    if type(value).__module__ == "numpy" and hasattr(value, "item"):
+        return cell_text(value.item())
+    return str(value)
+
+
+def latex_math(expr: Any) -> str:
+    """An expression (or LaTeX text) as inline math ``$...$``.
+
+    Examples
+    --------
+    >>> import sympy
+    >>> latex_math(sympy.Rational(1, 2))
+    '$\\\\frac{1}{2}$'
+    """
+    if not isinstance(expr, str):
+        import sympy
+
+        expr = sympy.latex(expr)
+    return f"${expr}$"
+
+
+def pre_block(text: str) -> str:
+    """Escaped text in a styled ``<pre>`` block.
+
+    Examples
+    --------
+    >>> pre_block("a < b")[-15:]
+    '>a &lt; b</pre>'
+    """
+    return f'<pre style="{_PRE}">{html.escape(text)}</pre>'
+
+
+def html_table(table: Table) -> str:
+    """The table as escaped HTML (a header row when given, else the first column bold).
+
+    Examples
+    --------
+    >>> "<th" in html_table(Table(rows=[(1, 2)], header=("x", "y")))
+    True
+    """
+    out = [f'<table style="{_TABLE}">']
+    if table.header:
+        out.append("<thead><tr>" + "".join(
+            f'<th style="{_CELL}">{html.escape(str(h))}</th>' for h in table.header)
+            + "</tr></thead>")
+    out.append("<tbody>")
+    for row in table.rows:
+        cells = [html.escape(cell_text(c)) for c in row]
+        tags = ["th" if i == 0 and not table.header else "td" for i in range(len(cells))]
+        out.append("<tr>" + "".join(f'<{t} style="{_CELL}">{c}</{t}>'
+                                    for t, c in zip(tags, cells, strict=True)) + "</tr>")
+    out.append("</tbody></table>")
+    if table.note:
+        out.append(f'<div style="opacity:0.75">{html.escape(table.note)}</div>')
+    return "".join(out)
+
+
+def text_table(table: Table) -> str:
+    """The table as aligned plain text (what ``str`` gives for a class without its own).
+
+    Examples
+    --------
+    >>> print(text_table(Table(rows=[(1, 2.5)], header=("x", "y"))))
+    x  y
+    1  2.5
+    """
+    rows = [list(table.header)] if table.header else []
+    rows += [[cell_text(c) for c in row] for row in table.rows]
+    widths = [max(len(r[i]) for r in rows if i < len(r)) for i in range(max(map(len, rows)))]
+    lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=False)).rstrip()
+             for r in rows]
+    if table.note:
+        lines.append(table.note)
+    return "\n".join(lines)
+
+
+def one_line(text: str, limit: int = REPR_LIMIT) -> str:
+    """Whitespace runs (newlines too) as one space, cut to ``limit`` characters.
+
+    Examples
+    --------
+    >>> one_line("a\\n  b", 10), one_line("x" * 12, 8)
+    ('a b', 'xxxxx...')
+    """
+    flat = " ".join(text.split())
+    return flat if len(flat) <= limit else flat[: limit - 3] + "..."
+
+
+class Display:
+    """Mixin: ``_repr_html_``, a one-line ``__repr__`` and a text ``__str__`` fallback."""
+
+    __slots__ = ()
+
+    def _display_title(self) -> str:
+        return type(self).__name__
+
+    def _display_summary(self) -> str:
+        return ""
+
+    def _display_table(self) -> Table | None:
+        return None
+
+    def _display_body(self) -> str:
+        """The HTML under the title: the table, else ``str(self)`` preformatted."""
+        table = self._display_table()
+        return html_table(table) if table is not None else pre_block(str(self))
+
+    def _repr_html_(self) -> str:
+        name = type(self).__name__
+        try:
+            title = html.escape(self._display_title())
+            body = self._display_body()
+        except Exception as err:  # showing a result must not raise in a notebook
+            title, body = html.escape(name), pre_block(f"cannot display: {err}")
+        return f'<div class="subdiv-{name}" style="{_BOX}"><strong>{title}</strong>{body}</div>'
+
+    def __repr__(self) -> str:
+        name = type(self).__name__
+        try:
+            summary = self._display_summary()
+        except Exception:  # a repr must never raise
+            summary = ""
+        return one_line(f"<{name} {summary}>" if summary else f"<{name}>")
+
+    def __str__(self) -> str:
+        try:
+            table = self._display_table()
+        except Exception:
+            table = None
+        return text_table(table) if table is not None else repr(self)
