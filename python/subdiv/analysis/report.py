@@ -71,6 +71,8 @@ class SchemeReport(Display):
         return "\n".join(lines)
 
     def _display_summary(self) -> str:
+        if not self.symbol.sum_rules_hold:
+            return f"{self.label}: sum rules fail (not convergent)"
         bits = [f"{self.symbol.multiplicity} sum-rule factor(s)"]
         if self.certificate is not None and self.certificate.smoothness is not None:
             bits.append(f"certified C^{self.certificate.smoothness}")

@@ -321,7 +321,8 @@ class SymbolAnalysis(Display):
 
     def _display_summary(self) -> str:
         rules = "sum rules hold" if self.sum_rules_hold else "sum rules FAIL"
-        return f"{rules}, factor multiplicity {self.multiplicity}, a(z) = {self.factorisation}"
+        return (f"{rules}, factor multiplicity {self.multiplicity}, "
+                f"a(z) = {to_text(self.factorisation)}")
 
     def _display_title(self) -> str:
         return "symbol a(z)"
