@@ -257,10 +257,9 @@ class Regularity(Display):
     def _display_table(self) -> Table | None:
         if self.alpha is None:
             return None
-        text = str(self).split("; ")
         return Table([("alpha", f"{self.alpha:.10g}"),
                       ("bounds", f"[{self.lower:.10g}, {self.upper:.10g}]"),
-                      ("how", text[0].rsplit("(", 1)[-1].rstrip(")")),
+                      ("exact", self.exact), ("certified by", self.jsr and self.jsr.method),
                       ("verdict", self.message), ("difference order", self.order),
                       ("spectrum-maximising product", "T_" + "".join(map(str, self.product)))])
 
