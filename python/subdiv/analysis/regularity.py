@@ -252,7 +252,7 @@ class Regularity(Display):
         return f"{self.label}: alpha={self.alpha:.6g} {how}, {self.message}"
 
     def _display_title(self) -> str:
-        return self.label
+        return f"{self.label}: Hoelder exponent (true smoothness)"
 
     def _display_table(self) -> Table | None:
         if self.alpha is None:

@@ -54,9 +54,8 @@ class SchemeReport(Display):
     reproduction: ReproductionReport | None
     note: str = ""
 
-    def _parts(self) -> list[tuple[str, Display | None]]:
-        return [("symbol", self.symbol), ("norm certificate", self.certificate),
-                ("true smoothness", self.regularity), ("reproduction", self.reproduction)]
+    def _parts(self) -> list[Display | None]:
+        return [self.symbol, self.certificate, self.regularity, self.reproduction]
 
     def __str__(self) -> str:
         lines = [self.label, str(self.symbol)]
@@ -84,10 +83,7 @@ class SchemeReport(Display):
         return self.label
 
     def _display_body(self) -> str:
-        body = []
-        for heading, part in self._parts():
-            if part is not None:
-                body.append(f"<div><em>{html.escape(heading)}</em>{part._repr_html_()}</div>")
+        body = [part._repr_html_() for part in self._parts() if part is not None]
         if self.note:
             body.append(f"<div>{html.escape(self.note)}</div>")
         return "".join(body)

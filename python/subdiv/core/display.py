@@ -54,7 +54,7 @@ _BOX = "font-size:0.95em;line-height:1.35"
 _PRE = ("background:rgba(127,127,127,0.08);padding:0.5em 0.7em;border-radius:4px;"
         "white-space:pre-wrap;margin:0.3em 0")
 _TABLE = "border-collapse:collapse;margin:0.3em 0"
-_CELL = "text-align:left;vertical-align:top;white-space:pre-wrap"
+_CELL = "text-align:left;vertical-align:top;white-space:pre-wrap;padding:0.1em 0.6em 0.1em 0"
 
 
 @dataclass(frozen=True)
