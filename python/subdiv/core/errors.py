@@ -26,11 +26,39 @@ __all__ = [
     "ShapeDataError",
     "SubdivError",
     "UnknownSchemeError",
+    "WorkLimitError",
 ]
+
+MAX_MESSAGE_LENGTH = 1000
+"""Longest error message kept, in characters; the middle of a longer one is cut out."""
+
+
+def shorten_message(message: str, limit: int = MAX_MESSAGE_LENGTH) -> str:
+    """``message`` cut to at most about ``limit`` characters, saying how much was left out.
+
+    Examples
+    --------
+    >>> len(shorten_message("x" * 10**6)) < 1100
+    True
+    """
+    if len(message) <= limit:
+        return message
+    keep = limit // 2
+    omitted = len(message) - 2 * keep
+    return f"{message[:keep]} ... ({omitted} characters omitted) ... {message[-keep:]}"
 
 
 class SubdivError(ValueError):
-    """Base class of every input error raised by subdiv."""
+    """Base class of every input error raised by subdiv.
+
+    A message longer than :data:`MAX_MESSAGE_LENGTH` characters is shortened, so echoing
+    hostile input back can never produce a huge message.
+    """
+
+    def __init__(self, *args: object) -> None:
+        if args and isinstance(args[0], str) and len(args[0]) > MAX_MESSAGE_LENGTH:
+            args = (shorten_message(args[0]), *args[1:])
+        super().__init__(*args)
 
 
 class ParseError(SubdivError):
@@ -97,6 +125,11 @@ class InvalidArgumentError(SubdivError):
 
 class OutputBufferError(InvalidArgumentError):
     """An ``out=`` buffer of the wrong type, shape, dtype or memory layout."""
+
+
+class WorkLimitError(SubdivError):
+    """Exact work that would exceed a cap before it starts: the terms of a symbolic
+    expansion, a rule index, a mask span."""
 
 
 class ShapeDataError(SubdivError):

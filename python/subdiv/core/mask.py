@@ -26,18 +26,36 @@ Examples
 
 from __future__ import annotations
 
+import math
+import sys
 from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
 from numbers import Integral
 from typing import Any
 
+import mpmath
 import numpy as np
 import sympy
 
-from subdiv.core.errors import MaskError, ParameterError
-from subdiv.core.parse import parse_expression, parse_number, to_text
+from subdiv.core.errors import MaskError, ParameterError, ParseError, WorkLimitError
+from subdiv.core.parse import (
+    MAX_EXPANSION_TERMS,
+    MAX_NUMBER_BITS,
+    expansion_terms,
+    parse_expression,
+    parse_number,
+    to_text,
+)
 
-__all__ = ["Mask", "exact_value", "to_coefficient"]
+__all__ = ["MAX_MASK_SPAN", "MAX_MASK_START", "Mask", "bound_value", "exact_value",
+           "to_coefficient"]
+
+MAX_MASK_START = 2**31 - 1
+"""Largest absolute exponent of a mask's first coefficient (``start``, ``offset``): far
+beyond any real mask, and small enough that index arithmetic fits in 64-bit integers."""
+MAX_MASK_SPAN = 100_000
+"""Most coefficients a mask built from sparse rules may span (zeros included)."""
+_NOT_FINITE = (sympy.nan, sympy.zoo, sympy.oo, -sympy.oo)
 
 Z = sympy.Symbol("z")
 """The indeterminate of every symbol a(z)."""
@@ -61,20 +79,25 @@ def exact_value(value: Value) -> sympy.Expr:
     if isinstance(value, bool):
         raise ParameterError(f"a parameter value cannot be a bool ({value!r})")
     if isinstance(value, str):
-        return parse_number(value)
+        parsed = parse_number(value)
+        _check_real_finite(parsed, f"the value {_brief(value)!r}", ParameterError)
+        return parsed
     if isinstance(value, Integral):
+        _check_bits(int(value), 1)
         return sympy.Integer(int(value))
     if isinstance(value, Fraction):
+        _check_bits(value.numerator, value.denominator)
         return sympy.Rational(value.numerator, value.denominator)
     if isinstance(value, float):
-        if not np.isfinite(value):
+        if not math.isfinite(value):
             raise ParameterError(f"a parameter value must be finite, got {value!r}")
-        return sympy.Float(value, 17)
+        return sympy.Float(float(value), 17)  # a plain float: sympy converts numpy slowly
     if isinstance(value, sympy.Expr):
         if value.free_symbols:
             raise ParameterError(f"a parameter value must be a constant, got {value}")
-        if value.has(sympy.nan, sympy.zoo, sympy.oo, -sympy.oo):
-            raise ParameterError(f"a parameter value must be finite, got {value}")
+        if isinstance(value, sympy.Rational):
+            _check_bits(int(value.p), int(value.q))
+        _check_real_finite(value, "the value", ParameterError)
         return value
     raise ParameterError(
         f"unsupported parameter value {value!r} of type {type(value).__name__}; "
@@ -82,9 +105,96 @@ def exact_value(value: Value) -> sympy.Expr:
     )
 
 
+def bound_value(name: str, value: Value) -> sympy.Expr:
+    """:func:`exact_value` for parameter ``name``; an error message names the parameter.
+
+    Examples
+    --------
+    >>> bound_value("w", "1/16")
+    1/16
+    """
+    try:
+        return exact_value(value)
+    except ParseError as err:
+        raise ParameterError(f"parameter {name}: {err}") from None
+    except (ParameterError, WorkLimitError) as err:
+        raise type(err)(f"parameter {name}: {err}") from None
+
+
+def _check_bits(numerator: int, denominator: int) -> None:
+    bits = max(abs(numerator).bit_length(), abs(denominator).bit_length())
+    if bits > MAX_NUMBER_BITS:
+        raise ParameterError(f"a parameter value has a {bits}-bit numerator or denominator; "
+                             f"at most {MAX_NUMBER_BITS} bits allowed")
+
+
+def _check_real_finite(value: sympy.Expr, what: str,
+                       error: type[Exception] = MaskError, expanded: bool = False) -> None:
+    """Raise ``error`` unless ``value`` (after canonical expansion) is real and finite.
+
+    Constants are decided exactly where sympy can, else numerically to 30 digits; an
+    expression in parameters is refused when it contains ``I``, ``nan`` or an infinity.
+    ``expanded`` says ``value`` is canonical already.
+    """
+    if value.is_Rational:
+        return
+    if isinstance(value, sympy.Float):  # the common float mask: no sympy queries
+        if math.isfinite(_to_float(value, overflow=math.inf)):
+            return
+        raise error(f"{what} is the float {_brief(value)}, beyond the float range")
+    canonical = value if expanded else _canonical(value)
+    if canonical.has(*_NOT_FINITE):
+        raise error(f"{what} is {_brief(canonical)}, which is not finite "
+                    "(a division by zero?)")
+    if canonical.has(sympy.I):
+        raise error(f"{what} is {_brief(canonical)}, which is not real "
+                    "(the square root of a negative number?)")
+    if canonical.free_symbols:
+        return
+    if isinstance(canonical, sympy.Float) and abs(canonical) > sys.float_info.max:
+        raise error(f"{what} is the float {_brief(canonical)}, beyond the float range")
+    if canonical.is_extended_real is False:
+        raise error(f"{what} is {_brief(canonical)}, which is not real")
+    if canonical.is_extended_real is None:  # sympy cannot decide: look at 30 digits
+        approx = complex(canonical.evalf(30))
+        if abs(approx.imag) > 1e-25 * max(1.0, abs(approx)):
+            raise error(f"{what} is {_brief(canonical)}, which is not real")
+
+
+def _to_float(value: sympy.Expr, overflow: float | None = None) -> float:
+    """``float(value)`` without sympy's per-call overhead for plain numbers (about 15 us a
+    sympy Float otherwise). Beyond the float range: ``overflow``, or OverflowError."""
+    try:
+        if isinstance(value, sympy.Float):
+            return mpmath.libmp.to_float(value._mpf_, strict=True)
+        if isinstance(value, sympy.Rational):
+            return int(value.p) / int(value.q)  # correctly rounded
+        return float(value)
+    except OverflowError:
+        if overflow is None:
+            raise
+        return overflow
+
+
+def _brief(value: sympy.Basic) -> str:
+    text = to_text(value)
+    return text if len(text) <= 80 else text[:60] + " ..."
+
+
 def _canonical(expr: sympy.Expr) -> sympy.Expr:
+    """Expanded form; rational functions are cancelled. Refuses, before starting, an
+    expansion that would build more than :data:`~subdiv.core.parse.MAX_EXPANSION_TERMS`
+    terms (:class:`~subdiv.core.errors.WorkLimitError`)."""
+    if expr.is_Atom:
+        return expr
+    if expansion_terms(expr) > MAX_EXPANSION_TERMS:
+        raise WorkLimitError(
+            f"expanding {_brief(expr)} would build more than {MAX_EXPANSION_TERMS} terms "
+            "(a power of a long sum, e.g. (a+b+c+d)^32, or such a value bound into a "
+            "parameter); use fewer terms or a lower power"
+        )
     expr = sympy.expand(expr)
-    if expr.free_symbols:
+    if expr.free_symbols and not expr.is_polynomial():  # cancel only rational functions
         expr = sympy.cancel(expr)
         expr = sympy.expand(expr) if expr.is_polynomial() else expr
     return expr
@@ -104,7 +214,7 @@ def to_coefficient(value: Any, params: Sequence[str]) -> sympy.Expr:
         unknown = {s.name for s in value.free_symbols} - set(params)
         if unknown:
             raise ParameterError(
-                f"coefficient {value} uses undeclared names {sorted(unknown)}; "
+                f"coefficient {_brief(value)} uses undeclared names {sorted(unknown)}; "
                 f"declared parameters: {list(params)}"
             )
         return _canonical(value)
@@ -148,6 +258,9 @@ class Mask:
             raise MaskError(f"arity must be an integer >= 2, got {arity!r}")
         if isinstance(start, bool) or not isinstance(start, Integral):
             raise MaskError(f"start must be an integer exponent, got {start!r}")
+        if abs(int(start)) > MAX_MASK_START:
+            raise MaskError(f"start (the exponent of the first coefficient) is {int(start)}; "
+                            f"at most {MAX_MASK_START} in size is allowed")
         if isinstance(coefficients, str):
             raise MaskError("coefficients must be a sequence; parse mask text with "
                             "Mask.from_text or Scheme.from_mask")
@@ -159,13 +272,24 @@ class Mask:
                     found |= {s.name for s in c.free_symbols}
             params = sorted(found)
         params = list(params)
-        coeffs = [to_coefficient(c, params) for c in raw]
+        coeffs = []
+        for position, c in enumerate(raw):
+            what = f"coefficient {position} (a_{{{int(start) + position}}})"
+            try:
+                value = to_coefficient(c, params)
+                _check_real_finite(value, what, expanded=True)
+            except (WorkLimitError, ParseError) as err:  # say which coefficient
+                raise type(err)(f"{what}: {err}") from None
+            coeffs.append(value)
         first = next((i for i, c in enumerate(coeffs) if c != 0), None)
         if first is None:
             raise MaskError("a mask needs at least one non-zero coefficient")
         last = max(i for i, c in enumerate(coeffs) if c != 0)
         self._coefficients: tuple[sympy.Expr, ...] = tuple(coeffs[first : last + 1])
         self._start = int(start) + first
+        if abs(self._start) > MAX_MASK_START or abs(self.stop) > MAX_MASK_START:
+            raise MaskError(f"the mask's exponents {self._start}..{self.stop} exceed "
+                            f"{MAX_MASK_START} in size")
         self._arity = int(arity)
         used: set[str] = set()
         for c in self._coefficients:
@@ -211,15 +335,22 @@ class Mask:
         >>> Mask.from_rules({0: {0: 1}, 1: {0: "1/2", 1: "1/2"}}, arity=2).coefficients
         (1/2, 1, 1/2)
         """
+        if isinstance(arity, bool) or not isinstance(arity, Integral) or arity < 2:
+            raise MaskError(f"arity must be an integer >= 2, got {arity!r}")
         entries: dict[int, Any] = {}
         for r, rule in rules.items():
             if not 0 <= r < arity:
                 raise MaskError(f"rule residue {r} is outside 0..{arity - 1}")
             for offset, coeff in rule.items():
-                entries[r - arity * offset] = coeff
+                if isinstance(offset, bool) or not isinstance(offset, Integral):
+                    raise MaskError(f"rule offsets must be integers, got {offset!r}")
+                entries[r - arity * int(offset)] = coeff
         if not entries:
             raise MaskError("no rules given")
         lo, hi = min(entries), max(entries)
+        if hi - lo + 1 > MAX_MASK_SPAN:  # checked before the dense list is built
+            raise WorkLimitError(f"the rules span {hi - lo + 1} mask coefficients (exponents "
+                                 f"{lo}..{hi}); at most {MAX_MASK_SPAN} allowed")
         return cls([entries.get(e, 0) for e in range(lo, hi + 1)], start=lo, arity=arity,
                    params=params)
 
@@ -318,10 +449,24 @@ class Mask:
         1/2
         """
         if "grid_shift" not in self._memo:
-            m = self._arity
-            first_moment = sum((e * c for e, c in self.items()), sympy.Integer(0))
-            self._memo["grid_shift"] = _canonical(first_moment / (m * (m - 1)))
+            self._memo["grid_shift"] = self._first_moment() / (self._arity * (self._arity - 1))
         return self._memo["grid_shift"]
+
+    def _first_moment(self) -> sympy.Expr:
+        """``a'(1) = sum_e e a_e``, in time linear in the number of coefficients."""
+        coeffs = self._coefficients
+        start = self._start
+        if all(isinstance(c, sympy.Rational) for c in coeffs):
+            # integer arithmetic over the common denominator: no object per term
+            denominator = math.lcm(*(int(c.q) for c in coeffs))
+            numerator = sum((start + i) * int(c.p) * (denominator // int(c.q))
+                            for i, c in enumerate(coeffs))
+            return sympy.Rational(numerator, denominator)
+        if all(isinstance(c, sympy.Float | sympy.Rational) for c in coeffs):
+            return sympy.Float(math.fsum((start + i) * _to_float(c)
+                                         for i, c in enumerate(coeffs)), 17)
+        # one n-ary Add (a running sum would rebuild it for every term: quadratic)
+        return _canonical(sympy.Add(*[(start + i) * c for i, c in enumerate(coeffs)]))
 
     # algebra ---------------------------------------------------------------------------
     def _same_arity(self, other: Mask) -> None:
@@ -434,10 +579,14 @@ class Mask:
         if unknown:
             raise ParameterError(f"unknown parameter(s) {unknown}; this mask has "
                                  f"{list(self._parameters) or 'no parameters'}")
-        mapping = {sympy.Symbol(k): exact_value(v) for k, v in given.items()}
+        mapping = {sympy.Symbol(k): bound_value(k, v) for k, v in given.items()}
         remaining = [p for p in self._parameters if p not in given]
-        return Mask([c.xreplace(mapping) for c in self._coefficients], self._start,
-                    self._arity, remaining)
+        try:
+            return Mask([c.xreplace(mapping) for c in self._coefficients], self._start,
+                        self._arity, remaining)
+        except (MaskError, WorkLimitError) as err:
+            binding = ", ".join(f"{k}={_brief(v)}" for k, v in mapping.items())
+            raise type(err)(f"with {binding}: {err}") from None
 
     def require_bound(self) -> None:
         """Raise :class:`ParameterError` when any parameter is still free."""
@@ -451,7 +600,15 @@ class Mask:
         """Coefficients as a float array (all parameters must be bound)."""
         self.require_bound()
         if "floats" not in self._memo:
-            floats = np.array([float(c) for c in self._coefficients])
+            floats = np.array([_to_float(c, overflow=np.inf) for c in self._coefficients],
+                              dtype=np.float64)
+            for position in np.flatnonzero(~np.isfinite(floats))[:1]:
+                c = self._coefficients[position]
+                raise MaskError(
+                    f"coefficient {position} (a_{{{self._start + position}}}) = "
+                    f"{_brief(c)} is beyond the float range (about 1.8e308), so this "
+                    "mask cannot be used numerically; scale it down"
+                )
             floats.flags.writeable = False
             self._memo["floats"] = floats
         return self._memo["floats"].astype(dtype)  # a fresh copy the caller may change

@@ -44,8 +44,13 @@ from subdiv.core.errors import ParseError
 
 __all__ = [
     "MAX_DIGITS",
+    "MAX_EXPANSION_TERMS",
     "MAX_EXPONENT",
+    "MAX_RULE_ARITY",
+    "MAX_RULE_INDEX",
     "MAX_TEXT_LENGTH",
+    "check_expansion",
+    "expansion_terms",
     "parse_assignment",
     "parse_expression",
     "parse_mask",
@@ -66,6 +71,16 @@ MAX_DEGREE = 256
 """Largest polynomial degree (in the parameters) any intermediate expression may reach."""
 MAX_DEPTH = 64
 """Deepest nesting of parentheses and unary signs."""
+MAX_EXPANSION_TERMS = 500
+"""Most terms an exact expansion may generate (see :func:`expansion_terms`).
+
+sympy spends about 0.5-1.5 ms a generated term, so this keeps one expansion under about
+a second; ``(a+b+c+d)^16`` (969 terms) and ``(sqrt(2)+sqrt(3)+sqrt(5)+sqrt(7))^32``
+(6545 terms) are refused before any work starts."""
+MAX_RULE_ARITY = 1024
+"""Largest arity m in rule text ``P_{m i + r}`` (each of the m rules must be written out)."""
+MAX_RULE_INDEX = 10_000
+"""Largest absolute offset l in ``P_{i+l}`` and shift in ``P_{m i + r}`` in rule text."""
 
 _DIGITS = frozenset("0123456789")
 _RESERVED = {"sqrt"}
@@ -146,6 +161,93 @@ def _check_number(value: sympy.Expr, text: str, col: int) -> None:
         raise ParseError(f"an intermediate number exceeds {MAX_NUMBER_BITS} bits", text, col)
 
 
+def _count_monomials(terms: int, power: int, cap: int) -> int:
+    """Terms of ``(x_1 + ... + x_terms)^power`` expanded: C(power + terms - 1, terms - 1),
+    or ``cap + 1`` as soon as the count exceeds ``cap`` (so huge counts cost nothing)."""
+    k = min(power, terms - 1)
+    n = power + terms - 1
+    count = 1
+    for i in range(1, k + 1):
+        count = count * (n - k + i) // i  # exact: a product of i consecutive integers / i!
+        if count > cap:
+            return cap + 1
+    return count
+
+
+def expansion_terms(expr: sympy.Basic, cap: int = MAX_EXPANSION_TERMS) -> int:
+    """Upper bound on the terms ``sympy.expand(expr)`` generates, summed over the tree.
+
+    Every atom (number, parameter, radical such as ``sqrt(2)``) counts as one term; a sum
+    has the terms of its parts, a product their product, and an integer power ``B^n`` the
+    ``C(n + t - 1, t - 1)`` monomials of a multinomial in the ``t`` terms of ``B``. Equal
+    radicals and cancelling terms are not merged, so the bound is what the expansion
+    *builds*, which is what costs time. The walk is iterative and stops counting once the
+    total passes ``cap`` (it then returns ``cap + 1``).
+
+    Examples
+    --------
+    >>> a, b, c, d = sympy.symbols("a b c d")
+    >>> expansion_terms((a + b + c + d) ** 2)  # the sum (4) and its 10 squared monomials
+    14
+    >>> expansion_terms((a + b + c + d) ** 32) > MAX_EXPANSION_TERMS
+    True
+    """
+    terms: dict[sympy.Basic, int] = {}
+    total = 0
+    stack: list[tuple[sympy.Basic, bool]] = [(expr, False)]
+    while stack:
+        node, children_done = stack.pop()
+        if node in terms:
+            continue
+        if not isinstance(node, sympy.Basic) or node.is_Atom or not node.args:
+            terms[node] = 1
+            continue
+        if not children_done:
+            stack.append((node, True))
+            stack.extend((arg, False) for arg in node.args if arg not in terms)
+            continue
+        parts = [terms[arg] for arg in node.args]
+        if node.is_Add:
+            count = sum(parts)
+        elif node.is_Mul:
+            count = 1
+            for part in parts:
+                count = min(count * part, cap + 1)
+        elif node.is_Pow and node.exp.is_Rational and abs(node.exp) >= 2:
+            power = abs(node.exp)
+            power = int(power.p // power.q)
+            count = _count_monomials(parts[0], power, cap) if parts[0] > 1 else 1
+        else:  # sqrt(...), a function: one new atom (its argument was counted)
+            count = 1
+        terms[node] = min(count, cap + 1)
+        if count > 1:  # a node that builds nothing new (an atom-like power) is free
+            total += terms[node]
+        if total > cap:
+            return cap + 1
+    return total
+
+
+def check_expansion(expr: sympy.Basic, what: str = "an expression",
+                    cap: int = MAX_EXPANSION_TERMS) -> None:
+    """Raise :class:`ParseError` when expanding ``expr`` would build more than ``cap`` terms.
+
+    Examples
+    --------
+    >>> w = sympy.Symbol("w")
+    >>> check_expansion((1 + w) ** 64)
+    >>> check_expansion((1 + w + w**2 + w**3) ** 32)
+    Traceback (most recent call last):
+    ...
+    subdiv.core.errors.ParseError: expanding an expression would build more than 500 terms ...
+    """
+    count = expansion_terms(expr, cap)
+    if count > cap:
+        raise ParseError(
+            f"expanding {what} would build more than {cap} terms (a power of a long sum "
+            "such as (a+b+c+d)^32); expand it by hand or use fewer terms or a lower power"
+        )
+
+
 def _decimal_to_rational(literal: str) -> sympy.Rational:
     mantissa, _, exponent = literal.lower().partition("e")
     whole, _, frac = mantissa.partition(".")
@@ -182,14 +284,15 @@ class _Parser:
     # token helpers -------------------------------------------------------------------
     @property
     def tok(self) -> _Token:
-        return self.tokens[self.pos]
+        return self.tokens[min(self.pos, len(self.tokens) - 1)]
 
     def peek(self, k: int = 1) -> _Token:
         return self.tokens[min(self.pos + k, len(self.tokens) - 1)]
 
     def advance(self) -> _Token:
         tok = self.tok
-        self.pos += 1
+        if tok.kind != "end":  # never step past the end token
+            self.pos += 1
         return tok
 
     def error(self, message: str, expected: str = "", tok: _Token | None = None) -> ParseError:
@@ -462,7 +565,13 @@ def parse_mask(text: str, params: Iterable[str] = ()) -> list[sympy.Expr]:
         else:
             factor = factor * scale
     parser.finish()
-    return [sympy.expand(factor * c) if factor != 1 else c for c in coeffs]
+    if factor == 1:
+        return coeffs
+    scaled = []
+    for position, c in enumerate(coeffs):
+        check_expansion(factor * c, f"mask coefficient {position}")
+        scaled.append(sympy.expand(factor * c))
+    return scaled
 
 
 # rules -------------------------------------------------------------------------------
@@ -503,6 +612,9 @@ def _parse_index(parser: _Parser) -> tuple[int, int, _Token]:
             value, _ = parser.primary()
     finally:
         parser.symbols = saved
+    if expansion_terms(value) > MAX_EXPANSION_TERMS:
+        raise parser.error("an index is too complicated", "an index such as 2i+1 or i-2",
+                           tok=start)
     poly = sympy.Poly(sympy.expand(value), _I) if value.has(_I) else None
     if poly is not None and poly.degree() > 1:
         raise parser.error("an index must be linear in i", "an index such as 2i+1 or i-2",
@@ -512,7 +624,20 @@ def _parse_index(parser: _Parser) -> tuple[int, int, _Token]:
     if not (sympy.Integer(a) == a and a.is_Integer and b.is_Integer):
         raise parser.error("an index must have integer coefficients",
                            "an index such as 2i+1 or i-2", tok=start)
+    if abs(a) > MAX_RULE_ARITY:
+        raise parser.error(f"the factor of i in an index is {_short_int(a)}; at most "
+                           f"{MAX_RULE_ARITY} allowed", tok=start)
+    if abs(b) > MAX_RULE_INDEX * max(abs(int(a)), 1):
+        raise parser.error(f"the offset in an index is {_short_int(b)}; at most "
+                           f"{MAX_RULE_INDEX} (times the arity on the left) allowed",
+                           tok=start)
     return int(a), int(b), start
+
+
+def _short_int(value: sympy.Integer) -> str:
+    """An integer for a message: written out when short, else by its digit count."""
+    text = str(value)
+    return text if len(text) <= 20 else f"a {len(text.lstrip('-'))}-digit number"
 
 
 @dataclass
@@ -591,6 +716,9 @@ def parse_rules(
         rhs_start = parser.tok
         rhs, _ = parser.expr()
         coefficients: dict[int, sympy.Expr] = {}
+        if expansion_terms(rhs) > MAX_EXPANSION_TERMS:
+            raise parser.error(f"expanding this right-hand side would build more than "
+                               f"{MAX_EXPANSION_TERMS} terms", tok=rhs_start)
         expanded = sympy.expand(rhs)
         remainder = expanded
         for sym, offset in ctx.atoms.items():
@@ -611,10 +739,13 @@ def parse_rules(
                                "',' or a new line between rules")
     if arity is None:
         raise ParseError("no rules found", text, 1, "rules such as P_{2i} = ...")
-    missing = [r for r in range(arity) if r not in rules]
-    if missing:
+    if len(rules) < arity:  # rules holds at most one entry a rule, so this loop is short
+        missing = [r for r in range(min(arity, len(rules) + 10)) if r not in rules][:10]
+        listed = ", ".join(map(str, missing))
+        more = "" if len(missing) == arity - len(rules) else ", ..."
         raise ParseError(
-            f"rules for residues {missing} of arity {arity} are missing", text, 1,
+            f"rules for {arity - len(rules)} residue(s) ({listed}{more}) of arity {arity} "
+            "are missing", text, 1,
             f"one rule for each of P_{{{arity}i}} .. P_{{{arity}i+{arity - 1}}}",
         )
     return arity, rules

@@ -14,13 +14,14 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
+from numbers import Integral
 from typing import Any
 
 import sympy
 
 from subdiv.core.display import Display, Table, latex_math
 from subdiv.core.errors import ParameterError, SchemeError
-from subdiv.core.mask import Mask, Value, exact_value
+from subdiv.core.mask import Mask, Value, bound_value
 from subdiv.core.parse import parse_mask, parse_rules, to_text
 
 __all__ = ["Scheme"]
@@ -124,6 +125,8 @@ class Scheme(Display):
         >>> s.mask.support
         (-2, 1)
         """
+        if isinstance(offset, bool) or not isinstance(offset, Integral):
+            raise SchemeError(f"offset must be an integer, got {offset!r}")
         arity, rules = parse_rules(text, params)
         shifted = {r: {k + offset: c for k, c in rule.items()} for r, rule in rules.items()}
         return cls(Mask.from_rules(shifted, arity, params=list(params)), **metadata)
@@ -206,7 +209,7 @@ class Scheme(Display):
                 f"{self.label} has no parameter(s) {unknown}{hint}; its free parameters are "
                 f"{list(self.parameters) or 'none'}"
             )
-        exact = {k: exact_value(v) for k, v in given.items()}
+        exact = {k: bound_value(k, v) for k, v in given.items()}
         return replace(self, mask=self.mask.subs(exact), bound=self.bound + tuple(exact.items()))
 
     # presentation ----------------------------------------------------------------------
