@@ -26,14 +26,35 @@ import numpy as np
 
 from subdiv.core.convert import as_mask
 from subdiv.core.display import Display, Table
-from subdiv.core.errors import InvalidPointsError
+from subdiv.core.errors import InvalidArgumentError, InvalidPointsError, MemoryBudgetError
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
+from subdiv.refinement.refine import check_memory_limit, validate_points
 from subdiv.refinement.refine import refine as subdiv_refine
-from subdiv.refinement.refine import validate_points
 
 __all__ = ["BoxCounting", "FractalReport", "box_counting_dimension", "fractal_report",
            "subdiv_refine"]
+
+WORKING_COPIES = 6
+"""Level-sized arrays :func:`fractal_report` may hold at once (the refined level, its
+closing copy, differences, norms; box counting's scaled, floored and sorted copies)."""
+
+
+def _check_fractal_budget(n: int, d: int, taps: int, arity: int, levels: int,
+                          memory_limit: int | None) -> None:
+    """Refuse, before refining anything, a report whose last level would not fit."""
+    budget = check_memory_limit(memory_limit)
+    points = n + taps  # an upper bound on the points of each level, divided by m^level
+    for level in range(1, levels + 1):
+        points *= arity
+        need = WORKING_COPIES * points * d * 8
+        if need > budget:
+            raise MemoryBudgetError(
+                f"fractal_report at level {level} of {levels} would hold about "
+                f"{need / 2**20:,.0f} MiB ({WORKING_COPIES} arrays of {points:,} points x {d}), "
+                f"over the memory budget of {budget / 2**20:,.0f} MiB; use fewer levels "
+                "(9 is plenty for box counting) or raise memory_limit"
+            )
 
 
 @dataclass(frozen=True)
@@ -168,13 +189,18 @@ def _theory(mask: Mask) -> tuple[str, str]:
 
 
 def fractal_report(scheme: Scheme | Mask | str, points: Any, levels: int = 8,
-                   closed: bool = True) -> FractalReport:
+                   closed: bool = True, memory_limit: int | None = None) -> FractalReport:
     """Classify the limit behaviour and measure the roughness of the refined curve.
 
     ``decay_rate`` is the factor by which the largest difference ``max|p_{i+1} - p_i|``
     shrinks per level over the last levels (about ``m^-alpha`` for a limit of Hoelder
     exponent ``alpha < 1``; 1 or more means the polygons do not converge). It gives the
     empirical exponent ``-log_m(decay_rate)``.
+
+    The memory all levels need (:data:`WORKING_COPIES` level-sized arrays) is checked
+    against ``memory_limit`` (default :data:`subdiv.DEFAULT_MEMORY_LIMIT`) before the first
+    level is refined; :class:`~subdiv.core.errors.MemoryBudgetError` says which level would
+    not fit.
 
     Examples
     --------
@@ -190,11 +216,17 @@ def fractal_report(scheme: Scheme | Mask | str, points: Any, levels: int = 8,
     P = validate_points(points)
     if P.ndim != 2:
         raise InvalidPointsError("fractal_report takes one curve of shape (n, d)")
+    if isinstance(levels, bool) or not isinstance(levels, int | np.integer) or levels < 1:
+        raise InvalidArgumentError(f"levels must be an integer >= 1, got {levels!r}")
+    levels = int(levels)
+    _check_fractal_budget(P.shape[0], P.shape[1], len(mask), mask.arity, levels,
+                          memory_limit)
     boundary = "reflect"
     maxima = []
     current = P
     for _ in range(levels):
-        current = subdiv_refine(mask, current, 1, closed=closed, boundary=boundary)
+        current = subdiv_refine(mask, current, 1, closed=closed, boundary=boundary,
+                                memory_limit=memory_limit)
         steps = np.diff(np.vstack([current, current[:1]]) if closed else current, axis=0)
         maxima.append(float(np.max(np.linalg.norm(steps, axis=1))))
     tail = maxima[-4:] if len(maxima) >= 4 else maxima

@@ -50,7 +50,7 @@ from subdiv.analysis.norms import DEFAULT_LMAX, check_lmax, lstep_norm, lstep_no
 from subdiv.analysis.symbols import analyse_symbol, difference_mask, exact_text
 from subdiv.core.display import Display, Table
 from subdiv.core.mask import Mask, exact_value
-from subdiv.core.parse import parse_expression
+from subdiv.core.parse import parse_expression, to_text
 
 __all__ = [
     "BRACKET",
@@ -527,7 +527,14 @@ def _pieces(diff: Mask, gens: Sequence[sympy.Symbol]) -> list[list[sympy.Poly]]:
     m = diff.arity
     rows: list[list[sympy.Poly]] = [[] for _ in range(m)]
     for e, c in diff.items():
-        rows[e % m].append(sympy.Poly(c, *gens, domain="QQ"))
+        try:
+            rows[e % m].append(sympy.Poly(c, *gens, domain="QQ"))
+        except (sympy.polys.polyerrors.PolynomialError, sympy.polys.polyerrors.CoercionFailed):
+            raise RangeError(
+                f"the exact ranges need coefficients that are polynomials in "
+                f"{', '.join(map(str, gens))} with rational coefficients; the difference mask "
+                f"has {to_text(c)[:200]} (rescale or bind the parameter so that they are, e.g. "
+                "w = s/sqrt(2) for a mask in w*sqrt(2))") from None
     return rows
 
 

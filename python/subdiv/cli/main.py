@@ -266,7 +266,8 @@ def _interval(text: str | None) -> tuple[Any, Any] | None:
               help="Restrict two parameters to a line, e.g. 'u=1-v'.")
 @click.option("--lmax", type=int, default=None,
               help="Largest L (default 8 for one parameter, 3 for grid maps).")
-@click.option("--nmax", type=int, default=None, help="Largest n (default: all that exist).")
+@click.option("--nmax", type=click.IntRange(min=0), default=None,
+              help="Largest n (default: all that exist).")
 @click.option("--interval", default=None, metavar="LO,HI",
               help="Window scanned for L > 1 (one parameter), e.g. '-1,2'.")
 @click.option("--grid", default="41x21", show_default=True, metavar="NUxNV",

@@ -57,7 +57,7 @@ def register(main: click.Group) -> None:
     @click.option("--kind", type=click.Choice(KINDS), default="curve", show_default=True,
                   help="curve, curvature against the parameter, curvature comb, or the "
                        "basic limit function.")
-    @click.option("--derivatives", type=int, default=0, show_default=True,
+    @click.option("--derivatives", type=click.IntRange(0, 4), default=0, show_default=True,
                   help="--kind basis: also plot this many derivatives.")
     @click.option("--family", default=None, metavar="NAME=V1,V2,...",
                   help="Draw one curve per value of a free parameter, e.g. t=0,1/2,1.")

@@ -34,11 +34,15 @@ from subdiv.analysis.regularity import (
     regularity_ranges,
 )
 from subdiv.core.convert import as_mask
-from subdiv.core.errors import ParameterError
+from subdiv.core.errors import BoundaryError, ParameterError
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
 
 __all__ = ["parse_grid", "register", "regularity_summary"]
+
+
+MAX_ORDER = 64
+"""Largest k accepted by ``--orders`` (the k of C^k)."""
 
 
 def parse_grid(text: str | None, count: int = 1, default: str = "-1:2.5:351"
@@ -124,7 +128,7 @@ def register(main: click.Group) -> None:
                   help="Grid per swept parameter [default: -1:2.5:351; 2D: 0:1:11].")
     @click.option("--orders", default="0,1,2,3", show_default=True,
                   help="The k of the C^k intervals.")
-    @click.option("--workers", type=int, default=None,
+    @click.option("--workers", type=click.IntRange(1, 1024), default=None,
                   help="Processes for the sweep [default: all cores].")
     @click.option("--max-time", type=float, default=None, metavar="SECONDS",
                   help="JSR time budget per point.")
@@ -175,6 +179,9 @@ def register(main: click.Group) -> None:
                 ks = tuple(int(k) for k in orders.split(","))
             except ValueError:
                 raise ParameterError(f"--orders must be integers, got {orders!r}") from None
+            if not all(0 <= k <= MAX_ORDER for k in ks):
+                raise ParameterError(f"--orders must be integers 0..{MAX_ORDER} (the k of "
+                                     f"C^k), got {orders!r}")
             (lo, hi, n), = parse_grid(grid, 1)
             with progress_reporter(f"alpha over {names[0]}", quiet) as progress:
                 res = regularity_ranges(scheme, names[0], (lo, hi), n, ks, budget=budget,
@@ -221,6 +228,9 @@ def register(main: click.Group) -> None:
 
         scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
         points = read_points(input_path)
+        if is_open and points.shape[-2] < 2:
+            raise BoundaryError(f"--open needs at least 2 control points, got "
+                                f"{points.shape[-2]}; refine refuses the same polygon")
         res = limit_points(scheme, points, closed=not is_open, boundary=boundary)
         if as_json:
             click.echo(json.dumps(res.to_dict(), indent=2))

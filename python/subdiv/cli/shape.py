@@ -28,7 +28,7 @@ def register(main: click.Group) -> None:
     @_scheme_options
     @click.option("-i", "--input", "input_path", required=True, metavar="FILE",
                   help="Functional data: two columns x, f.")
-    @click.option("-k", "--levels", type=int, default=6, show_default=True,
+    @click.option("-k", "--levels", type=click.IntRange(min=1), default=6, show_default=True,
                   help="Levels for the verification by refinement.")
     @click.option("--exact", is_flag=True, help="Verify in exact rational arithmetic.")
     @click.option("--boundary", type=click.Choice(("interior", "reflect", "linear")),

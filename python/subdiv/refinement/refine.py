@@ -47,8 +47,28 @@ __all__ = [
     "validate_points",
 ]
 
-DEFAULT_MEMORY_LIMIT = int(os.environ.get("SUBDIV_MEMORY_LIMIT", 2 * 1024**3))
-"""Default budget in bytes for one refinement (2 GiB; env ``SUBDIV_MEMORY_LIMIT``)."""
+def _memory_limit_from_environment(default: int = 2 * 1024**3) -> int:
+    """``SUBDIV_MEMORY_LIMIT`` in bytes (``2147483648`` or ``2e9``); an unusable value warns
+    and gives ``default``, so a typo in the environment never stops ``import subdiv``."""
+    text = os.environ.get("SUBDIV_MEMORY_LIMIT", "").strip()
+    if not text:
+        return default
+    try:
+        value = int(text) if text.isdigit() else float(text)
+    except ValueError:
+        value = float("nan")
+    if not (value >= 1 and value < 2**63):  # also refuses nan and inf
+        import warnings
+
+        warnings.warn(f"SUBDIV_MEMORY_LIMIT={text[:40]!r} is not a positive number of bytes; "
+                      f"using the default {default} (2 GiB)", RuntimeWarning, stacklevel=2)
+        return default
+    return int(value)
+
+
+DEFAULT_MEMORY_LIMIT = _memory_limit_from_environment()
+"""Default budget in bytes for one refinement (2 GiB; env ``SUBDIV_MEMORY_LIMIT``, in bytes;
+an unusable value warns and keeps 2 GiB)."""
 
 Backend = Literal["auto", "numpy", "rust"]
 
