@@ -51,10 +51,14 @@ def _check_fractal_budget(n: int, d: int, taps: int, arity: int, levels: int,
         if need > budget:
             raise MemoryBudgetError(
                 f"fractal_report at level {level} of {levels} would hold about "
-                f"{need / 2**20:,.0f} MiB ({WORKING_COPIES} arrays of {points:,} points x {d}), "
-                f"over the memory budget of {budget / 2**20:,.0f} MiB; use fewer levels "
-                "(9 is plenty for box counting) or raise memory_limit"
+                f"{_size(need)} ({WORKING_COPIES} arrays of {points:,} points x {d}), over "
+                f"the memory budget of {_size(budget)}; use fewer levels (9 is plenty for "
+                "box counting) or raise memory_limit"
             )
+
+
+def _size(nbytes: int) -> str:
+    return f"{nbytes / 2**20:,.0f} MiB" if nbytes >= 2**20 else f"{nbytes:,} bytes"
 
 
 @dataclass(frozen=True)

@@ -601,8 +601,9 @@ def _parse_index(parser: _Parser) -> tuple[int, int, _Token]:
     """Parse a subscript a*i + b; return (a, b, first token)."""
     parser.expect("_")
     start = parser.tok
-    saved = parser.symbols
+    saved, saved_points = parser.symbols, parser.point_atom
     parser.symbols = {"i": _I}
+    parser.point_atom = None  # a point inside an index is an unknown name, not a point
     try:
         if parser.tok.text == "{":
             parser.advance()
@@ -611,11 +612,18 @@ def _parse_index(parser: _Parser) -> tuple[int, int, _Token]:
         else:
             value, _ = parser.primary()
     finally:
-        parser.symbols = saved
+        parser.symbols, parser.point_atom = saved, saved_points
+    if value.free_symbols - {_I}:
+        raise parser.error("an index may use only i", "an index such as 2i+1 or i-2",
+                           tok=start)
     if expansion_terms(value) > MAX_EXPANSION_TERMS:
         raise parser.error("an index is too complicated", "an index such as 2i+1 or i-2",
                            tok=start)
-    poly = sympy.Poly(sympy.expand(value), _I) if value.has(_I) else None
+    expanded = sympy.expand(value)
+    if not expanded.is_polynomial(_I):  # e.g. 2/i: Poly would raise PolynomialError
+        raise parser.error("an index must be linear in i", "an index such as 2i+1 or i-2",
+                           tok=start)
+    poly = sympy.Poly(expanded, _I) if expanded.has(_I) else None
     if poly is not None and poly.degree() > 1:
         raise parser.error("an index must be linear in i", "an index such as 2i+1 or i-2",
                            tok=start)

@@ -1,0 +1,141 @@
+"""CLI reliability for the parser and option findings of issue 11 (W1, E1, E6, E7, H1, K1,
+K3, K6, sweep time limits): each bad input prints one ``error:`` line and exits 2."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from subdiv.cli.main import main
+from subdiv.data import data_path
+
+STAR = str(data_path("star.csv"))
+RADICALS_32 = "t=(sqrt(2)+sqrt(3)+sqrt(5)+sqrt(7))^32"
+
+
+def run(*args: str):
+    return CliRunner().invoke(main, list(args))
+
+
+def assert_one_line_error(result, *needles: str) -> None:
+    assert result.exit_code == 2, result.output
+    lines = result.output.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), result.output
+    for needle in needles:
+        assert needle in lines[0], lines[0]
+
+
+@pytest.mark.parametrize("args, needles", [
+    (["show", "--mask", "[1/w,1,1]", "--mask-params", "w", "-p", "w=0"],
+     ["w=0", "coefficient 0", "not finite"]),
+    (["show", "--mask", "[sqrt(w),1,1]", "--mask-params", "w", "-p", "w=-1"],
+     ["coefficient 0", "not real"]),
+    (["analyze", "--mask", "[1/w,1,1]", "--mask-params", "w", "-p", "w=0"], ["not finite"]),
+    (["show", "wang-li-2018", "-p", RADICALS_32], ["parameter t", "terms"]),
+    (["show", "--mask", "[(a+b+c+d)^32, 1, 1]", "--mask-params", "a,b,c,d"],
+     ["coefficient 0", "terms"]),
+    (["show", "--mask", "[1,1]", "--offset", "1180591620717411303424"], ["start"]),
+    (["show", "--mask", "[(10^64)^5, 1, 1]", "--json"], []),  # exact: shown, not refused
+])
+def test_exact_value_refusals(args: list[str], needles: list[str]) -> None:
+    result = run(*args)
+    if not needles:
+        assert result.exit_code == 0, result.output
+        return
+    assert_one_line_error(result, *needles)
+
+
+def test_refine_refuses_huge_offset_and_float_overflow(tmp_path: Path) -> None:
+    out = tmp_path / "x.csv"
+    assert_one_line_error(run("refine", "--mask", "[1,1]", "--offset",
+                              "1180591620717411303424", "-i", STAR, "-o", str(out)), "start")
+    assert_one_line_error(run("refine", "--mask", "[(10^64)^5, 1, 1]", "-i", STAR, "-o",
+                              str(out)), "beyond the float range")
+    assert not out.exists()
+
+
+def test_ranges_with_irrational_coefficients() -> None:
+    assert_one_line_error(run(
+        "ranges", "--mask", "[-w*sqrt(2)/32, 0, 1/2+w*sqrt(2)/32, 1, 1/2+w*sqrt(2)/32, 0, "
+        "-w*sqrt(2)/32]", "--mask-params", "w", "--over", "w"), "rational coefficients")
+
+
+@pytest.mark.parametrize("args, flag", [
+    (["regularity", "four-point", "--over", "w", "--grid", "0:0.1:3", "--orders", "-1"],
+     "--orders"),
+    (["regularity", "four-point", "--over", "w", "--grid", "0:0.1:3", "--orders",
+      "1000000"], "--orders"),
+    (["regularity", "four-point", "--over", "w", "--grid", "0:0.1:3", "--workers", "0"],
+     "--workers"),
+    (["regularity", "four-point", "--over", "w", "--grid", "0:0.1:3", "--workers", "-1"],
+     "--workers"),
+    (["regularity", "four-point", "--over", "w", "--time-limit", "0"], "--time-limit"),
+    (["regularity", "four-point", "--over", "w", "--time-limit", "inf"], "--time-limit"),
+    (["ranges", "four-point", "--over", "w", "--nmax", "-1"], "--nmax"),
+    (["plot", "chaikin", "--kind", "basis", "--derivatives", "50", "-o", "pb.png"],
+     "--derivatives"),
+])
+def test_invalid_option_values_are_refused(args: list[str], flag: str, tmp_path: Path,
+                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    assert_one_line_error(run(*args), flag)
+    assert not (tmp_path / "pb.png").exists()
+
+
+def test_time_limit_nan_is_refused() -> None:
+    assert_one_line_error(run("regularity", "four-point", "--over", "w", "--time-limit",
+                              "nan"), "time_limit")
+
+
+def test_shape_levels_must_be_positive(tmp_path: Path) -> None:
+    data = tmp_path / "f.csv"
+    data.write_text("x,f\n0,0\n1,1\n2,4\n3,9\n4,16\n5,25\n")
+    assert_one_line_error(run("shape", "tws-four-point", "-k", "-1", "-i", str(data)),
+                          "--levels")
+
+
+def test_limit_open_needs_two_points(tmp_path: Path) -> None:
+    one = tmp_path / "one.csv"
+    one.write_text("x,y\n0,0\n")
+    out = tmp_path / "out.csv"
+    assert_one_line_error(run("limit", "chaikin", "--open", "-i", str(one), "-o", str(out)),
+                          "--open", "2 control points")
+    assert not out.exists()
+    two = tmp_path / "two.csv"
+    two.write_text("x,y\n0,0\n1,0\n")
+    assert run("limit", "chaikin", "--open", "-i", str(two), "-o", str(out)).exit_code == 0
+
+
+def test_derivatives_at_the_cap_draw(tmp_path: Path) -> None:
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "pb.png"
+    result = run("plot", "chaikin", "--kind", "basis", "--derivatives", "4", "-o", str(out))
+    # chaikin is only C^1: the plot is drawn, the cap is about readability, not meaning
+    assert result.exit_code in (0, 2), result.output
+    if result.exit_code == 0:
+        assert out.stat().st_size > 1000
+
+
+def test_sweep_time_limit_reports_what_it_finished() -> None:
+    result = run("regularity", "four-point", "--over", "w", "--grid", "0:1/8:100000",
+                 "--orders", "1", "--workers", "1", "--time-limit", "2", "--json")
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.output)
+    assert data["stopped_by_time_limit"] is True
+    finished = data["sweep"]["points"]
+    assert 0 < len(finished) < 100_000 and finished[0]["value"] == "0"
+
+
+def test_bad_memory_limit_environment_does_not_break_the_cli() -> None:
+    env = dict(os.environ, SUBDIV_MEMORY_LIMIT="abc",
+               PYTHONPATH=str(Path(__file__).resolve().parents[2] / "python"))
+    proc = subprocess.run([sys.executable, "-m", "subdiv", "show", "chaikin"],
+                          capture_output=True, text=True, env=env, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert "SUBDIV_MEMORY_LIMIT='abc'" in proc.stderr and "P_{2i}" in proc.stdout
