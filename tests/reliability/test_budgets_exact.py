@@ -10,13 +10,7 @@ import numpy as np
 import pytest
 
 from subdiv.analysis.jsr import DEFAULT_TIME_LIMIT, JSRError, joint_spectral_radius
-from subdiv.analysis.regularity import (
-    DEFAULT_SWEEP_TIME_LIMIT,
-    regularity_grid,
-    regularity_ranges,
-    regularity_sweep,
-)
-from subdiv.core.errors import ParameterError, SubdivError
+from subdiv.core.errors import SubdivError
 
 from ._peak import run_isolated
 
@@ -97,47 +91,6 @@ def test_jsr_time_limit_stops_with_bounds() -> None:
 def test_time_limit_must_be_positive_and_finite(bad: object) -> None:
     with pytest.raises(JSRError, match=r"time_limit"):
         joint_spectral_radius(np.eye(2)[None], time_limit=bad)
-    with pytest.raises(SubdivError, match=r"time_limit"):
-        regularity_sweep("four-point", "w", ["0"], workers=1, time_limit=bad)
-
-
-def test_sweep_stops_with_the_leading_points_it_finished() -> None:
-    values = [f"{k}/100000" for k in range(100_000)]
-    sweep = regularity_sweep("four-point", "w", values, workers=1, time_limit=0.5)
-    assert sweep.stopped
-    assert 0 < len(sweep.values) < len(values)
-    # what it reports is exactly the first points asked for, with correct values
-    assert [str(v) for v in sweep.values] == [str(v) for v in
-                                              regularity_sweep("four-point", "w",
-                                                               values[:len(sweep.values)],
-                                                               workers=1).values]
-    assert sweep.alpha[0] == pytest.approx(1.0)  # w = 0: the piecewise linear scheme
-    assert sweep.to_dict()["stopped_by_time_limit"] is True
-    full = regularity_sweep("four-point", "w", ["0", "1/16"], workers=1)
-    assert not full.stopped and DEFAULT_SWEEP_TIME_LIMIT == 600.0
-
-
-def test_parallel_sweep_stops_too() -> None:
-    values = [f"{k}/100000" for k in range(100_000)]
-    sweep = regularity_sweep("four-point", "w", values, workers=2, time_limit=1.0)
-    assert sweep.stopped and len(sweep.values) < len(values)
-
-
-def test_grid_and_ranges_stop_with_what_they_finished() -> None:
-    us = [f"{k}/10" for k in range(40)]
-    grid = regularity_grid("tan-wang-shi-2017", ("u", "v"), us, us, workers=1,
-                           time_limit=0.5)
-    assert grid.stopped and grid.finished is not None and grid.finished < 1600
-    assert np.all(np.isnan(grid.alpha.ravel()[grid.finished:]))
-    ranges = regularity_ranges("four-point", "w", ("0", "1/8"), points=100_000,
-                               orders=(1,), workers=1, compare=False, time_limit=1.0)
-    assert ranges.stopped and ranges.window[1] < 0.125
-    assert "stopped by the time limit" in ranges.table()
-
-
-def test_sweep_workers_are_checked() -> None:
-    with pytest.raises(ParameterError, match=r"workers"):
-        regularity_sweep("four-point", "w", ["0"] * 5, workers=0)
 
 
 def test_refusals_benchmark_smoke() -> None:

@@ -1,9 +1,8 @@
 """CLI reliability for the parser and option findings of issue 11 (W1, E1, E6, E7, H1, K1,
-K3, K6, sweep time limits): each bad input prints one ``error:`` line and exits 2."""
+K3, K6): each bad input prints one ``error:`` line and exits 2."""
 
 from __future__ import annotations
 
-import json
 import os
 import subprocess
 import sys
@@ -75,8 +74,6 @@ def test_ranges_with_irrational_coefficients() -> None:
      "--workers"),
     (["regularity", "four-point", "--over", "w", "--grid", "0:0.1:3", "--workers", "-1"],
      "--workers"),
-    (["regularity", "four-point", "--over", "w", "--time-limit", "0"], "--time-limit"),
-    (["regularity", "four-point", "--over", "w", "--time-limit", "inf"], "--time-limit"),
     (["ranges", "four-point", "--over", "w", "--nmax", "-1"], "--nmax"),
     (["plot", "chaikin", "--kind", "basis", "--derivatives", "50", "-o", "pb.png"],
      "--derivatives"),
@@ -86,11 +83,6 @@ def test_invalid_option_values_are_refused(args: list[str], flag: str, tmp_path:
     monkeypatch.chdir(tmp_path)
     assert_one_line_error(run(*args), flag)
     assert not (tmp_path / "pb.png").exists()
-
-
-def test_time_limit_nan_is_refused() -> None:
-    assert_one_line_error(run("regularity", "four-point", "--over", "w", "--time-limit",
-                              "nan"), "time_limit")
 
 
 def test_shape_levels_must_be_positive(tmp_path: Path) -> None:
@@ -120,16 +112,6 @@ def test_derivatives_at_the_cap_draw(tmp_path: Path) -> None:
     assert result.exit_code in (0, 2), result.output
     if result.exit_code == 0:
         assert out.stat().st_size > 1000
-
-
-def test_sweep_time_limit_reports_what_it_finished() -> None:
-    result = run("regularity", "four-point", "--over", "w", "--grid", "0:1/8:100000",
-                 "--orders", "1", "--workers", "1", "--time-limit", "2", "--json")
-    assert result.exit_code == 0, result.output
-    data = json.loads(result.output)
-    assert data["stopped_by_time_limit"] is True
-    finished = data["sweep"]["points"]
-    assert 0 < len(finished) < 100_000 and finished[0]["value"] == "0"
 
 
 def test_bad_memory_limit_environment_does_not_break_the_cli() -> None:

@@ -47,11 +47,12 @@ Examples
 
 from __future__ import annotations
 
+import math
 import os
 import sys
 import threading
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -59,7 +60,12 @@ import numpy as np
 from subdiv.analysis.errors import AnalysisError
 from subdiv.core.display import Display, Table
 
-__all__ = ["JSRBudget", "JSRError", "JSRResult", "joint_spectral_radius"]
+__all__ = ["DEFAULT_TIME_LIMIT", "JSRBudget", "JSRError", "JSRResult", "check_time_limit",
+           "joint_spectral_radius"]
+
+DEFAULT_TIME_LIMIT = 20.0
+"""Default wall-clock seconds of one joint-spectral-radius computation
+(:attr:`JSRBudget.max_time`, ``time_limit=``)."""
 
 
 class JSRError(AnalysisError):
@@ -89,7 +95,7 @@ class JSRBudget:
     max_length: int = 12
     max_products: int = 400_000
     max_vertices: int = 300
-    max_time: float = 20.0
+    max_time: float = DEFAULT_TIME_LIMIT
     tol: float = 1e-9
     candidates: int = 3
 
@@ -418,8 +424,25 @@ def _quotient(mats: np.ndarray, basis: np.ndarray) -> np.ndarray:
     return np.einsum("ji,qjk,kl->qil", comp, mats, comp)
 
 
+def check_time_limit(time_limit: Any) -> float:
+    """A time limit in seconds: a positive finite number, else :class:`JSRError`.
+
+    Examples
+    --------
+    >>> check_time_limit(2)
+    2.0
+    """
+    if isinstance(time_limit, bool) or not isinstance(time_limit, int | float | np.number):
+        raise JSRError(f"time_limit must be a number of seconds, got {time_limit!r}")
+    if not (math.isfinite(float(time_limit)) and time_limit > 0):
+        raise JSRError(f"time_limit must be a positive finite number of seconds, "
+                       f"got {time_limit!r}")
+    return float(time_limit)
+
+
 def joint_spectral_radius(matrices: Any, budget: JSRBudget | None = None,
-                          hint: tuple[int, ...] | None = None) -> JSRResult:
+                          hint: tuple[int, ...] | None = None,
+                          time_limit: float | None = None) -> JSRResult:
     """Bounds on the joint spectral radius of a set of real square matrices.
 
     Parameters
@@ -432,6 +455,10 @@ def joint_spectral_radius(matrices: Any, budget: JSRBudget | None = None,
         A product to try first as the spectrum-maximiser (warm start: the product found
         at a neighbouring parameter value). It only changes the order in which candidate
         products are tried for the polytope, never the bounds a certificate gives.
+    time_limit : float, optional
+        Wall-clock seconds, replacing ``budget.max_time`` (default
+        :data:`DEFAULT_TIME_LIMIT`, 20 s). When it runs out, the bounds found so far come
+        back with ``budget_hit="time"``.
 
     Returns
     -------
@@ -446,6 +473,8 @@ def joint_spectral_radius(matrices: Any, budget: JSRBudget | None = None,
     (1.618034, (0, 1))
     """
     budget = budget or JSRBudget()
+    if time_limit is not None:
+        budget = replace(budget, max_time=check_time_limit(time_limit))
     start = time.monotonic()
     deadline = start + budget.max_time
     try:
