@@ -40,6 +40,7 @@ def assert_one_line_error(result, *needles: str) -> None:
     (["show", "--mask", "[(a+b+c+d)^32, 1, 1]", "--mask-params", "a,b,c,d"],
      ["coefficient 0", "terms"]),
     (["show", "--mask", "[1,1]", "--offset", "1180591620717411303424"], ["start"]),
+    (["show", "--mask", "[1,1]", "--arity", "1180591620717411303424"], ["arity"]),
     (["show", "--mask", "[(10^64)^5, 1, 1]", "--json"], []),  # exact: shown, not refused
 ])
 def test_exact_value_refusals(args: list[str], needles: list[str]) -> None:

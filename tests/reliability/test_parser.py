@@ -26,7 +26,7 @@ from subdiv.core.errors import (
     SubdivError,
     WorkLimitError,
 )
-from subdiv.core.mask import MAX_MASK_SPAN, MAX_MASK_START, Mask
+from subdiv.core.mask import MAX_MASK_ARITY, MAX_MASK_SPAN, MAX_MASK_START, Mask
 from subdiv.core.parse import (
     MAX_EXPANSION_TERMS,
     MAX_RULE_ARITY,
@@ -135,6 +135,15 @@ def test_huge_start_is_a_mask_error(start: int) -> None:
         Mask([1, 1], start=start)
     with pytest.raises(MaskError, match=r"start"):
         Scheme.from_mask("[1, 1]", offset=start)
+
+
+@pytest.mark.parametrize("arity", [2**31, 2**70, MAX_MASK_ARITY + 1])
+def test_huge_arity_is_a_mask_error(arity: int) -> None:
+    with pytest.raises(MaskError, match="arity"):
+        Mask([1, 1], arity=arity)
+    with pytest.raises(MaskError, match="arity"):
+        Scheme.from_mask("[1, 1]", arity=arity)
+    assert Mask([1] * 3, arity=3).submask_sums() == (1, 1, 1)
 
 
 def test_huge_rules_offset_is_a_subdiv_error() -> None:

@@ -47,12 +47,15 @@ from subdiv.core.parse import (
     to_text,
 )
 
-__all__ = ["MAX_MASK_SPAN", "MAX_MASK_START", "Mask", "bound_value", "exact_value",
+__all__ = ["MAX_MASK_ARITY", "MAX_MASK_SPAN", "MAX_MASK_START", "Mask", "bound_value", "exact_value",
            "to_coefficient"]
 
 MAX_MASK_START = 2**31 - 1
 """Largest absolute exponent of a mask's first coefficient (``start``, ``offset``): far
 beyond any real mask, and small enough that index arithmetic fits in 64-bit integers."""
+MAX_MASK_ARITY = 65_536
+"""Largest arity m of a mask: the refinement kernel's cap, and small enough that the m
+sub-masks (``rules()``, ``submask_sums()``) are cheap to list."""
 MAX_MASK_SPAN = 100_000
 """Most coefficients a mask built from sparse rules may span (zeros included)."""
 _NOT_FINITE = (sympy.nan, sympy.zoo, sympy.oo, -sympy.oo)
@@ -256,6 +259,8 @@ class Mask:
     ) -> None:
         if isinstance(arity, bool) or not isinstance(arity, Integral) or arity < 2:
             raise MaskError(f"arity must be an integer >= 2, got {arity!r}")
+        if arity > MAX_MASK_ARITY:
+            raise MaskError(f"arity {arity} is above the largest supported, {MAX_MASK_ARITY}")
         if isinstance(start, bool) or not isinstance(start, Integral):
             raise MaskError(f"start must be an integer exponent, got {start!r}")
         if abs(int(start)) > MAX_MASK_START:
