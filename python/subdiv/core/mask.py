@@ -47,8 +47,8 @@ from subdiv.core.parse import (
     to_text,
 )
 
-__all__ = ["MAX_MASK_ARITY", "MAX_MASK_SPAN", "MAX_MASK_START", "Mask", "bound_value", "exact_value",
-           "to_coefficient"]
+__all__ = ["MAX_MASK_ARITY", "MAX_MASK_SPAN", "MAX_MASK_START", "Mask", "bound_value",
+           "exact_value", "to_coefficient"]
 
 MAX_MASK_START = 2**31 - 1
 """Largest absolute exponent of a mask's first coefficient (``start``, ``offset``): far
