@@ -109,10 +109,9 @@ def test_derivatives_at_the_cap_draw(tmp_path: Path) -> None:
     pytest.importorskip("matplotlib")
     out = tmp_path / "pb.png"
     result = run("plot", "chaikin", "--kind", "basis", "--derivatives", "4", "-o", str(out))
-    # chaikin is only C^1: the plot is drawn, the cap is about readability, not meaning
-    assert result.exit_code in (0, 2), result.output
-    if result.exit_code == 0:
-        assert out.stat().st_size > 1000
+    # the cap is about a readable figure (one axes, five curves), not about smoothness
+    assert result.exit_code == 0, result.output
+    assert out.stat().st_size > 1000
 
 
 def test_bad_memory_limit_environment_does_not_break_the_cli() -> None:
