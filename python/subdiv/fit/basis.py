@@ -1,0 +1,212 @@
+r"""The limit curve at arbitrary parameters, as a sparse matrix in the control points.
+
+The limit curve of control points ``P`` is ``F(t) = sum_j P_j phi(t - j)`` with ``phi`` the
+basic limit function on the parameter line (control point j at t = j, as in
+:mod:`subdiv.plan`). ``phi`` is known exactly (up to float rounding) at the m-adic points
+``i / m^L``: refine the unit impulse L levels and apply the exact limit position stencil
+(and the first-derivative stencil, times ``m^L``) at every point of level L. Between those
+points :class:`LimitBasis` interpolates with cubic Hermite polynomials (values and
+derivatives) when the limit is C^1, and linearly otherwise.
+
+Accuracy. ``LimitBasis.error`` is measured, not assumed: the largest difference between the
+interpolant and the exact values at the points of level L + 1 that are not points of level
+L. For the cubic B-spline (piecewise cubic with knots at the integers) the interpolant is
+exact; for the other catalogue schemes it is about 1e-8 .. 1e-13 at the default level
+(``python -m subdiv.fit.basis`` prints it for every catalogue default).
+
+Examples
+--------
+>>> import numpy as np
+>>> from subdiv.catalog import scheme
+>>> basis = limit_basis(scheme("b-spline", degree=3))
+>>> basis(np.array([0.0, 0.5, 1.0])).round(6).tolist()  # 2/3, 23/48, 1/6
+[0.666667, 0.479167, 0.166667]
+>>> basis.error < 1e-14
+True
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..analysis.errors import AnalysisError
+from ..analysis.limit import limit_stencil
+from ..mask import Mask
+from ..plan import make_plan
+from ..refine import refine
+from ..scheme import Scheme
+from ._common import ghost_matrix, resolve_mask
+
+__all__ = ["LimitBasis", "design_matrix", "limit_basis"]
+
+MIN_SAMPLES_PER_UNIT = 1024
+"""The sampling level L is the smallest with m^L >= this."""
+
+
+@dataclass(frozen=True, eq=False)
+class LimitBasis:
+    """Samples of the basic limit function and its interpolant.
+
+    Attributes
+    ----------
+    start, step : float
+        Sample k sits at ``start + k * step`` (``step = m^-L``).
+    values, slopes : numpy.ndarray
+        ``phi`` and (C^1 schemes) ``phi'`` at the samples; ``slopes`` is None otherwise.
+    support : tuple of float
+        ``[lo, hi]`` outside which ``phi`` vanishes.
+    level : int
+        L.
+    error : float
+        Measured interpolation error (see the module notes).
+    """
+
+    start: float
+    step: float
+    values: np.ndarray = field(repr=False)
+    slopes: np.ndarray | None = field(repr=False)
+    support: tuple[float, float]
+    level: int
+    error: float = math.nan
+
+    @property
+    def kind(self) -> str:
+        """``"hermite"`` or ``"linear"``."""
+        return "linear" if self.slopes is None else "hermite"
+
+    def __call__(self, u: np.ndarray) -> np.ndarray:
+        """``phi(u)`` (0 outside the support)."""
+        u = np.asarray(u, dtype=np.float64)
+        pos = (u - self.start) / self.step
+        k = np.clip(np.floor(pos).astype(np.int64), 0, self.values.size - 2)
+        s = pos - k
+        y0, y1 = self.values[k], self.values[k + 1]
+        if self.slopes is None:
+            out = y0 + s * (y1 - y0)
+        else:
+            m0, m1 = self.slopes[k] * self.step, self.slopes[k + 1] * self.step
+            s2 = s * s
+            s3 = s2 * s
+            out = ((2 * s3 - 3 * s2 + 1) * y0 + (s3 - 2 * s2 + s) * m0
+                   + (3 * s2 - 2 * s3) * y1 + (s3 - s2) * m1)
+        lo, hi = self.support
+        return np.where((u > lo) & (u < hi), out, 0.0)
+
+
+def _samples(mask: Mask, level: int, with_slopes: bool) -> tuple[np.ndarray, np.ndarray,
+                                                                   np.ndarray | None]:
+    m = mask.arity
+    span = (mask.stop - mask.start) / (m - 1)
+    width = math.ceil(span) + 6
+    centre = width // 2
+    impulse = np.zeros((width, 1))
+    impulse[centre, 0] = 1.0
+    fine = refine(mask, impulse, levels=level, closed=True)[:, 0]
+    params = make_plan(mask, width, level, closed=True).parameters()
+    u = params - centre
+    u = (u + width / 2) % width - width / 2
+    order = np.argsort(u, kind="stable")
+
+    def apply(order_n: int) -> np.ndarray:
+        st = limit_stencil(mask, order_n, check=False)
+        out = np.zeros_like(fine)
+        for o, w in zip(st.offsets, st.as_float(), strict=True):
+            out += w * np.roll(fine, -o)
+        return out * float(m) ** (order_n * level)
+
+    values = apply(0)[order]
+    slopes = apply(1)[order] if with_slopes else None
+    return u[order], values, slopes
+
+
+@functools.lru_cache(maxsize=64)
+def _basis(mask: Mask) -> LimitBasis:
+    m = mask.arity
+    level = math.ceil(math.log(MIN_SAMPLES_PER_UNIT) / math.log(m) - 1e-12)
+    limit_stencil(mask, 0)  # raises LimitError without a continuous limit
+    try:
+        limit_stencil(mask, 1)
+        smooth = True
+    except AnalysisError:
+        smooth = False
+    u, values, slopes = _samples(mask, level, smooth)
+    # support [start/(m-1) - mu, stop/(m-1) - mu] (see subdiv.analysis.reproduction)
+    mu = float(mask.grid_shift())
+    lo, hi = mask.start / (m - 1) - mu, mask.stop / (m - 1) - mu
+    step = float(m) ** -level
+    basis = LimitBasis(float(u[0]), step, values, slopes, (lo, hi), level)
+    # measured accuracy: exact values at the next level's new points
+    u2, v2, _ = _samples(mask, level + 1, False)
+    on_old = np.abs((u2 - basis.start) / step - np.round((u2 - basis.start) / step)) < 1e-6
+    inside = (u2 > basis.start) & (u2 < u[-1])
+    pick = ~on_old & inside
+    error = float(np.max(np.abs(basis(u2[pick]) - v2[pick]))) if pick.any() else 0.0
+    return LimitBasis(basis.start, step, values, slopes, (lo, hi), level, error)
+
+
+def limit_basis(scheme: Scheme | Mask | str) -> LimitBasis:
+    """The (cached) :class:`LimitBasis` of a bound scheme with a continuous limit.
+
+    Examples
+    --------
+    >>> limit_basis("chaikin").kind, limit_basis("chaikin").support
+    ('hermite', (-1.5, 1.5))
+    """
+    return _basis(resolve_mask(scheme))
+
+
+def design_matrix(basis: LimitBasis, parameters: np.ndarray, n: int, closed: bool,
+                  boundary: str | None) -> sp.csr_matrix:
+    """Sparse ``(len(parameters), n)`` matrix ``A`` with ``A @ P = F(parameters)``.
+
+    Closed: parameters are taken modulo n. Open: the polygon is extended by the boundary
+    mode's ghost points (:func:`subdiv.fit._common.ghost_matrix`).
+
+    Examples
+    --------
+    >>> basis = limit_basis("b-spline")
+    >>> design_matrix(basis, np.array([0.0, 2.5]), 5, True, None).toarray().round(4).tolist()
+    [[0.6667, 0.1667, 0.0, 0.0, 0.1667], [0.0, 0.0208, 0.4792, 0.4792, 0.0208]]
+    """
+    t = np.asarray(parameters, dtype=np.float64)
+    lo, hi = basis.support
+    width = math.ceil(hi - lo) + 1
+    base = np.floor(t - lo).astype(np.int64)
+    rows, cols, vals = [], [], []
+    idx = np.arange(t.size)
+    for r in range(width):
+        j = base - r
+        v = basis(t - j)
+        keep = v != 0
+        rows.append(idx[keep])
+        cols.append(j[keep])
+        vals.append(v[keep])
+    row = np.concatenate(rows)
+    col = np.concatenate(cols)
+    val = np.concatenate(vals)
+    if closed:
+        return sp.csr_matrix((val, (row, col % n)), shape=(t.size, n))
+    first, last = min(0, int(col.min())), max(n - 1, int(col.max()))
+    ext = sp.csr_matrix((val, (row, col - first)), shape=(t.size, last - first + 1))
+    return (ext @ ghost_matrix(n, first, last, str(boundary))).tocsr()
+
+
+def _main() -> None:  # pragma: no cover - a report, run by hand
+    from ..catalog import names, scheme
+
+    for name in names():
+        try:
+            b = limit_basis(scheme(name))
+        except Exception as err:  # report every scheme, whatever fails
+            print(f"{name:32s} -  ({type(err).__name__}: {err})"[:110])
+            continue
+        print(f"{name:32s} level {b.level:2d}  {b.kind:8s} measured error {b.error:.2e}")
+
+
+if __name__ == "__main__":  # pragma: no cover
+    _main()
