@@ -13,8 +13,10 @@ arithmetic (at most 2000 fine points), so the reconstruction reproduces it exact
 input reconstructs to rounding (about 1e-16 relative).
 
 Closed polygons need N divisible by m per level. Open polygons: the coarse size is the n
-whose one-level refinement with the boundary mode has N points (an error says which N are
-possible).
+whose ``levels``-level refinement with the boundary mode has N points (an error says which N
+are possible); each level uses that plan's step, as :func:`subdiv.refine` does (for schemes
+with a non-zero grid shift the step depends on the level, so an open multi-level
+decomposition is not a repeated one-level one).
 
 Examples
 --------
@@ -42,8 +44,8 @@ import scipy.sparse.linalg as spla
 
 from ..errors import SubdivError
 from ..mask import Mask
-from ..matrix import subdivision_matrix
-from ..plan import make_plan
+from ..matrix import _ghost_matrix, _open_level, subdivision_matrix
+from ..plan import GHOST_MODE_CODES, RefinementPlan, make_plan
 from ..scheme import Scheme
 from ._common import (
     EXACT_MAX_POINTS,
@@ -59,7 +61,7 @@ from ._common import (
     scheme_label,
     solve_exact,
 )
-from .errors import FitDataError, FitError, IllConditionedError, TooFewPointsError
+from .errors import FitDataError, FitError, IllConditionedError
 
 __all__ = ["Decomposition", "decompose", "reconstruct"]
 
@@ -130,51 +132,66 @@ class Decomposition:
         return "\n".join(lines)
 
 
-def _coarse_size(mask: Mask, fine: int, closed: bool, boundary: str | None) -> int:
+def _find_plan(mask: Mask, fine: int, levels: int, closed: bool, boundary: str | None
+               ) -> RefinementPlan:
+    """The plan of the ``levels``-level refinement that produces ``fine`` points."""
     m = mask.arity
     if closed:
-        if fine % m or fine // m < 2:
-            raise FitDataError(f"a closed polygon of {fine} points is not the refinement of "
-                               f"any polygon by this {m}-ary scheme (need a multiple of {m})")
-        return fine // m
-    guess = fine // m
+        if fine % m**levels or fine // m**levels < 2:
+            raise FitDataError(f"a closed polygon of {fine} points is not a {levels}-level "
+                               f"refinement by this {m}-ary scheme (need a multiple of "
+                               f"{m**levels} and at least {2 * m**levels} points)")
+        return make_plan(mask, fine // m**levels, levels, closed=True)
+    guess = fine // m**levels
+    reach = 2 * (mask.stop - mask.start) + 2
     tried = {}
-    for n in range(max(2, guess - 2 * (mask.stop - mask.start) - 2), guess + 4):
+    for n in range(max(2, guess - reach), guess + reach):
         try:
-            size = make_plan(mask, n, 1, closed=False, boundary=str(boundary)).sizes[1]
+            plan = make_plan(mask, n, levels, closed=False, boundary=str(boundary))
         except SubdivError:  # too short for this scheme and mode: try the next n
             continue
-        tried[n] = size
-        if size == fine:
-            return n
-    near = ", ".join(str(s) for s in sorted(set(tried.values())))
-    raise FitDataError(f"an open polygon of {fine} points is not the one-level refinement "
+        tried[n] = plan.output_size
+        if plan.output_size == fine:
+            return plan
+    near = ", ".join(str(v) for v in sorted(set(tried.values())))
+    raise FitDataError(f"an open polygon of {fine} points is not the {levels}-level refinement "
                        f"of any polygon with boundary {boundary!r}; possible sizes near it: "
                        f"{near or 'none'}")
 
 
-def _exact_rows(mask: Mask, n: int, closed: bool, boundary: str | None
-                ) -> list[dict[int, Fraction]]:
-    """Rows of the one-level subdivision matrix in Fractions (mirrors subdiv.matrix)."""
+def _step_matrix(mask: Mask, plan: RefinementPlan, k: int) -> sp.csr_matrix:
+    """Level k -> k + 1 of the plan as a float matrix (the construction of subdiv.matrix)."""
+    n = plan.sizes[k]
+    if plan.closed:
+        return subdivision_matrix(mask, n, closed=True, levels=1)
+    level = plan.levels[k]
+    ghost = _ghost_matrix(n, level, GHOST_MODE_CODES[plan.boundary])
+    step = _open_level(mask, mask.to_numpy(), level.in_first - level.ghost_left,
+                       ghost.shape[0], level)
+    return (step @ ghost).tocsr()
+
+
+def _exact_rows(mask: Mask, plan: RefinementPlan, k: int) -> list[dict[int, Fraction]]:
+    """Rows of the level-k step in Fractions (ghost rules written out, as subdiv.plan)."""
     m = mask.arity
     coeffs = mask.to_fractions()
-    plan = make_plan(mask, n, 1, closed=closed, boundary=boundary or "reflect")
-    if closed:
-        firsts, count = 0, n * m
+    n = plan.sizes[k]
+    if plan.closed:
+        in_first, out_first, count = 0, 0, n * m
     else:
-        level = plan.levels[0]
-        firsts, count = level.out_first, level.out_count
+        level = plan.levels[k]
+        in_first, out_first, count = level.in_first, level.out_first, level.out_count
     rows = []
-    for i in range(firsts, firsts + count):
+    for i in range(out_first, out_first + count):
         row: dict[int, Fraction] = {}
         for offset, c in enumerate(coeffs):
             e = mask.start + offset
             if c == 0 or (i - e) % m:
                 continue
-            j = (i - e) // m
-            terms = [(j % n, 1)] if closed else ghost_rule(j, n, str(boundary))
-            for col, k in terms:
-                row[col] = row.get(col, 0) + k * c
+            j = (i - e) // m - in_first
+            terms = [(j % n, 1)] if plan.closed else ghost_rule(j, n, plan.boundary)
+            for col, w in terms:
+                row[col] = row.get(col, 0) + w * c
         rows.append({col: v for col, v in row.items() if v != 0})
     return rows
 
@@ -254,23 +271,20 @@ def decompose(
     if want_exact and len(current) > EXACT_MAX_POINTS:
         raise FitError(f"exact decomposition is limited to {EXACT_MAX_POINTS} points, got "
                        f"{len(current)}; pass float data (or exact=False)")
-    sizes, conds, details, detail_rms = [len(current)], [], [], []
-    for _ in range(int(levels)):
-        big = len(current)
-        n = _coarse_size(mask, big, bool(closed), mode)
-        if n < 2:
-            raise TooFewPointsError(f"{big} points cannot lose another level")
-        S = subdivision_matrix(mask, n, closed=bool(closed), levels=1,
-                               boundary=mode or "reflect")
+    plan = _find_plan(mask, len(current), int(levels), bool(closed), mode)
+    conds, details, detail_rms = [], [], []
+    for k in reversed(range(int(levels))):
+        n, big = plan.sizes[k], plan.sizes[k + 1]
+        S = _step_matrix(mask, plan, k)
         gram = (S.T @ S).tocsc()
         cond = _condition(gram)
         if not cond <= MAX_DECOMPOSE_CONDITION:
             raise IllConditionedError(
                 f"S^T S is {'singular' if cond == math.inf else 'ill-conditioned'} (condition "
                 f"number {cond:.3g}) at {big} -> {n} points: this scheme has no stable "
-                "least-squares reverse", cond)
+                "least-squares reverse here", cond)
         if want_exact:
-            rows = _exact_rows(mask, n, bool(closed), mode)
+            rows = _exact_rows(mask, plan, k)
             coarse = solve_exact(_gram_exact(rows, n), _transpose_apply(rows, n, current))
             back = apply_rows(rows, coarse)
             det = [[a - b for a, b in zip(fr, br, strict=True)]
@@ -283,10 +297,10 @@ def decompose(
             details.append(det_f)
             detail_rms.append(rms(det_f))
         conds.append(cond)
-        sizes.append(n)
         current = coarse
+    sizes = tuple(reversed(plan.sizes))
     coarse_arr = as_object_array(current) if want_exact else np.asarray(current)
-    return Decomposition(coarse_arr, tuple(details), tuple(sizes), tuple(conds),
+    return Decomposition(coarse_arr, tuple(details), sizes, tuple(conds),
                          tuple(detail_rms), bool(closed), mode, want_exact, label)
 
 
@@ -303,19 +317,18 @@ def reconstruct(scheme: Scheme | Mask | str, decomposition: Decomposition) -> np
         raise FitError("reconstruct needs the Decomposition that decompose returned")
     mask = resolve_mask(scheme)
     dec = decomposition
+    plan = make_plan(mask, dec.sizes[-1], dec.levels, closed=dec.closed,
+                     boundary=dec.boundary or "reflect")
+    if tuple(reversed(plan.sizes)) != dec.sizes:
+        raise FitError("the decomposition does not belong to this scheme (sizes "
+                       f"{dec.sizes} vs {tuple(reversed(plan.sizes))})")
     current: Any = dec.coarse
-    for n, det in zip(reversed(dec.sizes[1:]), reversed(dec.details), strict=True):
+    for k in range(dec.levels):
+        det = dec.details[dec.levels - 1 - k]
         if dec.exact:
-            rows = _exact_rows(mask, n, dec.closed, dec.boundary)
-            up = apply_rows(rows, current.tolist())
-            if len(up) != det.shape[0]:
-                raise FitError("the decomposition does not belong to this scheme")
+            up = apply_rows(_exact_rows(mask, plan, k), current.tolist())
             current = as_object_array([[a + b for a, b in zip(u, dr, strict=True)]
                                        for u, dr in zip(up, det.tolist(), strict=True)])
         else:
-            S = subdivision_matrix(mask, n, closed=dec.closed, levels=1,
-                                   boundary=dec.boundary or "reflect")
-            if S.shape[0] != det.shape[0]:
-                raise FitError("the decomposition does not belong to this scheme")
-            current = S @ np.asarray(current, dtype=float) + det
+            current = _step_matrix(mask, plan, k) @ np.asarray(current, dtype=float) + det
     return current

@@ -208,7 +208,7 @@ def parameters_for(data: np.ndarray, n_control: int, parameterization: Any,
                            f"or an array of n parameters, got {parameterization!r}")
         if parameterization == "uniform":
             count = n if closed else n - 1
-            return np.arange(n) * (span / max(count, 1)), "uniform"
+            return np.arange(n) * span / max(count, 1), "uniform"
         ring = np.vstack([data, data[:1]]) if closed else data
         seg = np.linalg.norm(np.diff(ring, axis=0), axis=1)
         zero = np.flatnonzero(seg == 0)
@@ -223,7 +223,8 @@ def parameters_for(data: np.ndarray, n_control: int, parameterization: Any,
             seg = np.sqrt(seg)
         cum = np.concatenate([[0.0], np.cumsum(seg)])
         total = cum[-1] if closed else cum[n - 1]
-        return cum[:n] * (span / total), parameterization
+        t = cum[:n] * span / total
+        return (t if closed else np.minimum(t, span)), parameterization
     try:
         t = np.array(parameterization, dtype=np.float64)
     except (TypeError, ValueError):
