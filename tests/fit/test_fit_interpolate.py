@@ -18,7 +18,7 @@ from subdiv.fit import (
     TooFewPointsError,
     interpolate,
 )
-from subdiv.plan import make_plan
+from subdiv.refinement.plan import make_plan
 
 CUBIC = subdiv.scheme("b-spline", degree=3)
 SCHEMES = [

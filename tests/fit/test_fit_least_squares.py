@@ -19,7 +19,7 @@ from subdiv.fit import (
 )
 from subdiv.fit.basis import design_matrix, limit_basis
 from subdiv.fit.least_squares import difference_matrix, parameters_for
-from subdiv.plan import make_plan
+from subdiv.refinement.plan import make_plan
 
 CUBIC = subdiv.scheme("b-spline", degree=3)
 

@@ -27,10 +27,11 @@ import numpy as np
 import scipy.sparse as sp
 import sympy
 
-from ..analysis.limit import limit_stencil
-from ..mask import Mask
-from ..refine import as_mask
-from ..scheme import Scheme
+from subdiv.analysis.limit import limit_stencil
+from subdiv.core.convert import as_mask, as_scheme
+from subdiv.core.mask import Mask
+from subdiv.core.scheme import Scheme
+
 from .errors import FitDataError, FitError, IllConditionedError, TooFewPointsError
 
 __all__ = [
@@ -60,10 +61,8 @@ def resolve_mask(scheme: Scheme | Mask | str) -> Mask:
 
 def scheme_label(scheme: Scheme | Mask | str) -> str:
     """A short name for reports: the scheme label, the catalogue name or the mask text."""
-    if isinstance(scheme, Scheme):
-        return scheme.label
-    if isinstance(scheme, str):
-        return scheme
+    if isinstance(scheme, Scheme | str):
+        return as_scheme(scheme).label
     return str(scheme)
 
 

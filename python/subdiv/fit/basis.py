@@ -17,7 +17,7 @@ exact; for the other catalogue schemes it is about 1e-8 .. 1e-13 at the default 
 Examples
 --------
 >>> import numpy as np
->>> from subdiv.catalog import scheme
+>>> from subdiv.core.catalog import scheme
 >>> basis = limit_basis(scheme("b-spline", degree=3))
 >>> basis(np.array([0.0, 0.5, 1.0])).round(6).tolist()  # 2/3, 23/48, 1/6
 [0.666667, 0.479167, 0.166667]
@@ -34,12 +34,13 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from ..analysis.errors import AnalysisError
-from ..analysis.limit import limit_stencil
-from ..mask import Mask
-from ..plan import make_plan
-from ..refine import refine
-from ..scheme import Scheme
+from subdiv.analysis.errors import AnalysisError
+from subdiv.analysis.limit import limit_stencil
+from subdiv.core.mask import Mask
+from subdiv.core.scheme import Scheme
+from subdiv.refinement.plan import make_plan
+from subdiv.refinement.refine import refine
+
 from ._common import ghost_matrix, resolve_mask
 
 __all__ = ["LimitBasis", "design_matrix", "limit_basis"]
@@ -197,7 +198,7 @@ def design_matrix(basis: LimitBasis, parameters: np.ndarray, n: int, closed: boo
 
 
 def _main() -> None:  # pragma: no cover - a report, run by hand
-    from ..catalog import names, scheme
+    from subdiv.core.catalog import names, scheme
 
     for name in names():
         try:

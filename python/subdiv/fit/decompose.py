@@ -42,11 +42,12 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from ..errors import SubdivError
-from ..mask import Mask
-from ..matrix import _ghost_matrix, _open_level, subdivision_matrix
-from ..plan import GHOST_MODE_CODES, RefinementPlan, make_plan
-from ..scheme import Scheme
+from subdiv.core.errors import SubdivError
+from subdiv.core.mask import Mask
+from subdiv.core.scheme import Scheme
+from subdiv.refinement.matrix import _ghost_matrix, _open_level, subdivision_matrix
+from subdiv.refinement.plan import GHOST_MODE_CODES, RefinementPlan, make_plan
+
 from ._common import (
     EXACT_MAX_POINTS,
     apply_rows,

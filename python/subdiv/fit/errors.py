@@ -1,17 +1,17 @@
 """Exception types of :mod:`subdiv.fit`.
 
-All are :class:`subdiv.errors.SubdivError` subclasses, so ``except SubdivError`` catches them.
+All are :class:`subdiv.core.errors.SubdivError` subclasses, so ``except SubdivError`` catches them.
 
 Examples
 --------
->>> from subdiv.errors import SubdivError
+>>> from subdiv.core.errors import SubdivError
 >>> issubclass(IllConditionedError, FitError) and issubclass(FitError, SubdivError)
 True
 """
 
 from __future__ import annotations
 
-from ..errors import InvalidPointsError, SubdivError
+from subdiv.core.errors import InvalidPointsError, SubdivError
 
 __all__ = ["FitDataError", "FitError", "IllConditionedError", "TooFewPointsError"]
 

@@ -22,7 +22,7 @@ control point ``j`` is ``sum_o w_o P_{j+o}``. Interpolation solves ``W P = Q``:
 Examples
 --------
 >>> import numpy as np
->>> from subdiv.catalog import scheme
+>>> from subdiv.core.catalog import scheme
 >>> t = np.linspace(0, 2 * np.pi, 8, endpoint=False)
 >>> circle = np.c_[np.cos(t), np.sin(t)]
 >>> fit = interpolate(scheme("b-spline", degree=3), circle)
@@ -44,8 +44,9 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from ..mask import Mask
-from ..scheme import Scheme
+from subdiv.core.mask import Mask
+from subdiv.core.scheme import Scheme
+
 from ._common import (
     EXACT_MAX_POINTS,
     apply_rows,

@@ -43,8 +43,9 @@ import scipy.optimize
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from ..mask import Mask
-from ..scheme import Scheme
+from subdiv.core.mask import Mask
+from subdiv.core.scheme import Scheme
+
 from ._common import check_boundary, float_data, resolve_mask, rms, scheme_label
 from .basis import design_matrix, limit_basis
 from .errors import FitDataError, FitError, IllConditionedError, TooFewPointsError
