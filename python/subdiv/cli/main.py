@@ -315,6 +315,7 @@ def ranges_command(name: str | None, mask_text: str | None, params: tuple[str, .
 
 # Commands defined in their own modules; they reuse the helpers above, so they are
 # registered after them.
+from subdiv.cli.fit import register as _register_fit  # noqa: E402
 from subdiv.cli.plot import register as _register_plot  # noqa: E402
 from subdiv.cli.regularity import register as _register_regularity  # noqa: E402
 from subdiv.cli.shape import register as _register_shape  # noqa: E402
@@ -324,6 +325,7 @@ _register_plot(main)
 _register_shape(main)
 _register_regularity(main)
 _register_surface(main)
+_register_fit(main)
 
 if __name__ == "__main__":  # pragma: no cover
     main()

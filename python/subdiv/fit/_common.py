@@ -73,8 +73,8 @@ def check_boundary(closed: Any, boundary: Any) -> str | None:
     if closed:
         return None
     if boundary not in FIT_BOUNDARIES:
-        raise FitError(f"boundary must be one of {', '.join(FIT_BOUNDARIES)} for an open fit, "
-                       f"got {boundary!r}")
+        raise FitError(f"boundary must be one of {', '.join(FIT_BOUNDARIES)} for an open fit "
+                       f"(--boundary), got {boundary!r}")
     return str(boundary)
 
 

@@ -219,7 +219,7 @@ def parameters_for(data: np.ndarray, n_control: int, parameterization: Any,
             raise FitDataError(
                 f"data points {i} and {j} coincide ({data[i].tolist()}): {parameterization} "
                 "parameters need distinct consecutive points; remove the repeat or use "
-                "uniform parameters (--param uniform)")
+                "uniform parameters (--parameterization uniform)")
         if parameterization == "centripetal":
             seg = np.sqrt(seg)
         cum = np.concatenate([[0.0], np.cumsum(seg)])
