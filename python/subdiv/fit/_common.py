@@ -18,6 +18,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from fractions import Fraction
@@ -86,7 +87,7 @@ def _shape_error(arr_shape: tuple[int, ...], what: str) -> FitDataError:
 def float_data(data: Any, what: str = "data") -> np.ndarray:
     """``data`` as a finite float64 (n, d) array, or :class:`FitDataError`."""
     try:
-        arr = np.array(data, dtype=np.float64)
+        arr = np.asarray(data, dtype=np.float64)  # no copy: fits never write into it
     except (TypeError, ValueError) as err:
         raise FitDataError(f"{what} must be a numeric (n, d) array: {err}") from None
     if arr.ndim != 2 or arr.shape[0] < 1 or arr.shape[1] < 1:
@@ -115,6 +116,8 @@ def _to_fraction(value: Any) -> Fraction | None:
 
 def is_exact_input(data: Any) -> bool:
     """True for data holding Fractions or sympy Rationals (and no floats)."""
+    if isinstance(data, np.ndarray) and data.dtype.kind in "biufc":
+        return False  # a numeric array cannot hold Fractions: no per-element scan
     arr = np.asarray(data, dtype=object)
     if arr.ndim != 2:
         return False
@@ -194,9 +197,11 @@ def ghost_matrix(n: int, first: int, last: int, boundary: str) -> sp.csr_matrix:
                          shape=(size, n))
 
 
+@functools.lru_cache(maxsize=128)
 def position_stencil(mask: Mask) -> tuple[tuple[int, ...], tuple[Any, ...], bool]:
     """Offsets, weights (Fractions when rational, else floats) of the limit position
-    stencil, and whether the weights are exact."""
+    stencil, and whether the weights are exact (memoised: the exact stencil and the
+    smoothness check behind it cost milliseconds)."""
     st = limit_stencil(mask, 0)
     if all(isinstance(w, sympy.Rational) for w in st.weights):
         return st.offsets, tuple(Fraction(int(w.p), int(w.q)) for w in st.weights), True

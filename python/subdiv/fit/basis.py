@@ -178,23 +178,46 @@ def design_matrix(basis: LimitBasis, parameters: np.ndarray, n: int, closed: boo
     lo, hi = basis.support
     width = math.ceil(hi - lo) + 1
     base = np.floor(t - lo).astype(np.int64)
-    rows, cols, vals = [], [], []
-    idx = np.arange(t.size)
+    # Column j = base - r sees u = t - j = lo + f + r with the same fraction f for every r,
+    # and r moves the sample index by r * m^L: one set of Hermite weights serves all r.
+    per_unit = round(1.0 / basis.step)
+    pos = (t - base - basis.start) / basis.step
+    k0 = np.floor(pos).astype(np.int64)
+    frac = pos - k0
+    last = basis.values.size - 2
+    if basis.slopes is None:
+        w_left, w_right = 1.0 - frac, frac
+    else:
+        f2 = frac * frac
+        f3 = f2 * frac
+        h00, h01 = 2 * f3 - 3 * f2 + 1, 3 * f2 - 2 * f3
+        h10, h11 = (f3 - 2 * f2 + frac) * basis.step, (f3 - f2) * basis.step
+    vals = np.empty((width, t.size))
     for r in range(width):
-        j = base - r
-        v = basis(t - j)
-        keep = v != 0
-        rows.append(idx[keep])
-        cols.append(j[keep])
-        vals.append(v[keep])
-    row = np.concatenate(rows)
-    col = np.concatenate(cols)
-    val = np.concatenate(vals)
+        k = np.clip(k0 + r * per_unit, 0, last)
+        if basis.slopes is None:
+            vals[r] = w_left * basis.values[k] + w_right * basis.values[k + 1]
+        else:
+            vals[r] = (h00 * basis.values[k] + h10 * basis.slopes[k]
+                       + h01 * basis.values[k + 1] + h11 * basis.slopes[k + 1])
+    # samples outside the support are exact zeros, so entries there are 0 (kept: a fixed
+    # width per row lets the CSR arrays be written directly)
+    col = (base[:, None] - np.arange(width)[None, :]).ravel()
+    val = vals.T.ravel()
+    indptr = np.arange(0, t.size * width + 1, width, dtype=np.int64)
     if closed:
-        return sp.csr_matrix((val, (row, col % n)), shape=(t.size, n))
-    first, last = min(0, int(col.min())), max(n - 1, int(col.max()))
-    ext = sp.csr_matrix((val, (row, col - first)), shape=(t.size, last - first + 1))
-    return (ext @ ghost_matrix(n, first, last, str(boundary))).tocsr()
+        out = sp.csr_matrix((val, col % n, indptr), shape=(t.size, n))
+        out.sum_duplicates()  # only when n < width do columns wrap onto each other
+        out.eliminate_zeros()
+        return out
+    used = col[val != 0]
+    first, end = min(0, int(used.min())), max(n - 1, int(used.max()))
+    keep = (col >= first) & (col <= end)  # columns beyond hold zero weights only
+    val = np.where(keep, val, 0.0)
+    col = np.clip(col, first, end)
+    ext = sp.csr_matrix((val, col - first, indptr), shape=(t.size, end - first + 1))
+    ext.eliminate_zeros()
+    return (ext @ ghost_matrix(n, first, end, str(boundary))).tocsr()
 
 
 def _main() -> None:  # pragma: no cover - a report, run by hand

@@ -41,6 +41,7 @@ from fractions import Fraction
 from typing import Any
 
 import numpy as np
+import scipy.fft
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
@@ -96,7 +97,7 @@ class InterpolationResult:
         open: a 1-norm estimate; ``inf`` when singular).
     min_symbol : float or None
         Minimum of ``|w(z)|`` on the unit circle (closed data; sampled at 8192 points and at
-        the n-th roots of unity), 0 for a singular symbol.
+        the n-th roots of unity, where it is the smallest eigenvalue), 0 when singular.
     residual_rms : float
         RMS distance between the limit points of ``control`` and the data (recomputed from
         the result, in floating point; exactly 0.0 for an exact solve that checked zero).
@@ -188,12 +189,12 @@ def symbol_minimum(offsets: Any, weights: Any, n: int | None = None) -> float:
 
 
 def _circulant_eigenvalues(offsets: Any, weights: Any, n: int) -> np.ndarray:
-    """Eigenvalues for modes k = 0 .. n//2 (the rfft half) of the circulant stencil matrix."""
-    k = np.arange(n // 2 + 1)
-    lam = np.zeros(k.size, dtype=complex)
+    """Eigenvalues ``sum_o w_o e^{2 pi i o k / n}`` for modes k = 0 .. n//2 (the rfft half)
+    of the circulant stencil matrix: the real FFT of its first column."""
+    column = np.zeros(n)
     for o, w in zip(offsets, weights, strict=True):
-        lam += float(w) * np.exp(2j * np.pi * ((o * k) % n) / n)
-    return lam
+        column[(-o) % n] += float(w)
+    return scipy.fft.rfft(column)
 
 
 def _min_points(offsets: tuple[int, ...], closed: bool) -> int:
@@ -276,8 +277,8 @@ def interpolate(
         raise FitError(f"exact interpolation is limited to {EXACT_MAX_POINTS} points, got {n};"
                        " pass float data (or exact=False)")
     interpolatory = offsets == (0,) and weights[0] == 1
-    # the matrix also checks that the ghost points exist (reflect: g <= n - 1)
-    matrix = stencil_matrix(offsets, weights, n, bool(closed), mode)
+    # the open matrix also checks that the ghost points exist (reflect: g <= n - 1)
+    matrix = None if closed else stencil_matrix(offsets, weights, n, False, mode)
     common = {"scheme": label, "closed": bool(closed), "boundary": mode,
               "interpolatory": interpolatory, "stencil": stencil_text}
     if interpolatory:
@@ -285,20 +286,21 @@ def interpolate(
         return InterpolationResult(control, method="identity", condition=1.0,
                                    min_symbol=1.0 if closed else None, residual_rms=0.0,
                                    exact=want_exact, **common)
-    min_sym = symbol_minimum(offsets, weights, n) if closed else None
+    min_sym = symbol_minimum(offsets, weights) if closed else None
     if rows_q is not None:
         rows = stencil_rows(offsets, weights, n, bool(closed), mode)
         return _exact(rows, matrix, rows_q, offsets, weights, n, min_sym, common)
     assert arr is not None
     if closed:
         return _closed(arr, offsets, weights, method, max_condition, min_sym, common)
+    assert matrix is not None
     return _open(arr, matrix, method, max_condition, common)
 
 
-def _exact(rows: list[dict[int, Any]], matrix: sp.csr_matrix, rows_q: list[list[Fraction]],
+def _exact(rows: list[dict[int, Any]], matrix: sp.csr_matrix | None, rows_q: list[list[Fraction]],
            offsets: Any, weights: Any, n: int, min_sym: float | None, common: dict[str, Any]
            ) -> InterpolationResult:
-    cond = _closed_condition(offsets, weights, n) if common["closed"] else \
+    cond = _closed_condition(offsets, weights, n) if matrix is None else \
         _open_condition(matrix)[0]
     solution = solve_exact(rows, rows_q)
     back = apply_rows(rows, solution)
@@ -319,6 +321,7 @@ def _closed(arr: np.ndarray, offsets: Any, weights: Any, method: str, max_condit
     lam = _circulant_eigenvalues(offsets, weights, n)
     mag = np.abs(lam)
     cond = math.inf if mag.min() == 0 else float(mag.max() / mag.min())
+    min_sym = min(float(min_sym), float(mag.min())) if min_sym is not None else None
     keep = mag >= mag.max() / max_condition
     dropped = 0
     if not keep.all():
@@ -330,10 +333,12 @@ def _closed(arr: np.ndarray, offsets: Any, weights: Any, method: str, max_condit
                 "or method='lstsq' (--lstsq) for the least-squares solution", cond)
         # rfft mode k > 0 (and k < n/2) stands for two complex modes
         dropped = int(sum(1 if k == 0 or 2 * k == n else 2 for k in np.flatnonzero(~keep)))
-    spectrum = np.fft.rfft(arr, axis=0)
+    # coordinates as contiguous rows, so each FFT runs over contiguous memory
+    spectrum = scipy.fft.rfft(np.ascontiguousarray(arr.T), axis=1, workers=-1)
     inv = np.zeros_like(lam)
     inv[keep] = 1.0 / lam[keep]
-    control = np.fft.irfft(spectrum * inv[:, None], n=n, axis=0)
+    spectrum *= inv
+    control = scipy.fft.irfft(spectrum, n=n, axis=1, workers=-1).T
     residual = _apply_circulant(control, offsets, weights) - arr
     return InterpolationResult(control, method="fft" if dropped == 0 else "lstsq",
                                condition=cond, min_symbol=min_sym, residual_rms=rms(residual),
@@ -341,9 +346,14 @@ def _closed(arr: np.ndarray, offsets: Any, weights: Any, method: str, max_condit
 
 
 def _apply_circulant(points: np.ndarray, offsets: Any, weights: Any) -> np.ndarray:
+    """``out_j = sum_o w_o P_{(j + o) mod n}`` with slices (no rolled copies)."""
+    n = points.shape[0]
     out = np.zeros_like(points)
     for o, w in zip(offsets, weights, strict=True):
-        out += float(w) * np.roll(points, -o, axis=0)
+        k = o % n
+        out[: n - k] += float(w) * points[k:]
+        if k:
+            out[n - k:] += float(w) * points[:k]
     return out
 
 
