@@ -23,6 +23,7 @@ import time
 from collections.abc import Callable
 
 import numpy as np
+import scipy.fft
 import scipy.interpolate as si
 
 import subdiv
@@ -64,10 +65,15 @@ def main(argv: list[str] | None = None) -> int:
     ring = np.vstack([closed_data, closed_data[:1]])
     t_scipy_interp = best_time(
         lambda: si.make_interp_spline(knots, ring, k=3, bc_type="periodic"), repeat)
+    rows = np.ascontiguousarray(closed_data.T)
+    t_fft = best_time(lambda: scipy.fft.irfft(scipy.fft.rfft(rows, axis=1, workers=-1), n=n,
+                                              axis=1, workers=-1), repeat)
     ratio = t_interp / t_refine
     print(f"closed interpolation      {t_interp * 1e3:9.1f} ms")
     print(f"  one refine level        {t_refine * 1e3:9.1f} ms   interpolation/refine "
           f"{ratio:5.2f}x (target <= 5x: {'met' if ratio <= 5 else 'NOT met'})")
+    print(f"  of which FFT + inverse  {t_fft * 1e3:9.1f} ms   (the floor of an FFT solve: "
+          f"{t_fft / t_refine:.1f}x the refine level)")
     print(f"  scipy periodic spline   {t_scipy_interp * 1e3:9.1f} ms   scipy/ours "
           f"{t_scipy_interp / t_interp:5.2f}x")
 

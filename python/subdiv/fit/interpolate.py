@@ -35,6 +35,7 @@ True
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -179,12 +180,17 @@ def symbol_minimum(offsets: Any, weights: Any, n: int | None = None) -> float:
     >>> round(symbol_minimum([-1, 0, 1], [1 / 6, 2 / 3, 1 / 6]), 12)  # B-spline: 1/3 at -1
     0.333333333333
     """
-    offs = np.asarray(offsets, dtype=float)
-    w = np.asarray([float(x) for x in weights])
+    return _symbol_minimum(tuple(int(o) for o in offsets), tuple(float(x) for x in weights),
+                           n)
+
+
+@functools.lru_cache(maxsize=256)
+def _symbol_minimum(offsets: tuple[int, ...], weights: tuple[float, ...], n: int | None
+                    ) -> float:
     theta = np.linspace(0.0, 2 * np.pi, SYMBOL_SAMPLES, endpoint=False)
     if n is not None:
         theta = np.concatenate([theta, 2 * np.pi * np.arange(n) / n])
-    values = np.exp(1j * np.outer(theta, offs)) @ w
+    values = np.exp(1j * np.outer(theta, np.asarray(offsets, dtype=float))) @ np.asarray(weights)
     return float(np.min(np.abs(values)))
 
 
