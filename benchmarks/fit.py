@@ -51,6 +51,7 @@ def main(argv: list[str] | None = None) -> int:
     repeat = 1 if smoke else 3
     cubic = subdiv.scheme("b-spline", degree=3)
     limit_basis(cubic)  # one-off sampling of the basis (cached), not part of the timings
+    interpolate(cubic, np.eye(8, 2))  # and the memoised stencil and symbol minimum
     rng = np.random.default_rng(0)
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"# {n:,} data points, best of {repeat}; cubic B-spline; {os.cpu_count()} cores, "

@@ -11,8 +11,8 @@ derivatives) when the limit is C^1, and linearly otherwise.
 Accuracy. ``LimitBasis.error`` is measured, not assumed: the largest difference between the
 interpolant and the exact values at the points of level L + 1 that are not points of level
 L. For the cubic B-spline (piecewise cubic with knots at the integers) the interpolant is
-exact; for the other catalogue schemes it is about 1e-8 .. 1e-13 at the default level
-(``python -m subdiv.fit.basis`` prints it for every catalogue default).
+exact (1.1e-16); for the other catalogue schemes with default parameters it lies between
+2e-12 and 5e-8 at the default level (``python -m subdiv.fit.basis`` prints it for each).
 
 Examples
 --------
