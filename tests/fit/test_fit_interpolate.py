@@ -208,3 +208,51 @@ def test_result_objects() -> None:
         "1/6", "2/3", "1/6"]
     with pytest.raises(AttributeError):
         fit.method = "x"  # type: ignore[misc]
+
+
+RECURSIVE_SCHEMES = [
+    subdiv.scheme("b-spline", degree=3),
+    subdiv.scheme("b-spline", degree=7),
+    subdiv.scheme("chaikin"),
+    subdiv.scheme("wang-li-2018", t="1/4"),   # asymmetric stencil, roots far from 1
+    subdiv.scheme("wang-li-2018", t="3/2"),   # complex roots, every offset negative
+    subdiv.scheme("cao-tan-2013", v="2"),     # complex roots
+]
+
+
+@pytest.mark.parametrize("scheme", RECURSIVE_SCHEMES, ids=lambda s: s.label)
+def test_recursive_filter_solve_equals_a_dense_fft_solve(scheme) -> None:
+    n = 5003  # above RECURSIVE_MIN_POINTS, odd, prime
+    q = np.random.default_rng(11).standard_normal((n, 2))
+    fit = interpolate(scheme, q)
+    assert fit.method == "recursive"
+    st = limit_stencil(scheme, 0)
+    column = np.zeros(n)
+    for o, w in zip(st.offsets, st.weights, strict=True):
+        column[(-o) % n] += float(w)  # first column of the circulant matrix
+    eig = np.fft.fft(column)
+    ref = np.real(np.fft.ifft(np.fft.fft(q, axis=0) / eig[:, None], axis=0))
+    assert np.max(np.abs(fit.control - ref)) < 1e-11
+    assert fit.condition == pytest.approx(np.abs(eig).max() / np.abs(eig).min(), rel=1e-12)
+
+
+@pytest.mark.parametrize("scheme", RECURSIVE_SCHEMES, ids=lambda s: s.label)
+def test_condition_number_above_the_full_spectrum_limit(scheme) -> None:
+    from subdiv.fit.interpolate import (
+        FULL_SPECTRUM_MAX,
+        _circulant_eigenvalues,
+        _extreme_eigenvalues,
+    )
+
+    st = limit_stencil(scheme, 0)
+    for n in (FULL_SPECTRUM_MAX + 1, 200_003):
+        mag = np.abs(_circulant_eigenvalues(st.offsets, st.weights, n))
+        low, high = _extreme_eigenvalues(st.offsets, st.weights, n)
+        assert low == pytest.approx(mag.min(), rel=1e-12)
+        assert high == pytest.approx(mag.max(), rel=1e-12)
+
+
+def test_large_ill_conditioned_closed_system_is_refused_too() -> None:
+    with pytest.raises(IllConditionedError):
+        interpolate(CUBIC, np.random.default_rng(0).standard_normal((5000, 2)),
+                    max_condition=2.5)

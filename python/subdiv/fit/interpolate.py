@@ -6,9 +6,14 @@ control point ``j`` is ``sum_o w_o P_{j+o}``. Interpolation solves ``W P = Q``:
 
 * closed data: ``W`` is circulant, diagonalised by the DFT, with eigenvalues
   ``w(e^{2 pi i k / n}) = sum_o w_o e^{2 pi i o k / n}`` (the stencil's symbol at the n-th
-  roots of unity). The solve is one real FFT per coordinate, O(n log n). The condition
-  number is ``max |w| / min |w|`` over those roots; where the symbol vanishes on the unit
-  circle the system is singular for the n that hit the zero and ill-conditioned near it;
+  roots of unity). The condition number is ``max |w| / min |w|`` over those roots; where the
+  symbol vanishes on the unit circle the system is singular for the n that hit the zero and
+  ill-conditioned near it. The solve is one real FFT per coordinate and its inverse,
+  O(n log n) (``method="fft"``); from 4096 points on, a well-conditioned system is instead
+  solved in O(n) by factoring the symbol into first-order factors and running each as a
+  periodic recursive filter (``method="recursive"``; the recursive-filter interpolation of
+  Unser, Aldroubi and Eden 1991, for any stencil), with the FFT as the fallback when a root
+  lies near the unit circle or the residual check fails;
 * open data: ``W`` is banded, with the boundary mode's ghost points folded into the first
   and last rows (see :mod:`subdiv.fit._common`); a sparse LU (``scipy.sparse.linalg.splu``)
   solves it, and the 1-norm condition number is estimated with
@@ -43,6 +48,7 @@ from typing import Any
 
 import numpy as np
 import scipy.fft
+import scipy.signal
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
@@ -75,6 +81,13 @@ DEFAULT_MAX_CONDITION = 1e10
 SYMBOL_SAMPLES = 8192
 """Points of the unit circle at which :func:`symbol_minimum` samples the stencil symbol."""
 
+FULL_SPECTRUM_MAX = 65536
+"""Up to this n the condition number uses every eigenvalue (see _extreme_eigenvalues)."""
+
+RECURSIVE_MIN_POINTS = 4096
+"""From this n on, well-conditioned closed systems are solved by recursive filters (O(n));
+below, and for ill-conditioned symbols, by the FFT."""
+
 
 @dataclass(frozen=True, eq=False)
 class InterpolationResult:
@@ -91,11 +104,12 @@ class InterpolationResult:
     boundary : str or None
         Ghost rule for open data (None when closed).
     method : str
-        ``"identity"`` (interpolatory scheme), ``"fft"``, ``"banded"``, ``"exact"`` or
-        ``"lstsq"`` (the least-squares fallback of an ill-conditioned system).
+        ``"identity"`` (interpolatory scheme), ``"fft"``, ``"recursive"``, ``"banded"``,
+        ``"exact"`` or ``"lstsq"`` (the least-squares fallback of an ill-conditioned system).
     condition : float
-        Condition number of the interpolation matrix (closed: exact from the symbol, 2-norm;
-        open: a 1-norm estimate; ``inf`` when singular).
+        Condition number of the interpolation matrix (closed: 2-norm, from its eigenvalues,
+        see ``_extreme_eigenvalues`` above 65536 points; open: a 1-norm estimate; ``inf``
+        when singular).
     min_symbol : float or None
         Minimum of ``|w(z)|`` on the unit circle (closed data; sampled at 8192 points and at
         the n-th roots of unity, where it is the smallest eigenvalue), 0 when singular.
@@ -195,12 +209,19 @@ def _symbol_minimum(offsets: tuple[int, ...], weights: tuple[float, ...], n: int
 
 
 def _circulant_eigenvalues(offsets: Any, weights: Any, n: int) -> np.ndarray:
-    """Eigenvalues ``sum_o w_o e^{2 pi i o k / n}`` for modes k = 0 .. n//2 (the rfft half)
-    of the circulant stencil matrix: the real FFT of its first column."""
-    column = np.zeros(n)
+    """Eigenvalues ``sum_o w_o e^{2 pi i o k / n}`` of the circulant stencil matrix for the
+    modes k = 0 .. n//2 (the rfft half), summed offset by offset."""
+    theta = (2 * np.pi / n) * np.arange(n // 2 + 1)
+    real = np.zeros(theta.size)
+    imag = np.zeros(theta.size)
     for o, w in zip(offsets, weights, strict=True):
-        column[(-o) % n] += float(w)
-    return scipy.fft.rfft(column)
+        if o == 0:
+            real += float(w)
+            continue
+        angle = ((o * np.arange(n // 2 + 1)) % n) * (2 * np.pi / n)  # exact reduction mod n
+        real += float(w) * np.cos(angle)
+        imag += float(w) * np.sin(angle)
+    return real + 1j * imag
 
 
 def _min_points(offsets: tuple[int, ...], closed: bool) -> int:
@@ -321,45 +342,159 @@ def _closed_condition(offsets: Any, weights: Any, n: int) -> float:
     return math.inf if mag.min() == 0 else float(mag.max() / mag.min())
 
 
+def _extreme_eigenvalues(offsets: Any, weights: Any, n: int) -> tuple[float, float]:
+    """(min, max) of |eigenvalue| over the n-th roots of unity.
+
+    Up to ``FULL_SPECTRUM_MAX`` points every eigenvalue is computed. Above, the symbol is
+    sampled at 8192 points and evaluated exactly at the roots of unity within one sample
+    spacing of each sampled local minimum and maximum: a symbol of a few taps is resolved
+    by 8192 samples, so the extremes over the roots lie there.
+    """
+    if n <= FULL_SPECTRUM_MAX:
+        mag = np.abs(_circulant_eigenvalues(offsets, weights, n))
+        return float(mag.min()), float(mag.max())
+    offs = np.asarray(offsets, dtype=np.int64)
+    w = np.asarray([float(x) for x in weights])
+    size = SYMBOL_SAMPLES
+    extrema = _sampled_extrema(tuple(int(o) for o in offs), tuple(w.tolist()))
+    span = n // size + 2
+    ks = (np.round(extrema * (n / size)).astype(np.int64)[:, None]
+          + np.arange(-span, span + 1)[None, :]).ravel() % n
+    ks = np.unique(ks)
+    angle = ((ks[:, None] * offs[None, :]) % n) * (2 * np.pi / n)
+    values = np.abs(np.exp(1j * angle) @ w)
+    return float(values.min()), float(values.max())
+
+
+@functools.lru_cache(maxsize=256)
+def _sampled_extrema(offsets: tuple[int, ...], weights: tuple[float, ...]) -> np.ndarray:
+    """Indices of the local minima and maxima of |symbol| at 8192 points of the circle."""
+    theta = 2 * np.pi * np.arange(SYMBOL_SAMPLES) / SYMBOL_SAMPLES
+    mag = np.abs(np.exp(1j * np.outer(theta, np.asarray(offsets, dtype=float)))
+                 @ np.asarray(weights))
+    left, right = np.roll(mag, 1), np.roll(mag, -1)
+    found = np.flatnonzero(((mag <= left) & (mag <= right)) | ((mag >= left) & (mag >= right)))
+    found.flags.writeable = False
+    return found
+
+
+def _recursive_closed(rows: np.ndarray, offsets: Any, weights: Any
+                      ) -> tuple[np.ndarray, int] | None:
+    """Solve the circulant system by first-order recursive filters, O(n) per root.
+
+    With E the shift (E P)_j = P_{j+1}, W = sum_o w_o E^o = E^omin p(E) and
+    p(E) = lead * prod (E - rho). Each factor (E - rho) y = x is a stable recursion: forward
+    ``y_{j+1} = rho y_j + x_j`` for |rho| < 1, backward ``y_j = (y_{j+1} - x_j) / rho`` for
+    |rho| > 1 (scipy.signal.lfilter), started from its exact periodic value, a geometric sum
+    cut where its terms fall below 1e-18 of the first. Returns ``(x, shift)`` with
+    ``P_j = x[:, (j - shift) mod n]``, or None when a root lies too close to the unit circle
+    (|1 - |rho|| < 0.1) for the sums to be short.
+    """
+    n = rows.shape[1]
+    omin = int(min(offsets))
+    poly = np.zeros(int(max(offsets)) - omin + 1)
+    for o, w in zip(offsets, weights, strict=True):
+        poly[int(o) - omin] += float(w)
+    roots = np.roots(poly[::-1])
+    if np.any(np.abs(1 - np.abs(roots)) < 0.1):
+        return None
+    if np.all(roots.imag == 0):
+        roots = roots.real
+    x = rows if roots.dtype == rows.dtype else rows.astype(roots.dtype)
+    shift = omin
+    for rho in roots:
+        r = rho if abs(rho) < 1 else 1 / rho
+        decay = math.log(abs(r)) if abs(r) > 1e-300 else -700.0
+        terms = min(n, math.ceil(math.log(1e-18) / decay) + 1)
+        powers = r ** np.arange(terms)
+        if abs(rho) < 1:
+            # y_0 = sum_k rho^k x_{-1-k} / (1 - rho^n); the filter returns z_j = y_{j+1}
+            start = (x[:, (-1 - np.arange(terms)) % n] @ powers) / (1 - r**n)
+            x = scipy.signal.lfilter([1.0], [1.0, -r], x, axis=1, zi=(r * start)[:, None])[0]
+            shift += 1
+        else:
+            # s = 1/rho: y_j = s y_{j+1} - s x_j, run backwards from
+            # y_0 = -s sum_k s^k x_k / (1 - s^n) (the value after y_{n-1})
+            start = -r * (x[:, np.arange(terms) % n] @ powers) / (1 - r**n)
+            back = scipy.signal.lfilter([-r], [1.0, -r], x[:, ::-1], axis=1,
+                                        zi=(r * start)[:, None])[0]
+            x = back[:, ::-1]
+    x = x.real if np.iscomplexobj(x) else x
+    return x / poly[-1], shift
+
+
 def _closed(arr: np.ndarray, offsets: Any, weights: Any, method: str, max_condition: float,
             min_sym: float | None, common: dict[str, Any]) -> InterpolationResult:
     n = arr.shape[0]
+    low, high = _extreme_eigenvalues(offsets, weights, n)
+    cond = math.inf if low == 0 else high / low
+    min_sym = min(float(min_sym), low) if min_sym is not None else None
+    # coordinates as contiguous rows, so each pass and the check run over contiguous memory
+    rows = np.ascontiguousarray(arr.T)
+    scale = float(np.sqrt(np.einsum("ij,ij->", rows, rows) / n))
+    if cond <= max_condition and n >= RECURSIVE_MIN_POINTS:
+        found = _recursive_closed(rows, offsets, weights)
+        if found is not None:
+            solved, shift = found
+            residual_rms = _residual_rms(solved, shift, rows, offsets, weights)
+            # np.roots of a long stencil can lose digits: the check decides, not the hope
+            if residual_rms <= 1e-10 * max(scale, 1e-300):
+                return _closed_result(solved, shift, "recursive", cond, min_sym,
+                                      residual_rms, 0, common)
     lam = _circulant_eigenvalues(offsets, weights, n)
     mag = np.abs(lam)
-    cond = math.inf if mag.min() == 0 else float(mag.max() / mag.min())
-    min_sym = min(float(min_sym), float(mag.min())) if min_sym is not None else None
     keep = mag >= mag.max() / max_condition
     dropped = 0
     if not keep.all():
         if method == "solve":
             state = "singular" if cond == math.inf else "ill-conditioned"
             raise IllConditionedError(
-                f"the closed interpolation system is {state} (condition number {cond:.3g}, "
-                f"min |symbol| on the unit circle {min_sym:.3g}) for n = {n}; use another n, "
-                "or method='lstsq' (--lstsq) for the least-squares solution", cond)
+                f"the closed interpolation system is {state} (condition number "
+                f"{cond:.3g}, min |symbol| on the unit circle {min_sym:.3g}) for n = {n}; "
+                "use another n, or method='lstsq' (--lstsq) for the least-squares "
+                "solution", cond)
         # rfft mode k > 0 (and k < n/2) stands for two complex modes
         dropped = int(sum(1 if k == 0 or 2 * k == n else 2 for k in np.flatnonzero(~keep)))
-    # coordinates as contiguous rows, so each FFT runs over contiguous memory
-    spectrum = scipy.fft.rfft(np.ascontiguousarray(arr.T), axis=1, workers=-1)
+    spectrum = scipy.fft.rfft(rows, axis=1, workers=-1)
     inv = np.zeros_like(lam)
     inv[keep] = 1.0 / lam[keep]
     spectrum *= inv
-    control = scipy.fft.irfft(spectrum, n=n, axis=1, workers=-1).T
-    residual = _apply_circulant(control, offsets, weights) - arr
-    return InterpolationResult(control, method="fft" if dropped == 0 else "lstsq",
-                               condition=cond, min_symbol=min_sym, residual_rms=rms(residual),
-                               exact=False, dropped_modes=dropped, **common)
+    solved = scipy.fft.irfft(spectrum, n=n, axis=1, workers=-1)
+    residual_rms = _residual_rms(solved, 0, rows, offsets, weights)
+    return _closed_result(solved, 0, "fft" if dropped == 0 else "lstsq", cond, min_sym,
+                          residual_rms, dropped, common)
 
 
-def _apply_circulant(points: np.ndarray, offsets: Any, weights: Any) -> np.ndarray:
-    """``out_j = sum_o w_o P_{(j + o) mod n}`` with slices (no rolled copies)."""
-    n = points.shape[0]
-    out = np.zeros_like(points)
+def _residual_rms(solved: np.ndarray, shift: int, rows: np.ndarray, offsets: Any,
+                  weights: Any) -> float:
+    """RMS of ``W P - Q`` with ``P_j = solved[:, j - shift]``, recomputed from the result."""
+    residual = _apply_circulant(solved, [o - shift for o in offsets], weights)
+    residual -= rows
+    return float(np.sqrt(np.einsum("ij,ij->", residual, residual) / rows.shape[1]))
+
+
+def _closed_result(solved: np.ndarray, shift: int, used: str, cond: float,
+                   min_sym: float | None, residual_rms: float, dropped: int,
+                   common: dict[str, Any]) -> InterpolationResult:
+    d, n = solved.shape
+    control = np.empty((n, d))
+    k = shift % n
+    control[k:] = solved[:, : n - k].T
+    control[:k] = solved[:, n - k:].T
+    return InterpolationResult(control, method=used, condition=cond, min_symbol=min_sym,
+                               residual_rms=residual_rms, exact=False,
+                               dropped_modes=dropped, **common)
+
+
+def _apply_circulant(rows: np.ndarray, offsets: Any, weights: Any) -> np.ndarray:
+    """``out[:, j] = sum_o w_o rows[:, (j + o) mod n]`` with slices (no rolled copies)."""
+    n = rows.shape[1]
+    out = np.zeros_like(rows)
     for o, w in zip(offsets, weights, strict=True):
         k = o % n
-        out[: n - k] += float(w) * points[k:]
+        out[:, : n - k] += float(w) * rows[:, k:]
         if k:
-            out[n - k:] += float(w) * points[:k]
+            out[:, n - k:] += float(w) * rows[:, :k]
     return out
 
 
