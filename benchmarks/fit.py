@@ -2,9 +2,10 @@
 
 Cases (10^6 data points; ``--smoke``: 10^4, in seconds):
 
-1. closed interpolation (cubic B-spline, FFT) vs one ``subdiv.refine`` level of the same
-   polygon, and vs scipy's periodic interpolating spline (``make_interp_spline``);
-   target: interpolation within 5x of the refine level;
+1. closed interpolation (cubic B-spline; recursive filters at this size) vs one
+   ``subdiv.refine`` level of the same polygon, and vs scipy's periodic interpolating spline
+   (``make_interp_spline``); target: interpolation within 5x of the refine level; the time
+   of a bare FFT and inverse of the data is printed as the floor of an FFT solve;
 2. least squares of a noisy helix, 10^6 points to 10^4 control points (open, smoothing on
    second differences) vs ``scipy.interpolate.splprep`` with the same number of fixed
    uniform knots (``task=-1``, no smoothing: scipy's own least-squares spline); target < 5 s;
@@ -61,6 +62,7 @@ def main(argv: list[str] | None = None) -> int:
     t = np.linspace(0, 2 * np.pi, n, endpoint=False)
     closed_data = np.c_[np.cos(t) + 0.2 * np.cos(7 * t), np.sin(t), 0.1 * np.sin(3 * t)]
     t_interp = best_time(lambda: interpolate(cubic, closed_data), repeat)
+    method = interpolate(cubic, closed_data).method
     t_refine = best_time(lambda: subdiv.refine(cubic, closed_data, levels=1), repeat)
     knots = np.arange(n + 1, dtype=float)
     ring = np.vstack([closed_data, closed_data[:1]])
@@ -70,10 +72,10 @@ def main(argv: list[str] | None = None) -> int:
     t_fft = best_time(lambda: scipy.fft.irfft(scipy.fft.rfft(rows, axis=1, workers=-1), n=n,
                                               axis=1, workers=-1), repeat)
     ratio = t_interp / t_refine
-    print(f"closed interpolation      {t_interp * 1e3:9.1f} ms")
+    print(f"closed interpolation      {t_interp * 1e3:9.1f} ms   (method {method})")
     print(f"  one refine level        {t_refine * 1e3:9.1f} ms   interpolation/refine "
           f"{ratio:5.2f}x (target <= 5x: {'met' if ratio <= 5 else 'NOT met'})")
-    print(f"  of which FFT + inverse  {t_fft * 1e3:9.1f} ms   (the floor of an FFT solve: "
+    print(f"  an FFT + inverse alone  {t_fft * 1e3:9.1f} ms   (the floor of an FFT solve: "
           f"{t_fft / t_refine:.1f}x the refine level)")
     print(f"  scipy periodic spline   {t_scipy_interp * 1e3:9.1f} ms   scipy/ours "
           f"{t_scipy_interp / t_interp:5.2f}x")

@@ -13,7 +13,7 @@ SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "fit.py"
 def test_fit_benchmark_smoke() -> None:
     out = subprocess.run([sys.executable, str(SCRIPT), "--smoke"], capture_output=True,
                          text=True, timeout=300, check=True).stdout
-    assert re.search(r"closed interpolation\s+[\d.]+ ms", out), out
+    assert re.search(r"closed interpolation\s+[\d.]+ ms   \(method (fft|recursive)\)", out), out
     assert re.search(r"interpolation/refine\s+[\d.]+x \(target <= 5x: (met|NOT met)\)", out)
     assert re.search(r"scipy/ours\s+[\d.]+x", out)
     assert re.search(r"least squares 10,000 -> 100\s+[\d.]+ s\s+\(target < 5 s: (met|NOT met)\)",

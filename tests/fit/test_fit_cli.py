@@ -12,6 +12,7 @@ from click.testing import CliRunner
 import subdiv
 from subdiv.analysis.limit import limit_points
 from subdiv.cli.main import main
+from subdiv.fit import least_squares
 from subdiv.io.points import read_points
 
 
@@ -63,8 +64,8 @@ def test_least_squares_and_gcv(data_file, tmp_path) -> None:
     report = json.loads(r.stdout)
     assert report["n_control"] == 15 and report["order"] == 3
     assert report["parameterization"] == "chord" and report["smoothing"] == 0.01
-    lib = subdiv.fit.least_squares("b-spline", read_points(data_file), 15, smoothing=0.01,
-                                   order=3, parameterization="chord")
+    lib = least_squares("b-spline", read_points(data_file), 15, smoothing=0.01,
+                        order=3, parameterization="chord")
     assert np.allclose(read_points(out), lib.control)
     r = run("fit", "b-spline", "-i", str(data_file), "-o", str(out), "--control", "20",
             "--smoothing", "gcv")
