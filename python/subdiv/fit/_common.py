@@ -296,7 +296,8 @@ def apply_rows(rows: list[dict[int, Any]], points: Sequence[Sequence[Any]]) -> l
 
 def stencil_matrix(offsets: Sequence[int], weights: Sequence[Any], n: int, closed: bool,
                    boundary: str | None) -> sp.csr_matrix:
-    """The float ``(n, n)`` matrix of :func:`stencil_rows`, built without Python loops over n."""
+    """The float ``(n, n)`` matrix of :func:`stencil_rows`, built without Python loops over n
+    (only the few entries that reach a ghost point are expanded one by one)."""
     offs = np.asarray(offsets, dtype=np.int64)
     w = np.asarray([float(x) for x in weights])
     rows = np.repeat(np.arange(n), offs.size)
@@ -304,9 +305,19 @@ def stencil_matrix(offsets: Sequence[int], weights: Sequence[Any], n: int, close
     vals = np.tile(w, n)
     if closed:
         return sp.csr_matrix((vals, (rows, cols % n)), shape=(n, n))
-    first, last = min(0, int(offs.min())), max(n - 1, n - 1 + int(offs.max()))
-    ext = sp.csr_matrix((vals, (rows, cols - first)), shape=(n, last - first + 1))
-    return (ext @ ghost_matrix(n, first, last, str(boundary))).tocsr()
+    ghost = (cols < 0) | (cols >= n)
+    extra_r, extra_c, extra_v = [], [], []
+    for r, c, v in zip(rows[ghost].tolist(), cols[ghost].tolist(), vals[ghost].tolist(),
+                       strict=True):
+        for col, k in ghost_rule(c, n, str(boundary)):
+            extra_r.append(r)
+            extra_c.append(col)
+            extra_v.append(k * v)
+    keep = ~ghost
+    return sp.csr_matrix((np.concatenate([vals[keep], extra_v]),
+                          (np.concatenate([rows[keep], extra_r]).astype(np.int64),
+                           np.concatenate([cols[keep], extra_c]).astype(np.int64))),
+                         shape=(n, n))
 
 
 def rows_to_sparse(rows: list[dict[int, Any]], ncols: int) -> sp.csr_matrix:

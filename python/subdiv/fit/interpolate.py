@@ -15,9 +15,8 @@ control point ``j`` is ``sum_o w_o P_{j+o}``. Interpolation solves ``W P = Q``:
   Unser, Aldroubi and Eden 1991, for any stencil), with the FFT as the fallback when a root
   lies near the unit circle or the residual check fails;
 * open data: ``W`` is banded, with the boundary mode's ghost points folded into the first
-  and last rows (see :mod:`subdiv.fit._common`); a sparse LU (``scipy.sparse.linalg.splu``)
-  solves it, and the 1-norm condition number is estimated with
-  ``scipy.sparse.linalg.onenormest``;
+  and last rows (see :mod:`subdiv.fit._common`); LAPACK's banded LU (``dgbtrf``/``dgbtrs``)
+  solves it in O(n), and ``onenormest`` estimates its 1-norm condition number;
 * interpolatory schemes: the stencil is computed, found to be the identity, and the control
   points are the data;
 * exact data (Fractions or sympy Rationals, or ``exact=True``) with a rational scheme:
@@ -48,6 +47,7 @@ from typing import Any
 
 import numpy as np
 import scipy.fft
+import scipy.linalg.lapack
 import scipy.signal
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
@@ -499,22 +499,40 @@ def _apply_circulant(rows: np.ndarray, offsets: Any, weights: Any) -> np.ndarray
 
 
 def _open_condition(matrix: sp.spmatrix) -> tuple[float, Any]:
-    """(1-norm condition estimate, LU factor or None when singular)."""
-    csc = sp.csc_matrix(matrix)
-    try:
-        lu = spla.splu(csc)
-    except RuntimeError:  # "Factor is exactly singular"
+    """(1-norm condition estimate, LU factor or None when singular) of a banded matrix.
+
+    LAPACK's banded LU (``dgbtrf``) with partial pivoting, O(n b^2) for bandwidth b, and
+    ``scipy.sparse.linalg.onenormest`` of the inverse through the factor.
+    """
+    coo = sp.coo_matrix(matrix)
+    n = coo.shape[0]
+    lower = max(0, int((coo.row - coo.col).max()))
+    upper = max(0, int((coo.col - coo.row).max()))
+    band = np.zeros((2 * lower + upper + 1, n), order="F")  # LAPACK layout: no copies
+    np.add.at(band, (lower + upper + coo.row - coo.col, coo.col), coo.data)
+    lu, piv, info = scipy.linalg.lapack.dgbtrf(band, lower, upper)
+    if info > 0:  # an exactly zero pivot
         return math.inf, None
-    n = csc.shape[0]
+    factor = (lu, piv, lower, upper)
+    anorm = float(abs(sp.csc_matrix(matrix)).sum(axis=0).max())
     if n <= 4:
-        inv_norm = float(np.abs(lu.solve(np.eye(n))).sum(axis=0).max())
-    else:
-        inv = spla.LinearOperator((n, n), matvec=lu.solve, rmatvec=lambda b: lu.solve(b, "T"),
-                                  dtype=float)
-        inv_norm = float(spla.onenormest(inv))
-    norm = float(abs(csc).sum(axis=0).max())
-    cond = norm * inv_norm
-    return (cond if math.isfinite(cond) else math.inf), lu
+        inv_norm = float(np.abs(_banded_solve(factor, np.eye(n))).sum(axis=0).max())
+    else:  # (LAPACK's dgbcon through scipy took seconds per 10^5 rows here: not used)
+        inv = spla.LinearOperator(
+            (n, n), dtype=float,
+            matvec=lambda b: _banded_solve(factor, b.reshape(n, -1)).ravel(),
+            rmatvec=lambda b: _banded_solve(factor, b.reshape(n, -1), trans=1).ravel())
+        inv_norm = float(spla.onenormest(inv, t=1, itmax=3))  # at most 6 O(n) solves
+    cond = anorm * inv_norm
+    return (cond if math.isfinite(cond) else math.inf), factor
+
+
+def _banded_solve(factor: Any, rhs: np.ndarray, trans: int = 0) -> np.ndarray:
+    lu, piv, lower, upper = factor
+    x, info = scipy.linalg.lapack.dgbtrs(lu, lower, upper, rhs, piv, trans=trans)
+    if info != 0:  # pragma: no cover - dgbtrs fails only on bad arguments
+        raise FitError(f"internal error: LAPACK dgbtrs returned {info}")
+    return x
 
 
 def _open(arr: np.ndarray, matrix: sp.csr_matrix, method: str, max_condition: float,
@@ -532,7 +550,7 @@ def _open(arr: np.ndarray, matrix: sp.csr_matrix, method: str, max_condition: fl
             for k in range(arr.shape[1])])
         used = "lstsq"
     else:
-        control = lu.solve(arr)
+        control = _banded_solve(lu, arr)
         used = "banded"
     residual = matrix @ control - arr
     return InterpolationResult(control, method=used, condition=cond, min_symbol=None,
