@@ -43,7 +43,6 @@ def register(main: click.Group) -> None:
     from subdiv.cli.options import (
         _one_line_errors,
         _polygon_end_options,
-        _polygon_input_option,
         _scheme_options,
         resolve_scheme,
     )
@@ -51,7 +50,9 @@ def register(main: click.Group) -> None:
 
     @main.command("fit")
     @_scheme_options
-    @_polygon_input_option
+    @click.option("-i", "--input", "input_path", required=True, metavar="FILE",
+                  help="Data points (.csv, .tsv, .json, .npy, or - for stdin), read as by "
+                       "refine.")
     @click.option("-o", "--output", "output_path", required=True, metavar="FILE",
                   help="Control points to write (.csv, .tsv, .json, .npy, .svg, or -).")
     @click.option("--interpolate", "interpolate_flag", is_flag=True,
