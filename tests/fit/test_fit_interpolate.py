@@ -256,3 +256,34 @@ def test_large_ill_conditioned_closed_system_is_refused_too() -> None:
     with pytest.raises(IllConditionedError):
         interpolate(CUBIC, np.random.default_rng(0).standard_normal((5000, 2)),
                     max_condition=2.5)
+
+
+def test_open_refusal_and_least_squares_fallback() -> None:
+    q = np.random.default_rng(8).standard_normal((30, 2))
+    with pytest.raises(IllConditionedError) as err:
+        interpolate(CUBIC, q, closed=False, max_condition=2.0)
+    assert err.value.condition == pytest.approx(3.5, rel=0.05)
+    fit = interpolate(CUBIC, q, closed=False, method="lstsq", max_condition=2.0)
+    assert fit.method == "lstsq"
+    exact = interpolate(CUBIC, q, closed=False)  # full rank: least squares = the solution
+    assert np.max(np.abs(fit.control - exact.control)) < 1e-8
+
+
+def test_float_scheme_interpolates_in_floats_and_refuses_exact() -> None:
+    scheme = subdiv.scheme("wang-li-2018").bind(t=0.5)
+    q = _data(20)
+    fit = interpolate(scheme, q)
+    assert not fit.exact and fit.residual_rms < 1e-14
+    ref = interpolate(subdiv.scheme("wang-li-2018", t="1/2"), q)
+    assert np.max(np.abs(fit.control - ref.control)) < 1e-12
+    with pytest.raises(FitError, match="rational coefficients"):
+        interpolate(scheme, q, exact=True)
+
+
+def test_sympy_rationals_select_exact_arithmetic() -> None:
+    half, third = sympy.Rational(1, 2), sympy.Rational(1, 3)
+    data = [[half, 0], [1, third], [0, 1], [third, half]]
+    fit = interpolate(CUBIC, data)
+    assert fit.exact and all(isinstance(v, Fraction) for v in fit.control.ravel())
+    back = _exact_limit(CUBIC, fit.control.tolist(), True, "reflect")
+    assert back == [[sympy.Rational(v) for v in row] for row in data]

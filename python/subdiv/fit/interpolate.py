@@ -289,8 +289,9 @@ def interpolate(
     stencil_text = (offsets, tuple(str(w) for w in weights))
     want_exact = is_exact_input(data) if exact is None else bool(exact)
     if want_exact and not rational:
-        raise FitError(f"exact interpolation needs a rational scheme; {label} has the "
-                       "irrational limit stencil " + ", ".join(stencil_text[1]))
+        raise FitError(f"exact interpolation needs a scheme with rational coefficients; "
+                       f"{label} has a floating-point or irrational limit stencil (bind the "
+                       "parameters as exact numbers, e.g. t='1/2', or pass exact=False)")
     rows_q = exact_data(data) if want_exact else None
     arr = None if want_exact else float_data(data)
     n = len(rows_q) if rows_q is not None else arr.shape[0]  # type: ignore[union-attr]
