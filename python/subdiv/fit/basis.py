@@ -11,8 +11,8 @@ derivatives) when the limit is C^1, and linearly otherwise.
 Accuracy. ``LimitBasis.error`` is measured, not assumed: the largest difference between the
 interpolant and the exact values at the points of level L + 1 that are not points of level
 L. For the cubic B-spline (piecewise cubic with knots at the integers) the interpolant is
-exact (1.1e-16); for the other catalogue schemes with default parameters it lies between
-2e-12 and 5e-8 at the default level (``python -m subdiv.fit.basis`` prints it for each).
+exact (1.1e-16); for the other catalogue schemes it is at most about 1e-7 at the default
+level (``python -m subdiv.fit.basis`` prints it for each, with example parameter values).
 
 Examples
 --------
@@ -220,16 +220,24 @@ def design_matrix(basis: LimitBasis, parameters: np.ndarray, n: int, closed: boo
     return (ext @ ghost_matrix(n, first, end, str(boundary))).tocsr()
 
 
+EXAMPLE_BINDINGS = {"wang-li-2018": {"t": "1/2"}, "four-point": {"w": "1/16"},
+                    "six-point": {"w": "3/256"}, "cao-tan-2013": {"v": "1"},
+                    "ternary-four-point": {"mu": "1/27"}}
+"""Parameter values used by the report below for the catalogue families that need them."""
+
+
 def _main() -> None:  # pragma: no cover - a report, run by hand
     from subdiv.core.catalog import names, scheme
 
     for name in names():
+        values = EXAMPLE_BINDINGS.get(name, {})
+        label = name + "".join(f" {k}={v}" for k, v in values.items())
         try:
-            b = limit_basis(scheme(name))
+            b = limit_basis(scheme(name, **values))
         except Exception as err:  # report every scheme, whatever fails
-            print(f"{name:32s} -  ({type(err).__name__}: {err})"[:110])
+            print(f"{label:34s} -  ({type(err).__name__}: {err})"[:110])
             continue
-        print(f"{name:32s} level {b.level:2d}  {b.kind:8s} measured error {b.error:.2e}")
+        print(f"{label:34s} level {b.level:2d}  {b.kind:8s} measured error {b.error:.2e}")
 
 
 if __name__ == "__main__":  # pragma: no cover
