@@ -150,6 +150,18 @@ async def sweep(request: Request) -> Response:
     return StreamingResponse(lines(), media_type="application/x-ndjson")
 
 
+async def not_found(request: Request) -> Response:
+    """Any other /api/ request: 405 naming the method to use, or 404 listing the paths."""
+    known = {r.path: sorted(r.methods or ()) for r in routes if isinstance(r, Route)}
+    path = request.url.path
+    if path in known:
+        allowed = [m for m in known[path] if m != "HEAD"]
+        return JSONResponse({"error": f"{path} takes {' or '.join(allowed)}, not "
+                                      f"{request.method}"}, status_code=405)
+    return JSONResponse({"error": f"no endpoint {path}; the API has {', '.join(known)}"},
+                        status_code=404)
+
+
 routes = [
     Route("/api/schemes", schemes, methods=["GET"]),
     Route("/api/stencil", _endpoint(service.stencil), methods=["POST"]),
@@ -159,3 +171,5 @@ routes = [
     Route("/api/sweep", sweep, methods=["POST"]),
     Route("/api/import", _endpoint(service.import_points), methods=["POST"]),
 ]
+routes.append(Route("/api/{rest:path}", not_found,
+                    methods=["GET", "POST", "PUT", "DELETE", "PATCH"]))

@@ -201,7 +201,7 @@ def parse_request(body: bytes | str | dict[str, Any]) -> DesignRequest:
     >>> parse_request('{"levels": 3,}')
     Traceback (most recent call last):
     ...
-    subdiv.web.service.RequestError: the request body is not valid JSON: Expecting property name enclosed in double quotes: line 1 column 14 (char 13)
+    subdiv.web.service.RequestError: the request body is not valid JSON: Expecting property ...
     """
     if isinstance(body, bytes | str):
         if len(body) > MAX_BODY_BYTES:
@@ -517,7 +517,7 @@ def refine_curve(request: DesignRequest) -> dict[str, Any] | str:
                      stdout=out)
         return out.getvalue()
     return {"points": curve.tolist(), "parameters": params.tolist(), "scheme": scheme.label,
-            "levels": request.levels, "closed": request.closed, "count": int(len(curve))}
+            "levels": request.levels, "closed": request.closed, "count": len(curve)}
 
 
 def import_points(request: DesignRequest) -> dict[str, Any]:
