@@ -25,8 +25,8 @@ from starlette.testclient import TestClient
 import subdiv
 from subdiv.analysis.ranges import one_parameter_ranges, two_parameter_regions
 from subdiv.analysis.regularity import exact_grid, regularity_sweep
+from subdiv.analysis.shape import check as shape_check
 from subdiv.cli import main as cli
-from subdiv.shape import check as shape_check
 from subdiv.web import api, service
 from subdiv.web.app import create_app
 

@@ -318,6 +318,7 @@ def ranges_command(name: str | None, mask_text: str | None, params: tuple[str, .
 from subdiv.cli.fit import register as _register_fit  # noqa: E402
 from subdiv.cli.plot import register as _register_plot  # noqa: E402
 from subdiv.cli.regularity import register as _register_regularity  # noqa: E402
+from subdiv.cli.serve import register as _register_serve  # noqa: E402
 from subdiv.cli.shape import register as _register_shape  # noqa: E402
 from subdiv.cli.surface import register as _register_surface  # noqa: E402
 
@@ -326,6 +327,7 @@ _register_shape(main)
 _register_regularity(main)
 _register_surface(main)
 _register_fit(main)
+_register_serve(main)
 
 if __name__ == "__main__":  # pragma: no cover
     main()

@@ -32,9 +32,9 @@ from starlette.requests import Request
 from starlette.responses import JSONResponse, Response, StreamingResponse
 from starlette.routing import Route
 
-from ..errors import MemoryBudgetError, SubdivError
-from . import service
-from .service import MAX_BODY_BYTES, RequestError
+from subdiv.core.errors import MemoryBudgetError, SubdivError
+from subdiv.web import service
+from subdiv.web.service import MAX_BODY_BYTES, RequestError
 
 __all__ = ["MAX_RUNNING", "TIME_LIMIT", "routes"]
 

@@ -16,9 +16,7 @@ from __future__ import annotations
 
 import contextlib
 import socket
-import sys
 import threading
-import webbrowser
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -30,9 +28,9 @@ from starlette.responses import JSONResponse, Response
 from starlette.routing import Mount
 from starlette.staticfiles import StaticFiles
 
-from .api import routes
+from subdiv.web.api import routes
 
-__all__ = ["STATIC", "background_server", "create_app", "serve"]
+__all__ = ["STATIC", "background_server", "create_app"]
 
 STATIC = Path(__file__).with_name("static")
 """The page's files."""
@@ -62,33 +60,6 @@ def _free_port(host: str) -> int:
     with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET) as sock:
         sock.bind((host, 0))
         return int(sock.getsockname()[1])
-
-
-def serve(port: int = 0, open_browser: bool = False, host: str = "127.0.0.1") -> None:
-    """Run the designer until interrupted; print its URL (``port=0``: a free port).
-
-    The URL is printed once the server is listening; ``open_browser`` opens it then.
-    """
-    import uvicorn
-
-    chosen = port or _free_port(host)
-    shown = f"[{host}]" if ":" in host else host
-    url = f"http://{shown}:{chosen}/"
-    config = uvicorn.Config(create_app(), host=host, port=chosen, log_level="warning")
-    server = uvicorn.Server(config)
-
-    def announce() -> None:
-        while not server.started and not server.should_exit:
-            threading.Event().wait(0.05)
-        if server.started:
-            print(f"subdiv designer at {url}  (Ctrl+C stops it)", flush=True)
-            if open_browser:
-                webbrowser.open(url)
-
-    threading.Thread(target=announce, daemon=True).start()
-    server.run()
-    if not server.started:
-        sys.exit(2)
 
 
 @contextlib.contextmanager

@@ -33,20 +33,20 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis.jsr import JSRBudget
-from ..analysis.norms import DEFAULT_LMAX, certify, check_lmax
-from ..analysis.ranges import RangeError, one_parameter_ranges, two_parameter_regions
-from ..analysis.regularity import exact_grid, hoelder_regularity, regularity_sweep
-from ..analysis.reproduction import reproduction_report
-from ..analysis.symbols import analyse_symbol
-from ..catalog import entries, entry
-from ..errors import InvalidPointsError, ParameterError, SubdivError
-from ..io import read_points, write_points
-from ..parse import to_text
-from ..refine import refine, validate_points
-from ..scheme import Scheme
-from ..shape import check as shape_check
-from ..shape import verify as shape_verify
+from subdiv.analysis.jsr import JSRBudget
+from subdiv.analysis.norms import DEFAULT_LMAX, certify, check_lmax
+from subdiv.analysis.ranges import RangeError, one_parameter_ranges, two_parameter_regions
+from subdiv.analysis.regularity import exact_grid, hoelder_regularity, regularity_sweep
+from subdiv.analysis.reproduction import reproduction_report
+from subdiv.analysis.shape import check as shape_check
+from subdiv.analysis.shape import verify as shape_verify
+from subdiv.analysis.symbols import analyse_symbol
+from subdiv.core.catalog import entries, entry
+from subdiv.core.errors import InvalidPointsError, ParameterError, SubdivError
+from subdiv.core.parse import to_text
+from subdiv.core.scheme import Scheme
+from subdiv.io import read_points, write_points
+from subdiv.refinement.refine import refine, validate_points
 
 __all__ = [
     "MAX_BODY_BYTES",
@@ -350,7 +350,7 @@ def windows(family: Scheme) -> dict[str, tuple[float, float]]:
 
 
 def _value_float(value: Any) -> float:
-    from ..mask import exact_value
+    from subdiv.core.mask import exact_value
 
     return float(exact_value(value))
 
