@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 pytest.importorskip("starlette")
-pytest.importorskip("httpx")
+pytest.importorskip("starlette.testclient")
 
 from click.testing import CliRunner
 from hypothesis import HealthCheck, given, settings

@@ -25,6 +25,7 @@ let view = null;           // {cx, cy, scale}
 let selected = null;
 let dragging = null;
 let generation = 0;        // drops answers to stale stencil requests
+let acceptedGeneration = 0;
 let analysisGeneration = 0;
 let pending = 0;
 
@@ -89,6 +90,7 @@ async function loadStencil() {
     return;
   }
   if (mine !== generation) return;
+  acceptedGeneration = mine;
   clearError();
   const rebuild = !stencil || stencil.scheme_key !== schemeKey()
     || JSON.stringify(stencil.free.map((f) => f.name)) !== JSON.stringify(answer.free.map((f) => f.name));
@@ -908,6 +910,10 @@ window.designer = {
   analysis: () => analysis,
   regularity: () => reg,
   toScreen: (p) => toScreen(p),
+  // true when every request has been answered and the curve is the one state describes
+  settled: () => pending === 0 && stencil !== null && acceptedGeneration === generation
+    && JSON.stringify(stencil.params) === JSON.stringify(state.params)
+    && !document.querySelector("#readout .pending"),
   redraw,
   refine,
 };
