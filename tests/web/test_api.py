@@ -103,6 +103,16 @@ def test_refine_matches_the_library_and_the_cli(client, tmp_path):
     assert printed == {"points": body["points"], "parameters": body["parameters"]}
 
 
+def test_refine_f64_is_the_curve_as_raw_floats(client):
+    request = {"scheme": "wang-li-2018", "params": {"t": "1/3"}, "points": STAR, "levels": 5,
+               "format": "f64"}
+    reply = client.post("/api/refine", json=request)
+    assert reply.headers["content-type"] == "application/octet-stream"
+    got = np.frombuffer(reply.content, dtype="<f8").reshape(-1, 2)
+    np.testing.assert_array_equal(got, subdiv.refine(subdiv.scheme("wang-li-2018", t="1/3"),
+                                                     STAR, 5))
+
+
 def test_refine_with_a_typed_mask_and_open_ends(client):
     request = {"mask": "[1, 3, 3, 1]/4", "points": STAR, "levels": 3, "closed": False,
                "boundary": "linear"}

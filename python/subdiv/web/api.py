@@ -78,7 +78,8 @@ async def _body(request: Request) -> bytes:
 
 async def compute(func: Callable[..., Any], *args: Any, limit: float | None = None) -> Any:
     """Run ``func(*args)`` in a worker thread; give up after ``limit`` seconds."""
-    if not _slots.acquire(blocking=False):
+    slots = _slots  # the semaphore this job holds a place in, released by the job itself
+    if not slots.acquire(blocking=False):
         raise RequestError(f"the server is busy with {MAX_RUNNING} computations; try again "
                            "in a moment", status=429)
 
@@ -86,7 +87,7 @@ async def compute(func: Callable[..., Any], *args: Any, limit: float | None = No
         try:
             return func(*args)
         finally:
-            _slots.release()
+            slots.release()
 
     seconds = TIME_LIMIT if limit is None else limit
     try:
@@ -104,8 +105,9 @@ def _endpoint(func: Callable[[service.DesignRequest], Any]) -> Callable[..., Any
             result = await compute(func, parsed)
         except SubdivError as err:
             return _error(err)
-        if isinstance(result, str):
-            kind = {"csv": "text/csv", "svg": "image/svg+xml"}[parsed.format]
+        if isinstance(result, str | bytes):
+            kind = {"csv": "text/csv", "svg": "image/svg+xml",
+                    "f64": "application/octet-stream"}[parsed.format]
             return Response(result, media_type=kind)
         return JSONResponse(result)
 

@@ -263,8 +263,8 @@ def parse_request(body: bytes | str | dict[str, Any]) -> DesignRequest:
             isinstance(g, int) and not isinstance(g, bool) and 2 <= g <= 61 for g in grid)):
         raise RequestError(f'"grid" must be two integers 2..61 such as [41, 21], got {grid!r}')
     fmt = data.get("format", "json")
-    if fmt not in ("json", "csv", "svg"):
-        raise RequestError(f'"format" must be "json", "csv" or "svg", got {fmt!r}')
+    if fmt not in ("json", "csv", "svg", "f64"):
+        raise RequestError(f'"format" must be "json", "csv", "svg" or "f64", got {fmt!r}')
     text = data.get("text")
     if text is not None and (not isinstance(text, str) or len(text) > MAX_IMPORT_BYTES):
         raise RequestError(f'"text" must be the file text, at most {MAX_IMPORT_BYTES:,} '
@@ -393,15 +393,23 @@ def resolve(request: DesignRequest, bind: bool = True) -> tuple[Scheme, Scheme]:
         hint = ", ".join(f'"{p}" in [{win[p][0]:g}, {win[p][1]:g}]' for p in missing)
         raise ParameterError(f"bind the free parameter(s) of {family.label}: give params "
                              f"{hint}")
-    for name, value in params.items():
+    scheme = _bind(family, tuple(sorted(params.items())))
+    return family, scheme
+
+
+@functools.lru_cache(maxsize=1024)
+def _bind(family: Scheme, params: tuple[tuple[str, Any], ...]) -> Scheme:
+    """``family`` with ``params`` bound, each checked against its window (memoised: a
+    dragged point re-sends the same values many times)."""
+    win = windows(family) if family.parameters else {}
+    for name, value in params:
         x = _value_float(value)
         lo, hi = win[name]
         if not lo <= x <= hi:
             raise ParameterError(
                 f"{name}={value} is outside the window [{lo:g}, {hi:g}] of {family.label} "
                 "(the norm criterion's C^0 set, padded); choose a value inside it")
-    scheme = family.bind(params) if params else family
-    return family, scheme
+    return family.bind(dict(params)) if params else family
 
 
 def _options_of(name: str) -> list[dict[str, Any]]:
@@ -499,18 +507,22 @@ def _points(request: DesignRequest) -> np.ndarray:
     return validate_points(np.asarray(request.points, dtype=np.float64))
 
 
-def refine_curve(request: DesignRequest) -> dict[str, Any] | str:
+def refine_curve(request: DesignRequest) -> dict[str, Any] | str | bytes:
     """The refined curve: ``{"points", "parameters"}`` as ``subdiv refine --format json
     --parameters`` writes it, plus ``scheme``, ``levels``, ``closed`` and ``count``.
 
     With ``"format": "csv"`` or ``"svg"`` the file text ``subdiv refine`` writes instead
-    (the SVG draws the control polygon beneath the curve).
+    (the SVG draws the control polygon beneath the curve); with ``"f64"`` the points as
+    little-endian float64 bytes, row by row (no float-to-text conversion: the fast path
+    for a client that draws the curve).
     """
     _, scheme = resolve(request)
     points = _points(request)
     curve, params = refine(scheme, points, request.levels, closed=request.closed,
                            boundary=request.boundary, return_parameters=True,
                            memory_limit=WEB_MEMORY_LIMIT)
+    if request.format == "f64":
+        return curve.astype("<f8").tobytes()
     if request.format != "json":
         out = text_io.StringIO()
         write_points("-", curve, request.format, control=points, closed=request.closed,
@@ -531,8 +543,8 @@ def import_points(request: DesignRequest) -> dict[str, Any]:
     """
     if request.text is None:
         raise RequestError('give the file text as "text" and its "format" (csv or json)')
-    if request.format == "svg":
-        raise RequestError('import reads "csv" or "json" text, not svg')
+    if request.format not in ("csv", "json"):
+        raise RequestError(f'import reads "csv" or "json" text, not {request.format}')
     pts = read_points("-", request.format, stdin=text_io.StringIO(request.text))
     if pts.ndim != 2 or not 1 <= pts.shape[1] <= 3:
         raise InvalidPointsError(f"expected one polygon of 1 to 3 columns, got shape "

@@ -366,7 +366,9 @@ function combPaths(flat) {
 
 // --- canvas -----------------------------------------------------------------------------
 
+let canvasSize = null;  // measured once per redraw: reading layout per point is slow
 function size() {
+  if (canvasSize) return canvasSize;
   const box = $("canvas").getBoundingClientRect();
   return [box.width || 800, box.height || 600];
 }
@@ -427,8 +429,10 @@ function drawGrid() {
 }
 
 export function redraw() {
+  canvasSize = null;
+  canvasSize = size();
   if (!view) fitView();
-  const [w, h] = size();
+  const [w, h] = canvasSize;
   $("canvas").setAttribute("viewBox", `0 0 ${w} ${h}`);
   drawGrid();
   $("polygon").setAttribute("d", pathOf(Float64Array.from(state.points.flat()), state.closed));

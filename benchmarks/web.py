@@ -1,0 +1,249 @@
+"""Benchmark the designer against the real server: the paths the page takes.
+
+Run with ``.venv/bin/python benchmarks/web.py [--smoke] [--screenshots]``.
+
+1. A 10^4-point curve through ``POST /api/refine`` (10 control points, 10 levels), against
+   the same refinement in-process (the server's overhead) and in Chromium (what the page
+   does while dragging).
+2. Certified C^k after a parameter change (``/api/analyze`` with ``"regularity": false``,
+   a new value of t each time, so nothing is cached), against ``certify`` in-process.
+3. alpha of the five-point Wang-Li scheme after a parameter change (``/api/regularity``),
+   against ``hoelder_regularity`` in-process.
+4. Redraw rate in Chromium for a 10^4-point curve: frames per second of a
+   requestAnimationFrame loop that moves a point and redraws (refinement in JS, SVG path,
+   layout and paint).
+
+Medians over the repetitions; a table says which targets of issue 13 are met.
+``--smoke`` runs 2 repetitions (seconds; tests/test_benchmarks_web.py runs it).
+``--screenshots`` writes docs/figures/web-*.png instead.
+"""
+
+from __future__ import annotations
+
+import argparse
+import http.client
+import json
+import shutil
+import statistics
+import sys
+import time
+from pathlib import Path
+from typing import Any
+from urllib.parse import urlsplit
+
+import numpy as np
+
+from subdiv.analysis.norms import certify
+from subdiv.analysis.regularity import hoelder_regularity
+from subdiv.core.catalog import scheme
+from subdiv.refinement.refine import refine
+from subdiv.web.app import background_server
+from subdiv.web.service import WEB_JSR_BUDGET
+
+ROOT = Path(__file__).resolve().parents[1]
+FIGURES = ROOT / "docs" / "figures"
+CHROMIUM = "/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else shutil.which(
+    "chromium")
+POLYGON = np.column_stack([np.cos(np.linspace(0, 2 * np.pi, 10, endpoint=False)) * 3,
+                           np.sin(np.linspace(0, 2 * np.pi, 10, endpoint=False)) * 2]).round(4)
+
+
+class Client:
+    """One keep-alive HTTP connection to the server (what a browser tab holds)."""
+
+    def __init__(self, url: str) -> None:
+        parts = urlsplit(url)
+        self.conn = http.client.HTTPConnection(parts.hostname, parts.port, timeout=60)
+
+    def post(self, path: str, body: dict[str, Any]) -> tuple[int, Any]:
+        data = json.dumps(body).encode()
+        self.conn.request("POST", path, data, {"content-type": "application/json"})
+        reply = self.conn.getresponse()
+        data = reply.read()
+        if reply.getheader("content-type") == "application/octet-stream":
+            return reply.status, np.frombuffer(data, dtype="<f8").reshape(-1, 2)
+        return reply.status, json.loads(data)
+
+
+def _median_ms(samples: list[float]) -> float:
+    return statistics.median(samples) * 1000
+
+
+def _timed(func: Any, repeat: int) -> float:
+    samples = []
+    for i in range(repeat):
+        start = time.perf_counter()
+        func(i)
+        samples.append(time.perf_counter() - start)
+    return _median_ms(samples)
+
+
+def server_rows(url: str, repeat: int) -> list[tuple[str, float, float, str, float]]:
+    """(what, ours ms, alternative ms, alternative, target ms) for items 1-3."""
+    client = Client(url)
+    wang_li = scheme("wang-li-2018", t="1/2")
+    request = {"scheme": "wang-li-2018", "params": {"t": "1/2"}, "points": POLYGON.tolist(),
+               "levels": 10}
+    status, body = client.post("/api/refine", request)  # warm: plan, stencil, JSON path
+    assert status == 200 and body["count"] == 10 * 2**10, body
+    trip = _timed(lambda i: client.post("/api/refine", request), repeat * 5)
+    local = _timed(lambda i: refine(wang_li, POLYGON, 10).tolist(), repeat * 5)
+    binary = {**request, "format": "f64"}
+    trip_f64 = _timed(lambda i: client.post("/api/refine", binary), repeat * 5)
+    local_f64 = _timed(lambda i: refine(wang_li, POLYGON, 10).tobytes(), repeat * 5)
+    rows = [(f"refine round trip, {10 * 2**10} points, JSON", trip, local,
+             "in-process refine + tolist", 20.0),
+            (f"refine round trip, {10 * 2**10} points, f64", trip_f64, local_f64,
+             "in-process refine + tobytes", 20.0)]
+
+    def value(i: int, base: int) -> str:
+        return f"{base + i}/1000"  # a new exact value each call: nothing cached
+
+    def analyze(i: int) -> None:
+        status, body = client.post("/api/analyze", {"scheme": "wang-li-2018",
+                                                    "params": {"t": value(i, 300)},
+                                                    "regularity": False})
+        assert status == 200 and body["certificate"]["smoothness"] is not None, body
+
+    cert = _timed(analyze, repeat * 3)
+    cert_local = _timed(lambda i: certify(scheme("wang-li-2018", t=value(i, 500)).mask),
+                        repeat * 3)
+    rows.append(("certified C^k after a change", cert, cert_local, "in-process certify",
+                 100.0))
+
+    def alpha(i: int) -> None:
+        status, body = client.post("/api/regularity", {"scheme": "wang-li-2018",
+                                                       "params": {"t": value(i, 700)}})
+        assert status == 200 and body["alpha"] is not None, body
+
+    alpha_trip = _timed(alpha, repeat)
+    alpha_local = _timed(lambda i: hoelder_regularity(scheme("wang-li-2018", t=value(i, 100)),
+                                                      WEB_JSR_BUDGET), repeat)
+    rows.append(("alpha, five-point scheme, after a change", alpha_trip, alpha_local,
+                 "in-process hoelder_regularity", 1000.0))
+    return rows
+
+
+FPS_SCRIPT = """async (seconds) => {
+  const d = window.designer;
+  const start = performance.now();
+  let frames = 0;
+  let work = 0;
+  await new Promise((done) => {
+    const step = () => {
+      const t0 = performance.now();
+      d.state.points[0][0] += 0.001;
+      d.redraw();
+      work += performance.now() - t0;
+      frames += 1;
+      if (performance.now() - start < seconds * 1000) requestAnimationFrame(step);
+      else done();
+    };
+    requestAnimationFrame(step);
+  });
+  const elapsed = performance.now() - start;
+  const refineStart = performance.now();
+  const s = d.stencil();
+  for (let i = 0; i < 20; i++) d.refine(s.mask, d.state.points, d.state.levels, true);
+  return {fps: frames / (elapsed / 1000), redraw_ms: work / frames,
+          refine_ms: (performance.now() - refineStart) / 20, points: d.curve().length / 2};
+}"""
+
+
+def browser_rows(url: str, seconds: float) -> list[tuple[str, float, float, str, float]]:
+    """Redraw rate and in-browser refinement for the 10^4-point curve."""
+    from playwright.sync_api import sync_playwright
+
+    points = ";".join(f"{x},{y}" for x, y in POLYGON)
+    fragment = f"#scheme=wang-li-2018&params=t:1/2&points={points}&closed=1&levels=10"
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
+        page = browser.new_page(viewport={"width": 1280, "height": 800})
+        page.goto(url + fragment)
+        page.wait_for_function("window.designer && window.designer.settled()",
+                               timeout=60_000)
+        result = page.evaluate(FPS_SCRIPT, seconds)
+        browser.close()
+    assert result["points"] == 10 * 2**10, result
+    return [(f"redraw in Chromium, {result['points']} points (frames/s)", result["fps"],
+             result["redraw_ms"], "ms per redraw (JS refine + SVG path)", 30.0),
+            (f"refine in Chromium, {result['points']} points", result["refine_ms"], 0.0, "",
+             20.0)]
+
+
+def print_table(rows: list[tuple[str, float, float, str, float]]) -> None:
+    print(f"{'measurement':48} {'ours':>10} {'target':>9}  {'verdict':8} alternative")
+    for what, ours, alt, alt_name, target in rows:
+        higher_is_better = "frames/s" in what
+        met = ours >= target if higher_is_better else ours < target
+        unit = "fps" if higher_is_better else "ms"
+        target_text = f"{'>=' if higher_is_better else '<'}{target:g} {unit}"
+        comparison = ""
+        if alt_name and alt > 0:
+            comparison = (f"{alt_name}: {alt:.2f}" if higher_is_better else
+                          f"{alt_name}: {alt:.2f} ms (ours/alt {ours / alt:.2f})")
+        print(f"{what:48} {ours:>7.2f} {unit:<3}{target_text:>9}  "
+              f"{'met' if met else 'NOT MET':8} {comparison}")
+
+
+SHOTS = [
+    ("web-wang-li.png", "#scheme=wang-li-2018&params=t:1/2&points=0,0;3,-0.6;5.2,1;4.6,3.6;"
+     "2.6,2.4;1.2,4.2;-1.4,3.2;-1.1,1.2&closed=1&levels=6&comb=1", None),
+    ("web-tws-map.png", "#scheme=tan-wang-shi-2017&params=u:1,v:0&points=0,0;1,0.6;2,1.5;"
+     "3,2.9;4,4.9;5,7.6;6,11;7,15.2&closed=0&levels=5", None),
+    ("web-typed-mask.png", "#mask=[-w, 0, 1/2+w, 1, 1/2+w, 0, -w]&mask_params=w&params=w:1/16"
+     "&points=0,0;3,-0.6;5.2,1;4.6,3.6;2.6,2.4;1.2,4.2;-1.4,3.2;-1.1,1.2&closed=1&levels=5",
+     "[-w, 0, 1/2+w, 1, 1/2+w, 0, -w"),
+]
+
+
+def screenshots(url: str) -> None:
+    """Three states of the page: a one-parameter scheme with its comb and alpha plot, the
+    two-parameter map with function data, a typed mask with an error."""
+    from playwright.sync_api import sync_playwright
+
+    FIGURES.mkdir(parents=True, exist_ok=True)
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
+        for name, fragment, bad_mask in SHOTS:
+            page = browser.new_page(viewport={"width": 1280, "height": 820})
+            page.goto(url + fragment)
+            page.wait_for_function("window.designer && window.designer.settled()",
+                                   timeout=120_000)
+            page.wait_for_function("!/computing/.test(document.querySelector('#plot-note')"
+                                   ".textContent)", timeout=240_000)
+            if bad_mask is not None:
+                page.fill("#mask", bad_mask)
+                page.press("#mask", "Enter")
+                page.wait_for_selector("#error:not([hidden])")
+                page.click("#comb")  # refused at alpha = 2: the page says why
+            page.screenshot(path=str(FIGURES / name))
+            print(f"wrote {FIGURES / name}")
+            page.close()
+        browser.close()
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--smoke", action="store_true", help="2 repetitions (seconds)")
+    parser.add_argument("--screenshots", action="store_true",
+                        help="write docs/figures/web-*.png and exit")
+    parser.add_argument("--no-browser", action="store_true", help="skip the Chromium rows")
+    args = parser.parse_args(argv)
+    with background_server() as url:
+        if args.screenshots:
+            if CHROMIUM is None:
+                sys.exit("error: --screenshots needs Chromium (apt-get install chromium)")
+            screenshots(url)
+            return
+        repeat = 2 if args.smoke else 10
+        rows = server_rows(url, repeat)
+        if CHROMIUM is not None and not args.no_browser:
+            rows += browser_rows(url, 1.0 if args.smoke else 4.0)
+        else:
+            print("Chromium rows skipped (no /usr/bin/chromium or --no-browser)")
+    print_table(rows)
+
+
+if __name__ == "__main__":
+    main()
