@@ -35,6 +35,7 @@ import numpy as np
 
 from subdiv.analysis.norms import certify
 from subdiv.analysis.regularity import hoelder_regularity
+from subdiv.analysis.symbols import analyse_symbol
 from subdiv.core.catalog import scheme
 from subdiv.refinement.refine import refine
 from subdiv.web.app import background_server
@@ -53,12 +54,19 @@ class Client:
 
     def __init__(self, url: str) -> None:
         parts = urlsplit(url)
-        self.conn = http.client.HTTPConnection(parts.hostname, parts.port, timeout=60)
+        self.address = (parts.hostname, parts.port)
+        self.conn = http.client.HTTPConnection(*self.address, timeout=60)
 
     def post(self, path: str, body: dict[str, Any]) -> tuple[int, Any]:
         data = json.dumps(body).encode()
-        self.conn.request("POST", path, data, {"content-type": "application/json"})
-        reply = self.conn.getresponse()
+        try:
+            self.conn.request("POST", path, data, {"content-type": "application/json"})
+            reply = self.conn.getresponse()
+        except (ConnectionError, http.client.HTTPException):
+            # uvicorn closes a connection idle for 5 s; a browser reconnects the same way
+            self.conn = http.client.HTTPConnection(*self.address, timeout=60)
+            self.conn.request("POST", path, data, {"content-type": "application/json"})
+            reply = self.conn.getresponse()
         data = reply.read()
         if reply.getheader("content-type") == "application/octet-stream":
             return reply.status, np.frombuffer(data, dtype="<f8").reshape(-1, 2)
@@ -106,10 +114,14 @@ def server_rows(url: str, repeat: int) -> list[tuple[str, float, float, str, flo
         assert status == 200 and body["certificate"]["smoothness"] is not None, body
 
     cert = _timed(analyze, repeat * 3)
-    cert_local = _timed(lambda i: certify(scheme("wang-li-2018", t=value(i, 500)).mask),
-                        repeat * 3)
-    rows.append(("certified C^k after a change", cert, cert_local, "in-process certify",
-                 100.0))
+    def cert_local_once(i: int) -> None:
+        mask = scheme("wang-li-2018", t=value(i, 500)).mask
+        analyse_symbol(mask).to_dict()
+        certify(mask).to_dict()
+
+    cert_local = _timed(cert_local_once, repeat * 3)
+    rows.append(("certified C^k after a change", cert, cert_local,
+                 "in-process analyse_symbol + certify", 100.0))
 
     def alpha(i: int) -> None:
         status, body = client.post("/api/regularity", {"scheme": "wang-li-2018",
@@ -166,7 +178,7 @@ def browser_rows(url: str, seconds: float) -> list[tuple[str, float, float, str,
         browser.close()
     assert result["points"] == 10 * 2**10, result
     return [(f"redraw in Chromium, {result['points']} points (frames/s)", result["fps"],
-             result["redraw_ms"], "ms per redraw (JS refine + SVG path)", 30.0),
+             result["redraw_ms"], "ms per redraw (JS refine + canvas)", 30.0),
             (f"refine in Chromium, {result['points']} points", result["refine_ms"], 0.0, "",
              20.0)]
 
@@ -206,7 +218,7 @@ def screenshots(url: str) -> None:
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
         for name, fragment, bad_mask in SHOTS:
-            page = browser.new_page(viewport={"width": 1280, "height": 820})
+            page = browser.new_page(viewport={"width": 1280, "height": 900})
             page.goto(url + fragment)
             page.wait_for_function("window.designer && window.designer.settled()",
                                    timeout=120_000)

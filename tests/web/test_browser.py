@@ -203,7 +203,8 @@ def test_a_bad_mask_shows_the_library_message_inline(page):
     page.wait_for_selector("#error:not([hidden])")
     with pytest.raises(subdiv.SubdivError) as err:
         service.stencil(service.parse_request({"mask": "[1, 2, (3]", "mask_params": "w"}))
-    assert page.text_content("#error") == " ".join(str(err.value).split())
+    shown = page.text_content("#error")
+    assert shown.startswith(" ".join(str(err.value).split()) + " (the curve and readout show")
 
 
 def test_a_typed_mask_with_a_parameter_gets_a_slider(page):
@@ -227,11 +228,11 @@ def test_the_comb_is_refused_where_alpha_is_at_most_two(page):
     page.wait_for_selector("#comb-message:not([hidden])")
     assert "refused" in page.text_content("#comb-message")
     assert not page.is_checked("#comb")
-    assert page.get_attribute("#comb-teeth", "d") == ""
+    assert page.evaluate("window.designer.combTeeth()") == ""
     open_page(page)  # wang-li-2018 at t = 1/2: alpha = 4
     page.check("#comb")
     assert page.is_checked("#comb")
-    assert page.get_attribute("#comb-teeth", "d").count("M") > 50
+    assert page.evaluate("window.designer.combTeeth()").count("M") > 50
 
 
 def test_click_adds_and_right_click_deletes_a_point(page):

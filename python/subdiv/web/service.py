@@ -42,7 +42,7 @@ from subdiv.analysis.shape import check as shape_check
 from subdiv.analysis.shape import verify as shape_verify
 from subdiv.analysis.symbols import analyse_symbol
 from subdiv.core.catalog import entries, entry
-from subdiv.core.errors import InvalidPointsError, ParameterError, SubdivError
+from subdiv.core.errors import InvalidPointsError, ParameterError, ParseError, SubdivError
 from subdiv.core.parse import to_text
 from subdiv.core.scheme import Scheme
 from subdiv.io import read_points, write_points
@@ -293,8 +293,11 @@ def _family(name: str | None, mask: str | None, mask_params: tuple[str, ...], ar
     """The scheme with its free parameters still free (integer options bound)."""
     if mask is not None:
         names = sorted(set(mask_params) | set(declared))
-        family = Scheme.from_mask(mask, offset=offset, arity=arity, params=names,
-                                  name="custom")
+        try:
+            family = Scheme.from_mask(mask, offset=offset, arity=arity, params=names,
+                                      name="custom")
+        except ParseError as err:  # say which field the column refers to
+            raise ParseError(f"mask: {err}") from None
         if len(family.mask) > MAX_MASK_LENGTH:
             raise RequestError(f"the mask has {len(family.mask)} coefficients; the designer "
                                f"takes at most {MAX_MASK_LENGTH}")

@@ -86,7 +86,15 @@ async function loadStencil() {
   try {
     answer = await post("/api/stencil", schemeBody());
   } catch (err) {
-    if (mine === generation) showError(err.message);
+    if (mine === generation) {
+      showError(err.message);
+      if (stencil) {
+        const note = document.createElement("span");
+        note.className = "small";
+        note.textContent = ` (the curve and readout show the last valid scheme, ${stencil.scheme})`;
+        $("error").append(note);
+      }
+    }
     return;
   }
   if (mine !== generation) return;
@@ -404,27 +412,64 @@ function pathOf(flat, closed) {
   return `M${parts.join("L")}${closed ? "Z" : ""}`;
 }
 
-function drawGrid() {
-  const g = $("grid");
-  g.replaceChildren();
-  const [w, h] = size();
+// The curve, its comb and the grid are drawn on a canvas under the SVG of the control
+// polygon: a 10^4-segment SVG path re-laid out on every frame is several times slower.
+const COLOURS = { grid: "#eef0f4", axis: "#dfe3ea", curve: "#1f4e9c", comb: "#e07b1f" };
+let combTeeth = "";
+
+function drawGrid(ctx, w, h) {
   const [x0, y1] = toWorld(0, 0);
   const [x1, y0] = toWorld(w, h);
   const raw = (x1 - x0) / 10;
-  const step = 10 ** Math.floor(Math.log10(raw)) * ([1, 2, 5].find((f) => f * 10 ** Math.floor(Math.log10(raw)) >= raw) || 10);
+  const mag = 10 ** Math.floor(Math.log10(raw));
+  const step = mag * ([1, 2, 5, 10].find((f) => f * mag >= raw) || 10);
+  ctx.lineWidth = 1;
   for (let x = Math.ceil(x0 / step) * step; x <= x1; x += step) {
     const [sx] = toScreen([x, 0]);
-    const line = document.createElementNS(SVGNS, "line");
-    Object.entries({ x1: sx, x2: sx, y1: 0, y2: h }).forEach(([k, v]) => line.setAttribute(k, v));
-    if (Math.abs(x) < step / 2) line.classList.add("axis");
-    g.append(line);
+    ctx.strokeStyle = Math.abs(x) < step / 2 ? COLOURS.axis : COLOURS.grid;
+    ctx.beginPath(); ctx.moveTo(Math.round(sx) + 0.5, 0); ctx.lineTo(Math.round(sx) + 0.5, h); ctx.stroke();
   }
   for (let y = Math.ceil(y0 / step) * step; y <= y1; y += step) {
     const [, sy] = toScreen([0, y]);
-    const line = document.createElementNS(SVGNS, "line");
-    Object.entries({ x1: 0, x2: w, y1: sy, y2: sy }).forEach(([k, v]) => line.setAttribute(k, v));
-    if (Math.abs(y) < step / 2) line.classList.add("axis");
-    g.append(line);
+    ctx.strokeStyle = Math.abs(y) < step / 2 ? COLOURS.axis : COLOURS.grid;
+    ctx.beginPath(); ctx.moveTo(0, Math.round(sy) + 0.5); ctx.lineTo(w, Math.round(sy) + 0.5); ctx.stroke();
+  }
+}
+
+function paint(w, h, teeth, envelope) {
+  const cv = $("curve-canvas");
+  const dpr = window.devicePixelRatio || 1;
+  if (cv.width !== Math.round(w * dpr) || cv.height !== Math.round(h * dpr)) {
+    cv.width = Math.round(w * dpr);
+    cv.height = Math.round(h * dpr);
+  }
+  const ctx = cv.getContext("2d");
+  ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+  ctx.clearRect(0, 0, w, h);
+  drawGrid(ctx, w, h);
+  if (teeth) {
+    ctx.strokeStyle = COLOURS.comb;
+    ctx.globalAlpha = 0.8;
+    ctx.lineWidth = 0.7;
+    ctx.stroke(new Path2D(teeth));
+    ctx.globalAlpha = 1;
+    ctx.lineWidth = 1.2;
+    ctx.stroke(new Path2D(envelope));
+  }
+  if (curve) {
+    const n = curve.length / 2;
+    const { cx, cy, scale } = view;
+    ctx.beginPath();
+    for (let i = 0; i < n; i++) {
+      const sx = w / 2 + (curve[2 * i] - cx) * scale;
+      const sy = h / 2 - (curve[2 * i + 1] - cy) * scale;
+      if (i === 0) ctx.moveTo(sx, sy); else ctx.lineTo(sx, sy);
+    }
+    if (state.closed) ctx.closePath();
+    ctx.strokeStyle = COLOURS.curve;
+    ctx.lineWidth = 2;
+    ctx.lineJoin = "round";
+    ctx.stroke();
   }
 }
 
@@ -434,7 +479,6 @@ export function redraw() {
   if (!view) fitView();
   const [w, h] = canvasSize;
   $("canvas").setAttribute("viewBox", `0 0 ${w} ${h}`);
-  drawGrid();
   $("polygon").setAttribute("d", pathOf(Float64Array.from(state.points.flat()), state.closed));
   curve = null;
   if (stencil) {
@@ -446,10 +490,9 @@ export function redraw() {
       $("error").dataset.from = "canvas";
     }
   }
-  $("curve").setAttribute("d", curve ? pathOf(curve, state.closed) : "");
   const [teeth, envelope] = curve && state.comb ? combPaths(curve) : ["", ""];
-  $("comb-teeth").setAttribute("d", teeth);
-  $("comb-envelope").setAttribute("d", envelope);
+  combTeeth = teeth;
+  paint(w, h, teeth, envelope);
   const handles = $("handles");
   handles.replaceChildren();
   state.points.forEach((p, i) => {
@@ -656,7 +699,7 @@ function markPlot() {
   if (free.length === 1 && sweep.header) {
     drawAlphaPlot(plot, sweep.header.window, sweep.points, numberOf(state.params[free[0].name]),
       reg && reg.alpha !== null && typeof reg.alpha === "number" ? reg.alpha : null,
-      (x) => setParams({ [free[0].name]: niceValue(x, ...free[0].window) }));
+      (x) => setParams({ [free[0].name]: niceValue(x, ...free[0].window) }), free[0].name);
   } else if (free.length === 2 && sweep.map) {
     drawMap(plot, sweep.map, free.map((f) => numberOf(state.params[f.name])),
       (u, v) => setParams({ [free[0].name]: niceValue(u, ...free[0].window),
@@ -729,7 +772,7 @@ function setupFiles() {
     } catch {
       $("share").textContent = "Link in address bar";
     }
-    setTimeout(() => { $("share").textContent = "Share link"; }, 1600);
+    setTimeout(() => { $("share").textContent = "Share"; }, 1600);
   });
 }
 
@@ -765,12 +808,21 @@ function writeHash() {
   q.set("levels", state.levels);
   if (!state.closed && state.boundary !== "reflect") q.set("boundary", state.boundary);
   if (state.comb) q.set("comb", "1");
-  history.replaceState(null, "", `#${q.toString()}`);
+  const text = [...q].map(([k, v]) => `${k}=${encodeURIComponent(v)}`).join("&");
+  history.replaceState(null, "", `#${text}`);
 }
 
 function readHash() {
   if (location.hash.length < 2) return false;
-  const q = new URLSearchParams(location.hash.slice(1));
+  // decodeURIComponent, not URLSearchParams: a "+" typed into a shared link (as in
+  // "1/2+w") must stay a plus, not become a space
+  const q = new Map(location.hash.slice(1).split("&").filter(Boolean).map((pair) => {
+    const at = pair.indexOf("=");
+    const key = at < 0 ? pair : pair.slice(0, at);
+    let value = at < 0 ? "" : pair.slice(at + 1);
+    try { value = decodeURIComponent(value); } catch { /* keep the raw text */ }
+    return [key, value];
+  }));
   if (q.has("mask")) {
     state.mask = q.get("mask");
     state.maskParams = q.get("mask_params") || "";
@@ -839,10 +891,10 @@ function setupControls() {
     loadStencil();
   });
   const applyMask = () => {
+    if ($("mask-params").value !== state.maskParams) state.params = {};
     state.mask = $("mask").value;
     state.maskParams = $("mask-params").value;
     state.arity = Number($("arity").value || 2);
-    state.params = {};
     loadStencil();
   };
   $("apply-mask").addEventListener("click", applyMask);
@@ -910,6 +962,7 @@ async function start() {
 window.designer = {
   state,
   curve: () => (curve ? Array.from(curve) : null),
+  combTeeth: () => combTeeth,
   stencil: () => stencil,
   analysis: () => analysis,
   regularity: () => reg,

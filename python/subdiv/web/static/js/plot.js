@@ -35,10 +35,11 @@ const finite = (x) => (typeof x === "number" && Number.isFinite(x) ? x : null);
  * dashed lines at the integers (C^k where alpha > k), the current value marked.
  * `onPick(x)` is called with the parameter value of a click.
  */
-export function drawAlphaPlot(svg, window, points, current, currentAlpha, onPick) {
+export function drawAlphaPlot(svg, window, points, current, currentAlpha, onPick, name = "") {
   const f = frame(svg);
   const [lo, hi] = window;
-  const values = points.flatMap((p) => [finite(p.alpha_lower), finite(p.alpha_upper)]).filter((x) => x !== null);
+  const values = points.flatMap((p) => [finite(p.alpha_lower), finite(p.alpha_upper)])
+    .concat([finite(currentAlpha)]).filter((x) => x !== null);
   const top = Math.min(Math.max(3.5, ...values.map((v) => Math.ceil(v + 0.25))), 12);
   const bottom = Math.max(Math.min(0, ...values.map((v) => Math.floor(v))), -2);
   const sx = (x) => f.x0 + ((x - lo) / (hi - lo)) * (f.x1 - f.x0);
@@ -68,6 +69,7 @@ export function drawAlphaPlot(svg, window, points, current, currentAlpha, onPick
     if (currentAlpha !== null) svg.append(el("circle", { class: "marker-dot", cx: sx(current), cy: sy(currentAlpha), r: 4.5 }));
   }
   svg.append(el("text", { class: "tick", x: f.x0 + 4, y: f.y1 + 11 }, "α"));
+  if (name) svg.append(el("text", { class: "tick", x: f.x1, y: f.y0 + 24, "text-anchor": "end" }, name));
   svg.onclick = (e) => {
     const box = svg.getBoundingClientRect();
     const x = lo + ((e.clientX - box.left - f.x0) / (f.x1 - f.x0)) * (hi - lo);
