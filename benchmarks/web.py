@@ -105,7 +105,10 @@ def server_rows(url: str, repeat: int) -> list[tuple[str, float, float, str, flo
              "in-process refine + tobytes", 20.0)]
 
     def value(i: int, base: int) -> str:
-        return f"{base + i}/1000"  # a new exact value each call: nothing cached
+        # a new exact value each call, so the server's cache cannot answer; the in-process
+        # alternative then computes the same values (after the server: sympy's own caches
+        # favour it, if anything)
+        return f"{base + i}/1000"
 
     def analyze(i: int) -> None:
         status, body = client.post("/api/analyze", {"scheme": "wang-li-2018",
@@ -115,7 +118,7 @@ def server_rows(url: str, repeat: int) -> list[tuple[str, float, float, str, flo
 
     cert = _timed(analyze, repeat * 3)
     def cert_local_once(i: int) -> None:
-        mask = scheme("wang-li-2018", t=value(i, 500)).mask
+        mask = scheme("wang-li-2018", t=value(i, 300)).mask  # the values the server got
         analyse_symbol(mask).to_dict()
         certify(mask).to_dict()
 
@@ -129,7 +132,7 @@ def server_rows(url: str, repeat: int) -> list[tuple[str, float, float, str, flo
         assert status == 200 and body["alpha"] is not None, body
 
     alpha_trip = _timed(alpha, repeat)
-    alpha_local = _timed(lambda i: hoelder_regularity(scheme("wang-li-2018", t=value(i, 100)),
+    alpha_local = _timed(lambda i: hoelder_regularity(scheme("wang-li-2018", t=value(i, 700)),
                                                       WEB_JSR_BUDGET), repeat)
     rows.append(("alpha, five-point scheme, after a change", alpha_trip, alpha_local,
                  "in-process hoelder_regularity", 1000.0))
