@@ -327,7 +327,7 @@ def windows(family: Scheme) -> dict[str, tuple[float, float]]:
 
     Examples
     --------
-    >>> from subdiv.catalog import scheme
+    >>> from subdiv.core.catalog import scheme
     >>> windows(scheme("four-point"))
     {'w': (-0.75, 0.75)}
     """

@@ -8,6 +8,7 @@ const SVGNS = "http://www.w3.org/2000/svg";
 const DEFAULT_POINTS = [[0, 0], [3, -0.6], [5.2, 1], [4.6, 3.6], [2.6, 2.4], [1.2, 4.2],
   [-1.4, 3.2], [-1.1, 1.2]];
 const SWEEP_POINTS = 41;
+const MAX_DRAWN = 400_000;  // points refined per frame while dragging
 const MAP_GRID = [41, 25];
 
 const state = {
@@ -481,7 +482,12 @@ export function redraw() {
   $("canvas").setAttribute("viewBox", `0 0 ${w} ${h}`);
   $("polygon").setAttribute("d", pathOf(Float64Array.from(state.points.flat()), state.closed));
   curve = null;
-  if (stencil) {
+  const planned = stencil ? state.points.length * stencil.mask.arity ** state.levels : 0;
+  if (planned > MAX_DRAWN) {
+    showError(`${state.levels} levels would draw ${planned.toLocaleString("en")} points; the page ` +
+              `draws at most ${MAX_DRAWN.toLocaleString("en")}: use fewer levels`);
+    $("error").dataset.from = "canvas";
+  } else if (stencil) {
     try {
       curve = refine(stencil.mask, state.points, state.levels, state.closed, state.boundary);
       if ($("error").dataset.from === "canvas") { clearError(); delete $("error").dataset.from; }

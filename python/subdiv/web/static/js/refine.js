@@ -1,5 +1,5 @@
-// Refinement in the browser, a line-by-line port of subdiv.plan and
-// subdiv.backends.numpy_backend, so the curve can redraw while a point is dragged
+// Refinement in the browser, a line-by-line port of subdiv.refinement.plan and
+// subdiv.refinement.numpy_backend, so the curve can redraw while a point is dragged
 // without a server round trip. tests/web/test_browser.py compares it with /api/refine.
 //
 // A mask is {coeffs: [a_start, ...] (floats), start, arity, shift} where shift is the
