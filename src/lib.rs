@@ -3,6 +3,7 @@
 //! The numeric code lives in [`refine`] (pure Rust, no Python dependency);
 //! the `python` feature adds thin PyO3 wrappers.
 
+pub mod format;
 pub mod fused;
 pub mod refine;
 #[cfg(test)]
@@ -274,6 +275,7 @@ mod python {
         m.add_function(wrap_pyfunction!(refine_into, m)?)?;
         m.add_function(wrap_pyfunction!(apply_stencils, m)?)?;
         m.add_function(wrap_pyfunction!(default_threads, m)?)?;
+        crate::format::python::register(m)?;
         Ok(())
     }
 }

@@ -1,9 +1,15 @@
-"""Reading control polygons and writing results: CSV, TSV, JSON, .npy and SVG.
+"""Reading control polygons and writing results: CSV, TSV, JSON, .npy, .npz, OBJ, PLY, SVG.
 
-Reads accept one point per row (CSV/TSV/whitespace, an optional header line), JSON (a list
-of points, a list of polygons, or an object with a ``"points"`` key), ``.npy`` arrays and
-standard input (``"-"``). Writes go to a temporary file in the target folder that is renamed
-into place only when complete, so a failure never leaves a partial file.
+Reads accept one point per row (CSV/TSV/whitespace, an optional header line of names),
+JSON (a list of points, a list of polygons, or an object with a ``"points"`` key), ``.npy``
+and ``.npz`` arrays, OBJ and PLY polylines, and standard input (``"-"``). Every malformed
+input raises :class:`~subdiv.core.errors.PointsFileError` (naming the line or position) or
+:class:`~subdiv.core.errors.InvalidPointsError` (NaN, inf, wrong shape); nothing else.
+
+Writes stream the text in chunks with a fast formatter (shortest round-trip, or
+``precision`` significant digits) and go through :func:`subdiv.io.atomic.open_output`:
+a regular file is replaced atomically only when the write succeeded, keeping its mode;
+read-only files are refused; symlinks, FIFOs and devices are written through.
 
 Examples
 --------
@@ -21,23 +27,33 @@ import io as _io
 import json
 import math
 import os
+import stat
 import sys
-import tempfile
+import zipfile
 from collections.abc import Iterator
-from contextlib import contextmanager, suppress
 from pathlib import Path
 from typing import IO, Any
 
 import numpy as np
 
 from subdiv.core.errors import InvalidPointsError, PointsFileError
+from subdiv.io.atomic import open_output
+from subdiv.io.meshes import obj_chunks, ply_chunks, read_obj, read_ply
+from subdiv.io.text import CHUNK_BYTES, TableReader, check_precision, table_chunks
 
-__all__ = ["FORMATS", "detect_format", "read_points", "render_svg", "write_points"]
+__all__ = ["FORMATS", "READ_FORMATS", "WRITE_OVERHEAD_BYTES", "detect_format", "read_points",
+           "render_svg", "write_points"]
 
-FORMATS = ("csv", "tsv", "json", "npy", "svg")
-READ_FORMATS = ("csv", "tsv", "json", "npy")
+FORMATS = ("csv", "tsv", "json", "npy", "npz", "obj", "ply", "svg")
+READ_FORMATS = ("csv", "tsv", "json", "npy", "npz", "obj", "ply")
 MAX_INPUT_BYTES = 1024**3
-"""Largest input file accepted (1 GiB)."""
+"""Largest input accepted (1 GiB), a file or standard input."""
+MAX_ARRAY_BYTES = 4 * 1024**3
+"""Largest float64 array a binary input may expand to (4 GiB)."""
+WRITE_OVERHEAD_BYTES = 4 * CHUNK_BYTES
+"""Memory a CSV/TSV/JSON/OBJ/PLY write needs beyond the array itself (16 MiB): a chunk of
+text, its bytes and one chunk of the array. The CLI's memory budget reserves it."""
+MAX_JSON_DEPTH = 3
 
 
 def detect_format(path: str | os.PathLike[str], given: str | None = None,
@@ -67,45 +83,71 @@ def detect_format(path: str | os.PathLike[str], given: str | None = None,
     return fmt
 
 
-# reading -------------------------------------------------------------------------------
+# reading ---------------------------------------------------------------------------------
 
-def _parse_table(text: str, delimiter: str | None, source: str) -> np.ndarray:
-    rows: list[list[float]] = []
-    width = None
-    for lineno, raw in enumerate(text.splitlines(), start=1):
-        line = raw.strip()
-        if not line or line.startswith("#"):
-            continue
-        if delimiter is None:
-            fields = line.replace(",", " ").replace("\t", " ").split()
-        else:
-            fields = [f.strip() for f in line.split(delimiter)]
-        try:
-            values = [float(f) for f in fields]
-        except ValueError:
-            if not rows and width is None:  # a header line
-                width = len(fields)
-                continue
-            raise PointsFileError(
-                f"{source}: line {lineno}: {line[:60]!r} is not a row of numbers"
-            ) from None
-        if width is None:
-            width = len(values)
-        if len(values) != width:
-            raise PointsFileError(
-                f"{source}: line {lineno} has {len(values)} values, expected {width} "
-                "(every row must have the same number of coordinates)"
-            )
-        rows.append(values)
-    if not rows:
-        raise PointsFileError(f"{source}: no points found")
-    return np.array(rows, dtype=np.float64)
+class _NumberOutOfRange(Exception):
+    def __init__(self, literal: str) -> None:
+        super().__init__(literal)
+        self.literal = literal
+
+
+def _json_number(literal: str) -> float:
+    value = float(literal)  # a 400-digit integer gives inf here, not OverflowError
+    if not math.isfinite(value):
+        raise _NumberOutOfRange(literal)
+    return value
+
+
+def _position(text: str, index: int) -> str:
+    line = text.count("\n", 0, index) + 1
+    column = index - (text.rfind("\n", 0, index) + 1) + 1
+    return f"line {line} column {column}"
+
+
+def _first_too_deep(text: str, limit: int) -> int:
+    depth, in_string, escaped = 0, False, False
+    for index, char in enumerate(text):
+        if in_string:
+            if escaped:
+                escaped = False
+            elif char == "\\":
+                escaped = True
+            elif char == '"':
+                in_string = False
+        elif char == '"':
+            in_string = True
+        elif char in "[{":
+            depth += 1
+            if depth > limit:
+                return index
+        elif char in "]}":
+            depth -= 1
+    return 0
+
+
+_JSON_KINDS = {bool: "true/false", str: "a string", type(None): "null", dict: "an object",
+               list: "a list (ragged or too deeply nested points)"}
 
 
 def _from_json(text: str, source: str) -> np.ndarray:
+    text = text.removeprefix("\ufeff")
     try:
-        data = json.loads(text, parse_constant=_reject_constant)
-    except (json.JSONDecodeError, ValueError) as err:
+        data = json.loads(text, parse_constant=_reject_constant, parse_int=_json_number,
+                          parse_float=_json_number)
+    except json.JSONDecodeError as err:
+        raise PointsFileError(f"{source}: invalid JSON at line {err.lineno} column "
+                              f"{err.colno}: {err.msg}") from None
+    except _NumberOutOfRange as err:
+        where = _position(text, max(text.find(err.literal), 0))
+        shown = err.literal if len(err.literal) <= 24 else \
+            f"{err.literal[:12]}...({len(err.literal)} characters)"
+        raise PointsFileError(f"{source}: JSON number {shown} at {where} is beyond the "
+                              "float64 range (about 1.8e308)") from None
+    except RecursionError:
+        where = _position(text, _first_too_deep(text, MAX_JSON_DEPTH + 1))
+        raise PointsFileError(f"{source}: JSON nested too deeply (at {where}); points are "
+                              f"lists nested at most {MAX_JSON_DEPTH} deep") from None
+    except ValueError as err:  # a constant such as NaN, or an over-long integer literal
         raise PointsFileError(f"{source}: invalid JSON: {err}") from None
     if isinstance(data, dict):
         if "points" not in data:
@@ -114,35 +156,58 @@ def _from_json(text: str, source: str) -> np.ndarray:
     if not isinstance(data, list) or not data:
         raise PointsFileError(f"{source}: expected a non-empty list of points")
     try:
-        arr = np.array(data, dtype=np.float64)
-    except (ValueError, TypeError):
+        cells = np.array(data, dtype=object)
+    except (ValueError, TypeError, RecursionError):
+        raise PointsFileError(f"{source}: points must be lists of numbers of equal length "
+                              "(ragged data found)") from None
+    if cells.ndim > MAX_JSON_DEPTH:
+        raise PointsFileError(f"{source}: points nested {cells.ndim} deep; expected a list of "
+                              "points or a list of polygons")
+    flat = cells.reshape(-1)
+    kinds = set(map(type, flat))
+    if kinds - {float}:
+        wrong = next(k for k in kinds if k is not float)
+        first = next(i for i, v in enumerate(flat) if type(v) is wrong)
+        where = np.unravel_index(first, cells.shape)
         raise PointsFileError(
-            f"{source}: points must be lists of numbers of equal length (ragged or "
-            "non-numeric data found)"
-        ) from None
-    return arr
+            f"{source}: coordinate {list(map(int, where))} is "
+            f"{_JSON_KINDS.get(wrong, wrong.__name__)}; coordinates must be numbers")
+    return cells.astype(np.float64)
 
 
 def _reject_constant(name: str) -> float:
     raise ValueError(f"{name} is not allowed in coordinates")
 
 
+def _split_npz_key(source: str, key: str | None) -> tuple[str, str | None]:
+    """``data.npz:name`` names one array of an .npz (when no file has the whole name)."""
+    head, sep, tail = source.rpartition(":")
+    if key is None and sep and head.lower().endswith(".npz") and tail \
+            and not os.path.exists(source):
+        return head, tail
+    return source, key
+
+
 def read_points(path: str | os.PathLike[str], fmt: str | None = None,
-                stdin: IO[Any] | None = None) -> np.ndarray:
-    """Read control points (n, d), or a batch (b, n, d) from JSON/.npy.
+                stdin: IO[Any] | None = None, *, key: str | None = None) -> np.ndarray:
+    """Read control points (n, d), or a batch (b, n, d) from JSON/.npy/.npz/OBJ/PLY.
 
     Parameters
     ----------
     path : str or path
-        A file, or ``"-"`` for standard input.
+        A file, or ``"-"`` for standard input. ``data.npz:name`` picks one array of an
+        ``.npz`` file (default: its first array).
     fmt : str, optional
-        ``csv``, ``tsv``, ``json`` or ``npy``; default from the suffix (stdin: sniffed,
-        JSON when the text starts with ``[`` or ``{``, else a table).
+        One of :data:`READ_FORMATS`; default from the suffix (stdin: sniffed from the
+        first bytes: ``.npy``, ``.npz``, PLY, JSON when the text starts with ``[`` or ``{``,
+        else a table).
+    key : str, optional
+        The array of an ``.npz`` file to read.
 
     Raises
     ------
     PointsFileError
-        Missing, unreadable or malformed files.
+        Missing, unreadable or malformed files (with the line or position).
     InvalidPointsError
         Data that parse but are not usable points (NaN, inf, wrong shape).
 
@@ -154,54 +219,181 @@ def read_points(path: str | os.PathLike[str], fmt: str | None = None,
     """
     source = os.fspath(path)
     if source == "-":
-        stream = stdin if stdin is not None else sys.stdin
-        if fmt == "npy":
-            raw = stream.buffer.read() if hasattr(stream, "buffer") else stream.read()
-            return _check(_load_npy(_io.BytesIO(raw), "<stdin>"), "<stdin>")
-        text = stream.read()
-        if isinstance(text, bytes):
-            text = text.decode("utf-8", errors="replace")
-        kind = fmt or ("json" if text.lstrip()[:1] in ("[", "{") else "csv")
-        return _check(_decode(text, kind, "<stdin>"), "<stdin>")
+        return _check(_read_stdin(stdin if stdin is not None else sys.stdin, fmt, key),
+                      "<stdin>")
+    source, key = _split_npz_key(source, key)
     kind = detect_format(source, fmt, READ_FORMATS)
     try:
-        size = os.path.getsize(source)
+        info = os.stat(source)
     except OSError as err:
         raise PointsFileError(f"cannot read {source!r}: {err.strerror}") from None
-    if size > MAX_INPUT_BYTES:
-        raise PointsFileError(f"{source!r} is {size:,} bytes; at most {MAX_INPUT_BYTES:,}")
+    if stat.S_ISDIR(info.st_mode):
+        raise PointsFileError(f"cannot read {source!r}: it is a folder")
+    regular = stat.S_ISREG(info.st_mode)
+    if info.st_size > MAX_INPUT_BYTES:
+        raise PointsFileError(f"{source!r} is {info.st_size:,} bytes; at most "
+                              f"{MAX_INPUT_BYTES:,}")
     try:
-        if kind == "npy":
+        if kind in ("npy", "npz", "ply"):
             with open(source, "rb") as handle:
-                return _check(_load_npy(handle, source), source)
-        with open(source, encoding="utf-8") as handle:
-            text = handle.read()
+                if regular:
+                    return _check(_read_binary(handle, kind, info.st_size, source, key),
+                                  source)
+                raw = _read_bounded(handle, source)
+            return _check(_read_binary(_io.BytesIO(raw), kind, len(raw), source, key), source)
+        with open(source, encoding="utf-8-sig") as handle:
+            rows = _newline_bound(source) if regular and kind in ("csv", "tsv") else None
+            return _check(_read_text(handle, kind, source, rows), source)
     except OSError as err:
-        raise PointsFileError(f"cannot read {source!r}: {err.strerror}") from None
-    except UnicodeDecodeError:
-        raise PointsFileError(f"{source!r} is not UTF-8 text") from None
-    return _check(_decode(text, kind, source), source)
+        raise PointsFileError(f"cannot read {source!r}: {err.strerror or err}") from None
+    except UnicodeDecodeError as err:
+        raise PointsFileError(f"{source!r} is not UTF-8 text ({err.reason} in a byte at "
+                              "offset about " f"{err.start})") from None
+    except MemoryError:
+        raise PointsFileError(f"{source!r}: not enough memory to read it") from None
 
 
-def _load_npy(handle: IO[bytes], source: str) -> np.ndarray:
+def _read_bounded(handle: IO[Any], source: str) -> Any:
+    data = handle.read(MAX_INPUT_BYTES + 1)
+    if len(data) > MAX_INPUT_BYTES:
+        raise PointsFileError(f"{source}: more than {MAX_INPUT_BYTES:,} bytes of input")
+    return data
+
+
+def _newline_bound(source: str) -> int:
+    """An upper bound on the rows of a text file (its line count), for preallocation."""
+    count = 1
+    with open(source, "rb") as handle:
+        while block := handle.read(16 * 2**20):
+            count += block.count(b"\n") + block.count(b"\r")
+    return count
+
+
+def _read_text(stream: IO[str], kind: str, source: str, rows: int | None = None) -> np.ndarray:
+    if kind == "json":
+        return _from_json(_read_bounded(stream, source), source)
+    if kind == "obj":
+        return read_obj(stream, source)
+    if kind in ("csv", "tsv"):
+        delimiter = "\t" if kind == "tsv" else "auto"
+        return TableReader(stream, delimiter, source, max_rows=rows).read()
+    raise PointsFileError(f"cannot read format {kind!r} as text")
+
+
+class _Prefixed:
+    """A text stream with some lines already read from it put back in front."""
+
+    def __init__(self, head: list[str], stream: IO[str]) -> None:
+        self.head, self.stream = head, stream
+
+    def readlines(self, hint: int = -1) -> list[str]:
+        head, self.head = self.head, []
+        return head + self.stream.readlines(hint) if head else self.stream.readlines(hint)
+
+    def read(self, size: int = -1) -> str:
+        head, self.head = "".join(self.head), []
+        return head + self.stream.read(size if size < 0 else max(0, size - len(head)))
+
+    def __iter__(self) -> Iterator[str]:
+        yield from self.head
+        self.head = []
+        yield from self.stream
+
+
+def _read_stdin(stream: IO[Any], fmt: str | None, key: str | None) -> np.ndarray:
+    source = "<stdin>"
+    kind = detect_format("-", fmt, READ_FORMATS) if fmt else None
+    buffer = getattr(stream, "buffer", None)
+    if kind in ("npy", "npz", "ply") or (kind is None and buffer is not None
+                                          and hasattr(buffer, "peek")):
+        if kind is None:
+            magic = buffer.peek(8)[:8]
+            kind = ("npy" if magic.startswith(b"\x93NUMPY") else
+                    "npz" if magic.startswith(b"PK\x03\x04") else
+                    "ply" if magic.startswith(b"ply") else None)
+        if kind is not None:
+            raw = _read_bounded(buffer if buffer is not None else stream, source)
+            if isinstance(raw, str):
+                raise PointsFileError(f"{source}: {kind} data must be read as bytes")
+            return _read_binary(_io.BytesIO(raw), kind, len(raw), source, key)
+    head: list[str] = []
+    while kind is None:
+        line = stream.readline()
+        if isinstance(line, bytes):
+            line = line.decode("utf-8", errors="replace")
+        head.append(line)
+        stripped = line.lstrip("\ufeff \t\r\n")
+        if not line or (stripped and not stripped.startswith("#")):
+            kind = "json" if stripped[:1] in ("[", "{") else \
+                "obj" if stripped[:2] in ("v ", "l ") else "csv"
     try:
-        arr = np.load(handle, allow_pickle=False)
-    except (ValueError, OSError, EOFError) as err:
+        return _read_text(_Prefixed(head, stream), kind, source)  # type: ignore[arg-type]
+    except UnicodeDecodeError:
+        raise PointsFileError(f"{source} is not UTF-8 text") from None
+
+
+def _npy_header(handle: IO[bytes], source: str) -> tuple[tuple[int, ...], bool, np.dtype]:
+    fmt = np.lib.format
+    try:
+        version = fmt.read_magic(handle)
+        if version == (1, 0):
+            return fmt.read_array_header_1_0(handle)
+        if version == (2, 0):
+            return fmt.read_array_header_2_0(handle)
+        return fmt._read_array_header(handle, version)  # 3.0: a UTF-8 header
+    except (ValueError, OSError, EOFError, SyntaxError, TypeError) as err:
         raise PointsFileError(f"{source}: not a valid .npy file ({err})") from None
-    if not isinstance(arr, np.ndarray) or arr.dtype.kind not in "iuf":
-        raise PointsFileError(f"{source}: .npy data must be a numeric array")
+
+
+def _load_npy(handle: IO[bytes], available: int, source: str) -> np.ndarray:
+    """An .npy array, its header checked against the bytes that follow before any read."""
+    start = handle.tell()
+    shape, fortran, dtype = _npy_header(handle, source)
+    if dtype.hasobject or dtype.kind not in "iuf" or dtype.fields is not None:
+        raise PointsFileError(f"{source}: .npy data must be a numeric array (integers or "
+                              f"floats), not {dtype}")
+    count = math.prod(shape)
+    need = count * dtype.itemsize
+    follows = available - (handle.tell() - start)
+    if need > follows:
+        raise PointsFileError(f"{source}: the .npy header claims shape {shape} "
+                              f"({need:,} bytes) but only {follows:,} bytes of data follow")
+    if count * 8 > MAX_ARRAY_BYTES:
+        raise PointsFileError(f"{source}: {count:,} values would take {count * 8:,} bytes as "
+                              f"float64; at most {MAX_ARRAY_BYTES:,}")
+    data = handle.read(need)
+    if len(data) != need:
+        raise PointsFileError(f"{source}: the .npy data end early")
+    flat = np.frombuffer(data, dtype=dtype, count=count)
+    arr = flat.reshape(shape[::-1]).T if fortran else flat.reshape(shape)
     return arr.astype(np.float64)
 
 
-def _decode(text: str, kind: str, source: str) -> np.ndarray:
-    if kind == "json":
-        return _from_json(text, source)
-    if kind == "tsv":
-        return _parse_table(text, "\t", source)
-    if kind == "csv":
-        delimiter = "," if "," in text else None
-        return _parse_table(text, delimiter, source)
-    raise PointsFileError(f"cannot read format {kind!r}")
+def _read_binary(handle: IO[bytes], kind: str, size: int, source: str,
+                 key: str | None) -> np.ndarray:
+    if kind == "npy":
+        return _load_npy(handle, size, source)
+    if kind == "ply":
+        return read_ply(handle, size, source)
+    try:
+        archive = zipfile.ZipFile(handle)
+    except (zipfile.BadZipFile, OSError, ValueError, EOFError) as err:
+        raise PointsFileError(f"{source}: not a valid .npz file ({err})") from None
+    with archive:
+        members = [m for m in archive.infolist() if m.filename.endswith(".npy")]
+        names = [m.filename[:-4] for m in members]
+        if not members:
+            raise PointsFileError(f"{source}: the .npz file holds no arrays")
+        if key is not None and key not in names:
+            raise PointsFileError(f"{source}: no array {key!r} in the .npz file; it holds "
+                                  f"{', '.join(names[:10])}")
+        member = members[0 if key is None else names.index(key)]
+        try:
+            with archive.open(member) as stream:
+                return _load_npy(stream, member.file_size,  # type: ignore[arg-type]
+                                 f"{source}:{member.filename[:-4]}")
+        except (zipfile.BadZipFile, OSError, EOFError, NotImplementedError) as err:
+            raise PointsFileError(f"{source}: damaged .npz member ({err})") from None
 
 
 def _check(arr: np.ndarray, source: str) -> np.ndarray:
@@ -212,46 +404,24 @@ def _check(arr: np.ndarray, source: str) -> np.ndarray:
         )
     if arr.size == 0:
         raise InvalidPointsError(f"{source}: no points")
-    if not np.all(np.isfinite(arr)):
+    if not _all_finite(arr):
         raise InvalidPointsError(f"{source}: points contain NaN or infinite values")
     return arr
 
 
+def _all_finite(arr: np.ndarray) -> bool:
+    flat = arr.reshape(-1)
+    step = 1 << 20  # a chunk at a time: no array-sized boolean temporary
+    return all(np.isfinite(flat[i:i + step]).all() for i in range(0, flat.size, step))
+
+
 # writing -------------------------------------------------------------------------------
 
-@contextmanager
-def atomic_writer(path: str | os.PathLike[str], binary: bool = False) -> Iterator[IO[Any]]:
-    """Open a temporary file beside ``path``; rename it onto ``path`` only on success."""
-    target = Path(os.fspath(path))
-    folder = target.parent if str(target.parent) else Path(".")
-    if not folder.is_dir():
-        raise PointsFileError(f"output folder {str(folder)!r} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)  # mkstemp's 0600 is for the temporary name only
-    try:
-        with os.fdopen(fd, "wb" if binary else "w", encoding=None if binary else "utf-8",
-                       newline=None if binary else "") as handle:
-            yield handle
-        os.replace(tmp, target)
-    except BaseException:
-        with suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
-
-
-def _format_float(x: float) -> str:
-    return repr(float(x))
-
-
-def _table_text(points: np.ndarray, delimiter: str, header: list[str] | None) -> str:
-    lines = []
-    if header:
-        lines.append(delimiter.join(header))
-    for row in points:
-        lines.append(delimiter.join(_format_float(v) for v in row))
-    return "\n".join(lines) + "\n"
+def atomic_writer(path: str | os.PathLike[str], binary: bool = False) -> Any:
+    """Deprecated name kept for callers: :func:`subdiv.io.atomic.open_output` (binary)."""
+    if not binary:
+        raise PointsFileError("atomic_writer writes bytes; use subdiv.io.atomic.open_output")
+    return open_output(path)
 
 
 def render_svg(curves: np.ndarray, control: np.ndarray | None = None, closed: bool = True,
@@ -319,22 +489,34 @@ def write_points(
     closed: bool = True,
     parameters: np.ndarray | None = None,
     columns: list[str] | None = None,
-    stdout: IO[str] | None = None,
+    stdout: IO[Any] | None = None,
+    precision: int | None = None,
 ) -> None:
-    """Write points atomically in the format of the suffix (or ``fmt``); ``"-"`` is stdout.
+    """Write points in the format of the suffix (or ``fmt``); ``"-"`` is stdout.
+
+    Text is streamed in chunks (memory: the array plus :data:`WRITE_OVERHEAD_BYTES`). A
+    regular file is replaced only when the whole write succeeded (see
+    :mod:`subdiv.io.atomic` for symlinks, FIFOs, devices and read-only files). NaN or
+    infinite values are refused in every format before anything is written.
 
     Parameters
     ----------
     path : str or path
         Target file or ``"-"``.
     points : ndarray, shape (N, d) or (b, N, d)
-        Batches need JSON, .npy or SVG.
+        Batches need JSON, .npy, .npz, OBJ, PLY or SVG.
     control : ndarray, optional
         SVG only: the control polygon to draw beneath the curve.
+    closed : bool
+        SVG, OBJ, PLY: whether the curve closes (a last segment back to the start).
     parameters : ndarray, optional
-        CSV/TSV/JSON: the parameter of each point, written as an extra first column/key.
+        CSV/TSV/JSON/.npz: the parameter of each point, written as an extra first
+        column/key.
     columns : list of str, optional
         CSV/TSV header names (default x, y, z or x0, x1, ...).
+    precision : int, optional
+        Significant digits 1..17 for text formats, exactly as ``"%.{precision}g"``;
+        default: the shortest text that reads back to the same float (Python's ``repr``).
 
     Examples
     --------
@@ -343,52 +525,108 @@ def write_points(
     >>> write_points("-", np.array([[0.5, 1.0]]), stdout=out)
     >>> out.getvalue()
     'x,y\\n0.5,1.0\\n'
+    >>> out = text_io.StringIO()
+    >>> write_points("-", np.array([[1 / 3, 2e-9]]), stdout=out, precision=3)
+    >>> out.getvalue()
+    'x,y\\n0.333,2e-09\\n'
     """
+    points = np.asarray(points)
+    if points.dtype.kind not in "iuf":
+        raise InvalidPointsError(f"points must be numbers (integers or floats), not "
+                                 f"{points.dtype}")
     points = np.asarray(points, dtype=np.float64)
+    precision = check_precision(precision)
     target = os.fspath(path)
-    kind = detect_format(target, fmt) if target != "-" else (fmt or "csv")
-    if kind not in FORMATS:
-        raise PointsFileError(f"unknown format {kind!r}; use one of {', '.join(FORMATS)}")
+    kind = detect_format(target, fmt) if target != "-" else \
+        detect_format("-", fmt or "csv")
+    if points.ndim not in (2, 3):
+        raise InvalidPointsError(f"points must have shape (n, d) or (b, n, d); got "
+                                 f"{points.shape}")
     if points.ndim == 3 and kind in ("csv", "tsv"):
         raise PointsFileError(f"a batch of {points.shape[0]} curves cannot be written as "
-                              f"{kind}; use .json, .npy or .svg")
-    if kind == "npy":
-        if target == "-":
-            raise PointsFileError("cannot write .npy to standard output; give a file name")
-        with atomic_writer(target, binary=True) as handle:
-            np.save(handle, points, allow_pickle=False)
-        return
+                              f"{kind}; use .json, .npy, .npz, .obj, .ply or .svg")
     if columns is not None and len(columns) != points.shape[-1]:
         raise PointsFileError(f"{len(columns)} column names for {points.shape[-1]} columns")
-    text = _render_text(points, kind, control, closed, parameters, columns)
-    if target == "-":
-        (stdout or sys.stdout).write(text)
+    if parameters is not None:
+        parameters = np.asarray(parameters, dtype=np.float64).reshape(-1)
+        if parameters.shape[0] != points.shape[-2]:
+            raise PointsFileError(f"{parameters.shape[0]} parameters for "
+                                  f"{points.shape[-2]} points")
+    if not _all_finite(points) or (parameters is not None and not _all_finite(parameters)):
+        raise InvalidPointsError(f"refusing to write NaN or infinite values to {target!r}; "
+                                 "the result overflowed or the input was not finite")
+    if kind in ("npy", "npz"):
+        _refuse_binary_to_terminal(target, kind, stdout)
+    chunks = _chunks(kind, points, control, closed, parameters, columns, precision)
+    with open_output(target, stdout) as handle:
+        if kind == "npy":
+            np.save(handle, points, allow_pickle=False)
+        elif kind == "npz":
+            arrays = {"points": points}
+            if parameters is not None:
+                arrays["parameters"] = parameters
+            np.savez(handle, **arrays)  # type: ignore[arg-type]
+        else:
+            for chunk in chunks:
+                handle.write(chunk)
+
+
+def _refuse_binary_to_terminal(target: str, kind: str, stdout: IO[Any] | None) -> None:
+    if target != "-":
         return
-    with atomic_writer(target) as handle:
-        handle.write(text)
+    stream = stdout if stdout is not None else sys.stdout
+    isatty = getattr(stream, "isatty", None)
+    if isatty is not None and isatty():
+        raise PointsFileError(f"refusing to write binary .{kind} data to a terminal; give a "
+                              "file name with -o or redirect the output")
 
 
-def _render_text(points: np.ndarray, kind: str, control: np.ndarray | None, closed: bool,
-                 parameters: np.ndarray | None, columns: list[str] | None = None) -> str:
+def _chunks(kind: str, points: np.ndarray, control: np.ndarray | None, closed: bool,
+            parameters: np.ndarray | None, columns: list[str] | None,
+            precision: int | None) -> Iterator[bytes]:
     d = points.shape[-1]
     names = columns or (["x", "y", "z"][:d] if d <= 3 else [f"x{i}" for i in range(d)])
     if kind in ("csv", "tsv"):
         delimiter = "," if kind == "csv" else "\t"
-        table = points if parameters is None else np.column_stack([parameters, points])
         header = names if parameters is None else ["t", *names]
-        return _table_text(table, delimiter, header)
-    if kind == "json":
-        payload: dict[str, Any] = {"points": points.tolist()}
-        if parameters is not None:
-            payload["parameters"] = [float(p) for p in parameters]
-        _assert_finite_json(payload)
-        return json.dumps(payload) + "\n"
-    return render_svg(points, control, closed)
+        yield (delimiter.join(header) + "\n").encode("utf-8")
+        yield from table_chunks(points, delimiter, precision=precision, leading=parameters)
+    elif kind == "json":
+        yield from _json_chunks(points, parameters, precision)
+    elif kind == "obj":
+        yield from obj_chunks(points, closed, precision)
+    elif kind == "ply":
+        yield from ply_chunks(points, closed, precision)
+    elif kind == "svg":
+        yield render_svg(points, control, closed).encode("utf-8")
 
 
-def _assert_finite_json(payload: dict[str, Any]) -> None:
-    flat = np.asarray(payload["points"], dtype=np.float64)
-    if not np.all(np.isfinite(flat)):
-        raise InvalidPointsError("refusing to write NaN or infinite coordinates to JSON")
-    if "parameters" in payload and not all(math.isfinite(p) for p in payload["parameters"]):
-        raise InvalidPointsError("refusing to write NaN or infinite parameters to JSON")
+def _json_list(table: np.ndarray, precision: int | None, scalar: bool = False
+               ) -> Iterator[bytes]:
+    """``[a, b, ...]`` of a (n, d) table (rows as lists) or of a (n, 1) column (scalars)."""
+    start, end = (", ", "") if scalar else (", [", "]")
+    yield b"["
+    first = True
+    for chunk in table_chunks(table, ", ", row_start=start, row_end=end, precision=precision):
+        yield chunk[2:] if first else chunk
+        first = False
+    yield b"]"
+
+
+def _json_chunks(points: np.ndarray, parameters: np.ndarray | None,
+                 precision: int | None) -> Iterator[bytes]:
+    """The JSON ``json.dumps`` would give, without building it in memory."""
+    yield b'{"points": '
+    if points.ndim == 2:
+        yield from _json_list(points, precision)
+    else:
+        yield b"["
+        for k, curve in enumerate(points):
+            if k:
+                yield b", "
+            yield from _json_list(curve, precision)
+        yield b"]"
+    if parameters is not None:
+        yield b', "parameters": '
+        yield from _json_list(parameters.reshape(-1, 1), precision, scalar=True)
+    yield b"}\n"

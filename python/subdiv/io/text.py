@@ -1,0 +1,237 @@
+"""Text tables, streamed: fast float formatting for writing, chunked parsing for reading.
+
+Writing formats each value as Python's ``repr`` (the shortest text that reads back to the
+same float) or, with ``precision=n``, as ``"%.{n}g" % value``. The compiled kernel does it
+(Ryu digits, byte-identical to Python); without the kernel a pure-Python path gives the same
+bytes, only slower. Tables are formatted in chunks of about :data:`CHUNK_BYTES`, so a write
+needs the array plus a few MiB.
+
+Reading parses blocks of lines with :func:`numpy.loadtxt` (numpy's C parser) into one
+preallocated array; a block that fails is parsed again line by line to name the line.
+
+Examples
+--------
+>>> import numpy as np
+>>> b"".join(table_chunks(np.array([[0.1, 2.0], [1e-7, -3.5]]), ",")).decode()
+'0.1,2.0\\n1e-07,-3.5\\n'
+>>> b"".join(table_chunks(np.array([[0.1, 2.0]]), ",", precision=3)).decode()
+'0.1,2\\n'
+"""
+
+from __future__ import annotations
+
+import re
+import warnings
+from collections.abc import Iterable, Iterator
+from typing import IO
+
+import numpy as np
+
+from subdiv.core.errors import PointsFileError
+
+try:  # the compiled formatter; absent in a build without the Rust extension
+    from subdiv._kernel import format_table as _kernel_format_table
+except ImportError:  # pragma: no cover - exercised by the fallback test via monkeypatch
+    _kernel_format_table = None
+
+__all__ = ["CHUNK_BYTES", "TableReader", "check_precision", "format_rows", "table_chunks"]
+
+CHUNK_BYTES = 4 * 2**20
+"""Target size of one formatted or parsed block of text (4 MiB)."""
+
+MAX_PRECISION = 17
+"""17 significant digits identify every float64."""
+
+_NUMBER = re.compile(r"[+-]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|inf(?:inity)?|nan)",
+                     re.IGNORECASE)
+_NAME = re.compile(r"""["']?[A-Za-z_][A-Za-z0-9_ .()\[\]/:+*^-]*["']?""")
+
+
+def check_precision(precision: object) -> int | None:
+    """``None`` (shortest round-trip) or an int 1..17.
+
+    Examples
+    --------
+    >>> check_precision(None), check_precision(6)
+    (None, 6)
+    """
+    if precision is None:
+        return None
+    if (isinstance(precision, bool) or not isinstance(precision, int | np.integer)
+            or not 1 <= int(precision) <= MAX_PRECISION):
+        raise PointsFileError(f"precision must be an integer number of significant digits "
+                              f"1..{MAX_PRECISION}, got {precision!r} (--precision)")
+    return int(precision)
+
+
+def format_rows(block: np.ndarray, sep: str, row_start: str = "", row_end: str = "\n",
+                precision: int | None = None) -> bytes:
+    """Text of a finite float64 ``(rows, cols)`` block: each row ``row_start`` + values
+    joined by ``sep`` + ``row_end``, each value ``repr`` or ``%.{precision}g``.
+
+    Examples
+    --------
+    >>> format_rows(np.array([[1.0, 0.5]]), ", ", "[", "]")
+    b'[1.0, 0.5]'
+    """
+    block = np.ascontiguousarray(block, dtype=np.float64)
+    if _kernel_format_table is not None:
+        return _kernel_format_table(block, sep, row_start, row_end, precision)
+    return _python_format_rows(block, sep, row_start, row_end, precision)
+
+
+def _python_format_rows(block: np.ndarray, sep: str, row_start: str, row_end: str,
+                        precision: int | None) -> bytes:
+    rows = block.tolist()
+    if precision is None:
+        text = "".join([row_start + sep.join(map(repr, row)) + row_end for row in rows])
+    else:
+        pattern = row_start + sep.join([f"%.{precision}g"] * block.shape[1]) + row_end
+        text = "".join([pattern % tuple(row) for row in rows])
+    return text.encode("ascii")
+
+
+def rows_per_chunk(columns: int, precision: int | None = None) -> int:
+    """Rows formatted together so one chunk of text is about :data:`CHUNK_BYTES`."""
+    per_value = (24 if precision is None else precision + 8) + 1
+    return max(1, CHUNK_BYTES // (max(1, columns) * per_value))
+
+
+def table_chunks(table: np.ndarray, sep: str, *, row_start: str = "", row_end: str = "\n",
+                 precision: int | None = None, leading: np.ndarray | None = None
+                 ) -> Iterator[bytes]:
+    """The text of ``table`` (n, d) in chunks; ``leading`` (n,) is an extra first column."""
+    columns = table.shape[1] + (leading is not None)
+    step = rows_per_chunk(columns, precision)
+    for begin in range(0, table.shape[0], step):
+        block = table[begin:begin + step]
+        if leading is not None:
+            block = np.column_stack([leading[begin:begin + step], block])
+        yield format_rows(block, sep, row_start, row_end, precision)
+
+
+# reading ---------------------------------------------------------------------------------
+
+def is_number(field: str) -> bool:
+    """Whether ``field`` is a decimal number (``nan``/``inf`` included; no ``_`` or hex)."""
+    return _NUMBER.fullmatch(field.strip()) is not None
+
+
+def split_fields(line: str, delimiter: str | None) -> list[str]:
+    """The fields of one line: split on ``delimiter``, or on whitespace for ``None``."""
+    return line.split() if delimiter is None else [f.strip() for f in line.split(delimiter)]
+
+
+class TableReader:
+    """Parse a CSV/TSV/whitespace table from a text stream in blocks of lines.
+
+    ``delimiter`` ``"auto"`` (CSV) takes ``,`` when the first row has a comma, else
+    whitespace. The first non-comment row is a header only when none of its fields is a
+    number and every field looks like a name; a row mixing both is an error naming line 1
+    (it is usually a typo, such as ``O,0``, that would otherwise drop a point).
+    """
+
+    def __init__(self, stream: IO[str], delimiter: str | None, source: str,
+                 max_rows: int | None = None) -> None:
+        self.stream = stream
+        self.delimiter = delimiter
+        self.source = source
+        self.max_rows = max_rows
+        self.lineno = 0  # lines consumed so far
+
+    def _blocks(self) -> Iterator[list[str]]:
+        while True:
+            lines = self.stream.readlines(CHUNK_BYTES)
+            if not lines:
+                return
+            if self.lineno == 0 and lines[0].startswith("\ufeff"):
+                lines[0] = lines[0][1:]  # a UTF-8 byte-order mark (Excel's "CSV UTF-8")
+            yield lines
+
+    def read(self) -> np.ndarray:
+        """All rows as a float64 array (n, d)."""
+        width: int | None = None
+        out: np.ndarray | None = None
+        parts: list[np.ndarray] = []
+        filled = 0
+        for lines in self._blocks():
+            first_line = self.lineno + 1
+            self.lineno += len(lines)
+            start = 0
+            if width is None:
+                start, width = self._first_row(lines, first_line)
+                if width is None:
+                    continue
+                if self.max_rows is not None:
+                    out = np.empty((self.max_rows, width))
+            block = self._parse_block(lines[start:], first_line + start, width)
+            if block.shape[0] == 0:
+                continue
+            if out is not None and filled + block.shape[0] <= out.shape[0]:
+                out[filled:filled + block.shape[0]] = block
+            else:
+                if out is not None:  # the row estimate was short; keep what is filled
+                    parts.append(out[:filled])
+                    out = None
+                parts.append(block)
+            filled += block.shape[0]
+        if filled == 0 or width is None:
+            raise PointsFileError(f"{self.source}: no points found")
+        if out is not None:  # every row fitted the preallocated array
+            if filled < out.shape[0]:
+                out.resize((filled, width), refcheck=False)
+            return out
+        return np.concatenate(parts)
+
+    def _first_row(self, lines: list[str], first_line: int) -> tuple[int, int | None]:
+        """Index in ``lines`` where data start, and the row width; (len, None) if none yet."""
+        for index, raw in enumerate(lines):
+            line = raw.strip()
+            if not line or line.startswith("#"):
+                continue
+            if self.delimiter == "auto":
+                self.delimiter = "," if "," in line else None
+            fields = split_fields(line, self.delimiter)
+            numbers = [is_number(f) for f in fields]
+            if all(numbers):
+                return index, len(fields)
+            lineno = first_line + index
+            if not any(numbers) and all(_NAME.fullmatch(f) for f in fields):
+                return index + 1, len(fields)  # a header
+            bad = next(f for f, ok in zip(fields, numbers, strict=True) if not ok)
+            raise PointsFileError(
+                f"{self.source}: line {lineno}: {line[:60]!r} is neither a row of numbers "
+                f"nor a header of names ({bad[:20]!r} is not a number); fix the row, or "
+                "give a header whose fields are all names")
+        return len(lines), None
+
+    def _parse_block(self, lines: list[str], first_line: int, width: int) -> np.ndarray:
+        if not lines:
+            return np.empty((0, width))
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # "input contained no data" for comments
+                block = np.loadtxt(lines, delimiter=self.delimiter, comments="#",
+                                   dtype=np.float64, ndmin=2)
+        except ValueError:
+            block = None
+        if block is not None and (block.size == 0 or block.shape[1] == width):
+            return block.reshape(-1, width)
+        self._diagnose(lines, first_line, width)
+        raise PointsFileError(f"{self.source}: lines {first_line}..{first_line + len(lines) - 1}"
+                              " could not be read as rows of numbers")
+
+    def _diagnose(self, lines: Iterable[str], first_line: int, width: int) -> None:
+        """Raise the error for the first bad line of a block numpy refused."""
+        for lineno, raw in enumerate(lines, start=first_line):
+            line = raw.split("#", 1)[0].strip()
+            if not line:
+                continue
+            fields = split_fields(line, self.delimiter)
+            if not all(is_number(f) for f in fields):
+                raise PointsFileError(
+                    f"{self.source}: line {lineno}: {line[:60]!r} is not a row of numbers")
+            if len(fields) != width:
+                raise PointsFileError(
+                    f"{self.source}: line {lineno} has {len(fields)} values, expected "
+                    f"{width} (every row must have the same number of coordinates)")
