@@ -111,7 +111,7 @@ fn parse_ryu<'a>(text: &[u8], scratch: &'a mut [u8; 32]) -> Decimal<'a> {
     }
 }
 
-/// Append `x` (finite) as C's `%.{precision}g` does (`precision >= 1`).
+/// Append `x` (finite) as C's `%.{precision}g` does (`1 <= precision <= 17`).
 pub fn push_general(out: &mut Vec<u8>, scratch: &mut Vec<u8>, x: f64, precision: usize) {
     scratch.clear();
     // Rust's `{:.*e}` is correctly rounded (exact decimal expansion, ties to even): the
@@ -127,10 +127,18 @@ pub fn push_general(out: &mut Vec<u8>, scratch: &mut Vec<u8>, x: f64, precision:
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(0);
-    let mut digits: Vec<u8> = body[..e_at].iter().copied().filter(|&c| c != b'.').collect();
-    while digits.len() > 1 && digits[digits.len() - 1] == b'0' {
-        digits.pop();
+    let mut buf = [0u8; 24];
+    let mut n = 0usize;
+    for &c in &body[..e_at] {
+        if c != b'.' {
+            buf[n] = c;
+            n += 1;
+        }
     }
+    while n > 1 && buf[n - 1] == b'0' {
+        n -= 1;
+    }
+    let digits = &buf[..n];
     if negative {
         out.push(b'-');
     }
@@ -144,7 +152,7 @@ pub fn push_general(out: &mut Vec<u8>, scratch: &mut Vec<u8>, x: f64, precision:
     } else if exp >= 0 {
         let int_len = exp as usize + 1;
         if digits.len() <= int_len {
-            out.extend_from_slice(&digits);
+            out.extend_from_slice(digits);
             out.resize(out.len() + int_len - digits.len(), b'0');
         } else {
             out.extend_from_slice(&digits[..int_len]);
@@ -154,12 +162,16 @@ pub fn push_general(out: &mut Vec<u8>, scratch: &mut Vec<u8>, x: f64, precision:
     } else {
         out.extend_from_slice(b"0.");
         out.resize(out.len() + (-exp - 1) as usize, b'0');
-        out.extend_from_slice(&digits);
+        out.extend_from_slice(digits);
     }
 }
 
+/// Rows formatted by one task when a table is split across threads.
+const ROWS_PER_TASK: usize = 16_384;
+
 /// Format a row-major `rows x cols` table: each row is `row_start`, the values joined by
-/// `sep`, then `row_end`. Returns an error message for a non-finite value.
+/// `sep`, then `row_end`. Large tables are formatted in parallel blocks (rayon). Returns an
+/// error message for a non-finite value.
 pub fn format_table(
     values: &[f64],
     cols: usize,
@@ -168,18 +180,39 @@ pub fn format_table(
     row_end: &[u8],
     precision: Option<usize>,
 ) -> Result<Vec<u8>, String> {
+    use rayon::prelude::*;
     if let Some(bad) = values.iter().position(|v| !v.is_finite()) {
         return Err(format!(
             "row {} has a NaN or infinite value; refusing to write it",
             bad / cols.max(1)
         ));
     }
+    let cols = cols.max(1);
+    let block = ROWS_PER_TASK * cols;
+    if values.len() <= block {
+        return Ok(format_block(values, cols, sep, row_start, row_end, precision));
+    }
+    let parts: Vec<Vec<u8>> = values
+        .par_chunks(block)
+        .map(|part| format_block(part, cols, sep, row_start, row_end, precision))
+        .collect();
+    Ok(parts.concat())
+}
+
+fn format_block(
+    values: &[f64],
+    cols: usize,
+    sep: &[u8],
+    row_start: &[u8],
+    row_end: &[u8],
+    precision: Option<usize>,
+) -> Vec<u8> {
     let per_value = precision.map_or(24, |p| p + 8) + sep.len();
-    let rows = if cols == 0 { 0 } else { values.len() / cols };
+    let rows = values.len() / cols;
     let mut out = Vec::with_capacity(rows * (cols * per_value + row_start.len() + row_end.len()));
     let mut buffer = ryu::Buffer::new();
     let mut scratch = Vec::with_capacity(32);
-    for row in values.chunks(cols.max(1)) {
+    for row in values.chunks(cols) {
         out.extend_from_slice(row_start);
         for (j, &v) in row.iter().enumerate() {
             if j > 0 {
@@ -192,7 +225,7 @@ pub fn format_table(
         }
         out.extend_from_slice(row_end);
     }
-    Ok(out)
+    out
 }
 
 #[cfg(feature = "python")]

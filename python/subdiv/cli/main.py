@@ -34,7 +34,14 @@ from subdiv.cli.options import (
 from subdiv.core import catalog
 from subdiv.core.parse import to_text
 from subdiv.core.scheme import Scheme
-from subdiv.io.points import FORMATS, read_points, write_points
+from subdiv.io.points import (
+    FORMATS,
+    READ_FORMATS,
+    WRITE_OVERHEAD_BYTES,
+    read_points,
+    write_points,
+)
+from subdiv.refinement.refine import check_memory_limit
 from subdiv.refinement.refine import refine as refine_points
 
 
@@ -144,16 +151,20 @@ def show_command(name: str | None, mask_text: str | None, params: tuple[str, ...
 @_scheme_options
 @_polygon_input_option
 @click.option("-o", "--output", "output_path", default="-", show_default=True,
-              metavar="FILE", help="Result file (.csv, .tsv, .json, .npy, .svg) or -.")
+              metavar="FILE",
+              help="Result file (.csv, .tsv, .json, .npy, .npz, .obj, .ply, .svg) or - "
+                   "(stdout).")
 @click.option("-k", "--levels", type=int, default=5, show_default=True,
               help="Refinement steps.")
 @_polygon_end_options
 @click.option("--format", "fmt", type=click.Choice(FORMATS), default=None,
               help="Output format (default: from the suffix; csv for stdout).")
-@click.option("--input-format", type=click.Choice(("csv", "tsv", "json", "npy")),
+@click.option("--input-format", type=click.Choice(READ_FORMATS),
               default=None, help="Input format (default: from the suffix).")
 @click.option("--parameters", "with_parameters", is_flag=True,
-              help="Also write each point's parameter value (csv, tsv, json).")
+              help="Also write each point's parameter value (csv, tsv, json, npz).")
+@click.option("--precision", type=int, default=None, metavar="N",
+              help="Significant digits in text output, as %.Ng (default: shortest exact).")
 @click.option("--memory-limit", type=float, default=None, metavar="MIB",
               help="Refuse results larger than this many MiB (default 2048).")
 @click.option("--backend", type=click.Choice(("auto", "numpy", "rust")), default="auto",
@@ -165,12 +176,15 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
                    offset: int | None, arity: int, mask_params: str | None,
                    input_path: str, output_path: str, levels: int, is_open: bool,
                    boundary: str, fmt: str | None, input_format: str | None,
-                   with_parameters: bool, memory_limit: float | None, backend: str,
-                   to_limit: bool) -> None:
+                   with_parameters: bool, precision: int | None, memory_limit: float | None,
+                   backend: str, to_limit: bool) -> None:
     """Refine a control polygon with a scheme and write the result."""
     scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
     points = read_points(input_path, input_format)
     limit = None if memory_limit is None else int(memory_limit * 2**20)
+    limit = check_memory_limit(limit)
+    if limit > WRITE_OVERHEAD_BYTES:
+        limit -= WRITE_OVERHEAD_BYTES  # the budget covers the streamed write too
     result = refine_points(scheme, points, levels=levels, closed=not is_open,
                            boundary=boundary, backend=backend,  # type: ignore[arg-type]
                            return_parameters=True, memory_limit=limit)
@@ -178,7 +192,7 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
     if to_limit:
         refined = project_to_limit(scheme, refined, levels, not is_open, boundary)
     write_points(output_path, refined, fmt, control=points, closed=not is_open,
-                 parameters=parameters if with_parameters else None)
+                 parameters=parameters if with_parameters else None, precision=precision)
     if output_path != "-":
         click.echo(f"wrote {refined.shape[-2]} points ({scheme.label}, {levels} levels) "
                    f"to {output_path}", err=True)

@@ -30,6 +30,7 @@ l 1 2 3 1
 
 from __future__ import annotations
 
+import itertools
 import warnings
 from collections.abc import Iterator
 from typing import IO
@@ -213,7 +214,7 @@ def read_obj(stream: IO[str], source: str) -> np.ndarray:
                     raise PointsFileError(f"{source}: line {lineno}: index {field} refers to "
                                           "no vertex (indices start at 1)")
                 index.append(k)
-            pairs.extend(zip(index[:-1], index[1:], strict=True))
+            pairs.extend(itertools.pairwise(index))
         elif keyword == "f":
             faces = True
     if faces and not pairs:

@@ -85,7 +85,7 @@ def detect_format(path: str | os.PathLike[str], given: str | None = None,
 
 # reading ---------------------------------------------------------------------------------
 
-class _NumberOutOfRange(Exception):
+class _NumberRangeError(Exception):
     def __init__(self, literal: str) -> None:
         super().__init__(literal)
         self.literal = literal
@@ -94,7 +94,7 @@ class _NumberOutOfRange(Exception):
 def _json_number(literal: str) -> float:
     value = float(literal)  # a 400-digit integer gives inf here, not OverflowError
     if not math.isfinite(value):
-        raise _NumberOutOfRange(literal)
+        raise _NumberRangeError(literal)
     return value
 
 
@@ -137,7 +137,7 @@ def _from_json(text: str, source: str) -> np.ndarray:
     except json.JSONDecodeError as err:
         raise PointsFileError(f"{source}: invalid JSON at line {err.lineno} column "
                               f"{err.colno}: {err.msg}") from None
-    except _NumberOutOfRange as err:
+    except _NumberRangeError as err:
         where = _position(text, max(text.find(err.literal), 0))
         shown = err.literal if len(err.literal) <= 24 else \
             f"{err.literal[:12]}...({len(err.literal)} characters)"

@@ -43,8 +43,8 @@ MAX_PRECISION = 17
 """17 significant digits identify every float64."""
 
 _NUMBER = re.compile(r"[+-]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|inf(?:inity)?|nan)",
-                     re.IGNORECASE)
-_NAME = re.compile(r"""["']?[A-Za-z_][A-Za-z0-9_ .()\[\]/:+*^-]*["']?""")
+                     re.IGNORECASE | re.ASCII)
+_NAME = re.compile(r"""["']?[^\W\d][\w .()\[\]/:+*^-]*["']?""")  # letters of any script
 
 
 def check_precision(precision: object) -> int | None:
