@@ -365,9 +365,12 @@ def _ply_ascii_element(handle: IO[bytes], name: str, count: int,
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             table = np.loadtxt([ln.decode("ascii") for ln in lines], ndmin=2,
-                               dtype=np.float64)
+                               dtype=np.float64, comments=None)
     except (ValueError, UnicodeDecodeError):
         raise PointsFileError(f"{source}: PLY {name} data are not rows of numbers") from None
+    if table.shape[0] != count:
+        raise PointsFileError(f"{source}: PLY {name} element: {table.shape[0]:,} rows of "
+                              f"numbers where the header declares {count:,}")
     if table.shape[1] != len(props):
         raise PointsFileError(f"{source}: PLY {name} rows have {table.shape[1]} values, the "
                               f"header declares {len(props)}")

@@ -300,14 +300,28 @@ class _Prefixed:
         yield from self.stream
 
 
+def _peek(buffer: Any, size: int = 8) -> bytes | None:
+    """The first bytes of a binary stream, left unread; None where that is impossible."""
+    if hasattr(buffer, "peek"):
+        return bytes(buffer.peek(size)[:size])
+    try:
+        if buffer.seekable():
+            where = buffer.tell()
+            head = buffer.read(size)
+            buffer.seek(where)
+            return bytes(head)
+    except (OSError, AttributeError, ValueError):
+        pass
+    return None
+
+
 def _read_stdin(stream: IO[Any], fmt: str | None, key: str | None) -> np.ndarray:
     source = "<stdin>"
     kind = detect_format("-", fmt, READ_FORMATS) if fmt else None
     buffer = getattr(stream, "buffer", None)
-    if kind in ("npy", "npz", "ply") or (kind is None and buffer is not None
-                                          and hasattr(buffer, "peek")):
-        if kind is None:
-            magic = buffer.peek(8)[:8]
+    magic = _peek(buffer) if kind is None and buffer is not None else None
+    if kind in ("npy", "npz", "ply") or magic is not None:
+        if kind is None and magic is not None:
             kind = ("npy" if magic.startswith(b"\x93NUMPY") else
                     "npz" if magic.startswith(b"PK\x03\x04") else
                     "ply" if magic.startswith(b"ply") else None)
@@ -316,17 +330,17 @@ def _read_stdin(stream: IO[Any], fmt: str | None, key: str | None) -> np.ndarray
             if isinstance(raw, str):
                 raise PointsFileError(f"{source}: {kind} data must be read as bytes")
             return _read_binary(_io.BytesIO(raw), kind, len(raw), source, key)
-    head: list[str] = []
-    while kind is None:
-        line = stream.readline()
-        if isinstance(line, bytes):
-            line = line.decode("utf-8", errors="replace")
-        head.append(line)
-        stripped = line.lstrip("\ufeff \t\r\n")
-        if not line or (stripped and not stripped.startswith("#")):
-            kind = "json" if stripped[:1] in ("[", "{") else \
-                "obj" if stripped[:2] in ("v ", "l ") else "csv"
     try:
+        head: list[str] = []
+        while kind is None:
+            line = stream.readline()
+            if isinstance(line, bytes):
+                line = line.decode("utf-8", errors="replace")
+            head.append(line)
+            stripped = line.lstrip("\ufeff \t\r\n")
+            if not line or (stripped and not stripped.startswith("#")):
+                kind = "json" if stripped[:1] in ("[", "{") else \
+                    "obj" if stripped[:2] in ("v ", "l ") else "csv"
         return _read_text(_Prefixed(head, stream), kind, source)  # type: ignore[arg-type]
     except UnicodeDecodeError:
         raise PointsFileError(f"{source} is not UTF-8 text") from None
@@ -340,9 +354,12 @@ def _npy_header(handle: IO[bytes], source: str) -> tuple[tuple[int, ...], bool, 
             return fmt.read_array_header_1_0(handle)
         if version == (2, 0):
             return fmt.read_array_header_2_0(handle)
-        return fmt._read_array_header(handle, version)  # 3.0: a UTF-8 header
-    except (ValueError, OSError, EOFError, SyntaxError, TypeError) as err:
+    except Exception as err:  # numpy's header parser raises ValueError, SyntaxError,
+        # tokenize.TokenError, TypeError ... for malformed headers: all mean "not .npy"
         raise PointsFileError(f"{source}: not a valid .npy file ({err})") from None
+    # 3.0 differs only by a UTF-8 header, which numpy writes for structured field names
+    raise PointsFileError(f"{source}: .npy format version {version[0]}.{version[1]} holds "
+                          "structured data; points need a plain numeric array (version 1 or 2)")
 
 
 def _load_npy(handle: IO[bytes], available: int, source: str) -> np.ndarray:
@@ -376,9 +393,17 @@ def _read_binary(handle: IO[bytes], kind: str, size: int, source: str,
     if kind == "ply":
         return read_ply(handle, size, source)
     try:
-        archive = zipfile.ZipFile(handle)
-    except (zipfile.BadZipFile, OSError, ValueError, EOFError) as err:
-        raise PointsFileError(f"{source}: not a valid .npz file ({err})") from None
+        return _read_npz(handle, source, key)
+    except PointsFileError:
+        raise
+    except Exception as err:  # zipfile/zlib raise BadZipFile, ValueError, struct.error,
+        # zlib.error, EOFError, OverflowError, ... on damaged archives: all mean "not .npz"
+        raise PointsFileError(f"{source}: not a valid .npz file ({type(err).__name__}: "
+                              f"{str(err)[:200]})") from None
+
+
+def _read_npz(handle: IO[bytes], source: str, key: str | None) -> np.ndarray:
+    archive = zipfile.ZipFile(handle)
     with archive:
         members = [m for m in archive.infolist() if m.filename.endswith(".npy")]
         names = [m.filename[:-4] for m in members]
@@ -388,12 +413,9 @@ def _read_binary(handle: IO[bytes], kind: str, size: int, source: str,
             raise PointsFileError(f"{source}: no array {key!r} in the .npz file; it holds "
                                   f"{', '.join(names[:10])}")
         member = members[0 if key is None else names.index(key)]
-        try:
-            with archive.open(member) as stream:
-                return _load_npy(stream, member.file_size,  # type: ignore[arg-type]
-                                 f"{source}:{member.filename[:-4]}")
-        except (zipfile.BadZipFile, OSError, EOFError, NotImplementedError) as err:
-            raise PointsFileError(f"{source}: damaged .npz member ({err})") from None
+        with archive.open(member) as stream:
+            return _load_npy(stream, member.file_size,  # type: ignore[arg-type]
+                             f"{source}:{member.filename[:-4]}")
 
 
 def _check(arr: np.ndarray, source: str) -> np.ndarray:
