@@ -148,6 +148,11 @@ def test_d1_new_file_gets_the_umask_mode(tmp_path: Path) -> None:
 
 def test_d1_dev_stdout_and_dash_write_to_stdout(tmp_path: Path) -> None:
     """`-o /dev/stdout` failed or replaced the node; `-` is stdout."""
+    from subdiv.io.atomic import output_kind
+
+    # Checked before the real /dev/stdout is named: a writer that renamed over it would
+    # replace this machine's /dev/stdout (it did, as root, before the fix).
+    assert output_kind("/dev/stdout") == "direct" and output_kind("-") == "stdout"
     for target in ("/dev/stdout", "-"):
         result = _cli("refine", "chaikin", "-k", "1", "-i", str(STAR), "-o", target,
                       "--format", "csv")
