@@ -114,3 +114,16 @@ def test_table_shapes(text: str, expected: list[list[float]]) -> None:
 def test_numbers_python_would_accept_but_a_table_should_not(text: str) -> None:
     with pytest.raises(PointsFileError, match="line 1"):
         TableReader(io.StringIO(text), "auto", "<t>").read()
+
+
+def test_progress_reports_the_bytes_written(tmp_path: Path,
+                                            monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(text_module, "CHUNK_BYTES", 4096)  # several chunks
+    calls: list[tuple[int, int]] = []
+    path = tmp_path / "p.csv"
+    write_points(path, np.random.default_rng(4).normal(size=(2000, 3)),
+                 progress=lambda done, total: calls.append((done, total)))
+    done = [c[0] for c in calls]
+    assert len(calls) > 3 and done == sorted(done)
+    assert done[-1] == path.stat().st_size
+    assert all(total >= d for d, total in calls)

@@ -29,6 +29,7 @@ from subdiv.cli.options import (
     _polygon_end_options,
     _polygon_input_option,
     _scheme_options,
+    progress_reporter,
     resolve_scheme,
 )
 from subdiv.core import catalog
@@ -191,8 +192,10 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
     refined, parameters = result
     if to_limit:
         refined = project_to_limit(scheme, refined, levels, not is_open, boundary)
-    write_points(output_path, refined, fmt, control=points, closed=not is_open,
-                 parameters=parameters if with_parameters else None, precision=precision)
+    with progress_reporter(f"writing {output_path}") as progress:
+        write_points(output_path, refined, fmt, control=points, closed=not is_open,
+                     parameters=parameters if with_parameters else None, precision=precision,
+                     progress=progress)
     if output_path != "-":
         click.echo(f"wrote {refined.shape[-2]} points ({scheme.label}, {levels} levels) "
                    f"to {output_path}", err=True)

@@ -108,7 +108,8 @@ def _scheme_options(func: F) -> F:
 def _polygon_input_option(func: F) -> F:
     """``-i/--input``, the control polygon file, shared by ``refine`` and ``limit``."""
     return click.option("-i", "--input", "input_path", required=True, metavar="FILE",
-                        help="Control polygon (.csv, .tsv, .json, .npy, or - for stdin).")(func)
+                        help="Control polygon (.csv, .tsv, .json, .npy, .npz[:NAME], .obj, .ply, "
+                             "or - for stdin).")(func)
 
 
 def _polygon_end_options(func: F) -> F:

@@ -30,7 +30,7 @@ import os
 import stat
 import sys
 import zipfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import IO, Any
 
@@ -513,6 +513,7 @@ def write_points(
     columns: list[str] | None = None,
     stdout: IO[Any] | None = None,
     precision: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> None:
     """Write points in the format of the suffix (or ``fmt``); ``"-"`` is stdout.
 
@@ -539,6 +540,9 @@ def write_points(
     precision : int, optional
         Significant digits 1..17 for text formats, exactly as ``"%.{precision}g"``;
         default: the shortest text that reads back to the same float (Python's ``repr``).
+    progress : callable, optional
+        Called as ``progress(bytes_written, total_bytes_estimate)`` after each chunk of a
+        text write (the CLI draws a bar with it when stderr is a terminal).
 
     Examples
     --------
@@ -589,8 +593,13 @@ def write_points(
                 arrays["parameters"] = parameters
             np.savez(handle, **arrays)  # type: ignore[arg-type]
         else:
+            written = 0
+            estimate = points.size * (24 if precision is None else precision + 8)
             for chunk in chunks:
                 handle.write(chunk)
+                written += len(chunk)
+                if progress is not None:
+                    progress(written, max(estimate, written))
 
 
 def _refuse_binary_to_terminal(target: str, kind: str, stdout: IO[Any] | None) -> None:
