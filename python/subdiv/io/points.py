@@ -439,13 +439,6 @@ def _all_finite(arr: np.ndarray) -> bool:
 
 # writing -------------------------------------------------------------------------------
 
-def atomic_writer(path: str | os.PathLike[str], binary: bool = False) -> Any:
-    """Deprecated name kept for callers: :func:`subdiv.io.atomic.open_output` (binary)."""
-    if not binary:
-        raise PointsFileError("atomic_writer writes bytes; use subdiv.io.atomic.open_output")
-    return open_output(path)
-
-
 def render_svg(curves: np.ndarray, control: np.ndarray | None = None, closed: bool = True,
                size: int = 800, stroke: str = "#1f4e9c") -> str:
     """An SVG document drawing each curve as a polyline (first two coordinates).
@@ -610,6 +603,9 @@ def _refuse_binary_to_terminal(target: str, kind: str, stdout: IO[Any] | None) -
     if isatty is not None and isatty():
         raise PointsFileError(f"refusing to write binary .{kind} data to a terminal; give a "
                               "file name with -o or redirect the output")
+    if getattr(stream, "buffer", None) is None and isinstance(stream, _io.TextIOBase):
+        raise PointsFileError(f"cannot write binary .{kind} data to a text stream; give a "
+                              "file name with -o")
 
 
 def _chunks(kind: str, points: np.ndarray, control: np.ndarray | None, closed: bool,
