@@ -365,3 +365,26 @@ def test_json_written_is_what_json_dumps_gives(tmp_path: Path) -> None:
     write_points(path, batch[0], parameters=t)
     assert path.read_text() == json.dumps({"points": batch[0].tolist(),
                                            "parameters": t.tolist()}) + "\n"
+
+
+_READ_PEAK = textwrap.dedent("""
+    import resource, sys
+    from subdiv.io import read_points
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    points = read_points(sys.argv[1])
+    after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    print(points.shape[0], points.nbytes, (after - before) * 1024)
+""")
+
+
+def test_h3_csv_read_is_streamed_near_the_array(tmp_path: Path) -> None:
+    """Issue 12: reading a big CSV/TSV is streamed (the old reader held text and lists)."""
+    path = tmp_path / "big.csv"
+    write_points(path, np.random.default_rng(0).normal(size=(2_000_000, 3)))
+    env = {**os.environ, "PYTHONPATH": str(PYTHON_DIR)}
+    out = subprocess.run([sys.executable, "-c", _READ_PEAK, str(path)], env=env,
+                         capture_output=True, text=True, timeout=300, check=True)
+    rows, nbytes, extra = map(int, out.stdout.split())
+    assert rows == 2_000_000
+    assert extra <= nbytes + 64 * 2**20, f"read used {extra / 2**20:.0f} MiB for " \
+        f"a {nbytes / 2**20:.0f} MiB array"
