@@ -317,6 +317,9 @@ def test_k2_datetime_arrays_refused(tmp_path: Path) -> None:
         write_points(tmp_path / "t.csv", stamps)
     with pytest.raises(InvalidPointsError, match="numbers"):
         write_points(tmp_path / "t.csv", stamps - stamps)  # timedelta64
+    for coordinates in (stamps, stamps - stamps, np.array([["0", "1"]] * 3)):
+        with pytest.raises(InvalidPointsError, match="real numbers"):
+            subdiv.refine("chaikin", coordinates, 1)
 
 
 # W2 (files part): NaN written silently to CSV and SVG, refused by JSON ----------------------

@@ -124,7 +124,8 @@ def validate_points(points: Any, dtype: Any = np.float64) -> np.ndarray:
             raw = np.asarray(points)
         except (ValueError, TypeError):
             raw = None
-    if raw is not None and (np.iscomplexobj(raw) or raw.dtype == bool):
+    if raw is not None and (np.iscomplexobj(raw) or raw.dtype.kind in "bmMUS"):  # bool,
+        # datetime/timedelta and text would otherwise be converted to floats silently
         raise InvalidPointsError(
             f"points must be real numbers, got an array of dtype {raw.dtype}")
     try:
