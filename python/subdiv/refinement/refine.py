@@ -127,7 +127,7 @@ def validate_points(points: Any, dtype: Any = np.float64) -> np.ndarray:
     if raw is not None and (np.iscomplexobj(raw) or raw.dtype.kind in "bmMUS"):  # bool,
         # datetime/timedelta and text would otherwise be converted to floats silently
         raise InvalidPointsError(
-            f"points must be real numbers, got an array of dtype {raw.dtype}")
+            f"points must be real numbers (a numeric array), got an array of dtype {raw.dtype}")
     try:
         arr = np.asarray(points, dtype=dtype)
     except (ValueError, TypeError) as err:
