@@ -8,9 +8,10 @@
 * A file without any write bit (``chmod a-w``) is refused, as the shell's ``>`` refuses it,
   even for root: a read-only file is meant to stay.
 * A symbolic link is written through: its target is replaced atomically, the link stays.
-* A FIFO, a character or block device, a socket, and names under ``/dev/`` or ``/proc/``
-  (``/dev/stdout``, ``/proc/self/fd/1``, ``>(gzip ...)`` from the shell) are opened and
-  written directly, with no rename, like the shell's ``>``.
+* A FIFO, a character or block device, a socket, and names of open descriptors
+  (``/dev/stdout``, ``/dev/fd/N``, ``/proc/self/fd/N``, the shell's ``>(gzip ...)``), also
+  through symbolic links, are opened and written directly, with no rename, like the shell's
+  ``>``.
 
 On Linux the temporary file is unnamed (``O_TMPFILE``): it has no directory entry until
 it is linked under a temporary name at the very end and renamed over the target, so even
@@ -34,6 +35,7 @@ from __future__ import annotations
 
 import errno
 import os
+import re
 import secrets
 import signal
 import stat
@@ -48,7 +50,9 @@ from subdiv.core.errors import PointsFileError
 
 __all__ = ["open_output", "output_kind"]
 
-_DIRECT_PREFIXES = ("/dev/", "/proc/")
+# Names of a process's open descriptors: whatever they resolve to (a pipe, a terminal, the
+# file the shell redirected to) is written in place, like the shell's `>`.
+_DESCRIPTOR_NAME = re.compile(r"^/(?:proc/[^/]+/fd|dev/fd)/\d+$|^/dev/std(?:in|out|err)$")
 _MAX_LINK_HOPS = 40
 
 
@@ -81,7 +85,7 @@ def output_kind(path: str | os.PathLike[str]) -> str:
     target = os.fspath(path)
     if target == "-":
         return "stdout"
-    if any(p.startswith(_DIRECT_PREFIXES) for p in _link_chain(target)):
+    if any(_DESCRIPTOR_NAME.match(p) for p in _link_chain(target)):
         return "direct"
     try:
         mode = os.stat(target).st_mode
