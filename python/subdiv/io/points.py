@@ -433,7 +433,10 @@ def _check(arr: np.ndarray, source: str) -> np.ndarray:
 
 def _all_finite(arr: np.ndarray) -> bool:
     flat = arr.reshape(-1)
-    step = 1 << 20  # a chunk at a time: no array-sized boolean temporary
+    with np.errstate(over="ignore", invalid="ignore"):
+        if math.isfinite(float(np.sum(flat))):  # NaN and inf would make the sum non-finite
+            return True
+    step = 1 << 20  # the sum overflowed or a value is not finite: look, a chunk at a time
     return all(np.isfinite(flat[i:i + step]).all() for i in range(0, flat.size, step))
 
 
