@@ -7,7 +7,9 @@ Rows (each timed in the same run, best of ``--repeat``):
   built in memory). Target: >= 10x.
 * CSV write at 17 significant digits: ``write_points(..., precision=17)`` against
   ``numpy.savetxt(fmt="%.17g")`` (the same text). Target: >= 2x.
-* ``.npy`` write: ``write_points`` against ``np.save``. Target: within 2x (ratio >= 0.5).
+* ``.npy`` write: ``write_points`` against ``np.save``, both over an existing file (best of
+  at least 15). Target: within 2x (ratio >= 0.5). Ours also pays the atomic replace: the
+  rename frees the old file's pages, which ``np.save`` frees when it truncates.
 * CSV read: ``read_points`` against the old reader (``old_read_csv`` below) and
   ``numpy.loadtxt``. No target; reported.
 
@@ -89,8 +91,9 @@ def main(argv: list[str] | None = None) -> int:
                                    header="x,y,z", comments=""), repeat)
     assert Path(path("c.csv")).read_bytes() == Path(path("d.csv")).read_bytes()
     results.append(("CSV write (17 digits)", ours, "numpy.savetxt %.17g", base, 2.0))
-    ours = best(lambda: write_points(path("e.npy"), points), repeat)
-    base = best(lambda: np.save(path("f.npy"), points), repeat)
+    quick = max(repeat, 15)  # a few ms each: more runs to see past a loaded machine's noise
+    ours = best(lambda: write_points(path("e.npy"), points), quick)
+    base = best(lambda: np.save(path("f.npy"), points), quick)
     results.append((".npy write", ours, "np.save", base, 0.5))
     ours = best(lambda: read_points(path("a.csv")), repeat)
     base = best(lambda: old_read_csv(path("a.csv")), repeat)
