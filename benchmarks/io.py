@@ -111,7 +111,7 @@ def main(argv: list[str] | None = None) -> int:
         ratio = other / mine
         goal = "-" if target is None else f">= {target:g}x"
         met = "-" if target is None else ("met" if ratio >= target else "NOT met")
-        print(f"| {what} | {mine:.3f} | {name} | {other:.3f} | {ratio:.1f}x | {goal} | {met} |")
+        print(f"| {what} | {mine:.3f} | {name} | {other:.3f} | {ratio:.2f}x | {goal} | {met} |")
     for name in os.listdir(folder):
         os.unlink(path(name))
     os.rmdir(folder)

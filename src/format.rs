@@ -79,10 +79,16 @@ fn parse_ryu<'a>(text: &[u8], scratch: &'a mut [u8; 32]) -> Decimal<'a> {
         None => (body, None),
     };
     let mut exp10: i32 = exp_part.map_or(0, |e| {
-        std::str::from_utf8(e).ok().and_then(|s| s.parse().ok()).unwrap_or(0)
+        std::str::from_utf8(e)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(0)
     });
     // Collect mantissa digits; the point position fixes the exponent of the first digit.
-    let point = mantissa.iter().position(|&c| c == b'.').unwrap_or(mantissa.len());
+    let point = mantissa
+        .iter()
+        .position(|&c| c == b'.')
+        .unwrap_or(mantissa.len());
     let mut n = 0usize;
     let mut first_nonzero: Option<usize> = None; // index in mantissa digits (no point)
     let mut index = 0usize;
@@ -100,13 +106,21 @@ fn parse_ryu<'a>(text: &[u8], scratch: &'a mut [u8; 32]) -> Decimal<'a> {
         index += 1;
     }
     match first_nonzero {
-        None => Decimal { negative, digits: b"0", exp: 0 },
+        None => Decimal {
+            negative,
+            digits: b"0",
+            exp: 0,
+        },
         Some(first) => {
             while n > 1 && scratch[n - 1] == b'0' {
                 n -= 1;
             }
             exp10 += point as i32 - 1 - first as i32;
-            Decimal { negative, digits: &scratch[..n], exp: exp10 }
+            Decimal {
+                negative,
+                digits: &scratch[..n],
+                exp: exp10,
+            }
         }
     }
 }
@@ -190,7 +204,9 @@ pub fn format_table(
     let cols = cols.max(1);
     let block = ROWS_PER_TASK * cols;
     if values.len() <= block {
-        return Ok(format_block(values, cols, sep, row_start, row_end, precision));
+        return Ok(format_block(
+            values, cols, sep, row_start, row_end, precision,
+        ));
     }
     let parts: Vec<Vec<u8>> = values
         .par_chunks(block)
@@ -299,10 +315,21 @@ mod tests {
     fn shortest_matches_python_repr() {
         // Expected strings are Python's repr of the same values.
         let cases = [
-            (0.0, "0.0"), (-0.0, "-0.0"), (1.0, "1.0"), (0.5, "0.5"), (100.0, "100.0"),
-            (0.1 + 0.2, "0.30000000000000004"), (1e16, "1e+16"), (1e15, "1000000000000000.0"),
-            (1.5e-7, "1.5e-07"), (0.0001, "0.0001"), (0.00001, "1e-05"), (123.456, "123.456"),
-            (5e-324, "5e-324"), (f64::MAX, "1.7976931348623157e+308"), (-2.5e100, "-2.5e+100"),
+            (0.0, "0.0"),
+            (-0.0, "-0.0"),
+            (1.0, "1.0"),
+            (0.5, "0.5"),
+            (100.0, "100.0"),
+            (0.1 + 0.2, "0.30000000000000004"),
+            (1e16, "1e+16"),
+            (1e15, "1000000000000000.0"),
+            (1.5e-7, "1.5e-07"),
+            (0.0001, "0.0001"),
+            (0.00001, "1e-05"),
+            (123.456, "123.456"),
+            (5e-324, "5e-324"),
+            (f64::MAX, "1.7976931348623157e+308"),
+            (-2.5e100, "-2.5e+100"),
             (1234567890123456.7, "1234567890123456.8"),
         ];
         for (x, want) in cases {
@@ -314,14 +341,33 @@ mod tests {
     fn general_matches_printf() {
         // Expected strings are Python's "%.{p}g" % x.
         let cases = [
-            (0.0, 6, "0"), (-0.0, 3, "-0"), (1.0, 6, "1"), (123456.0, 6, "123456"),
-            (1234567.0, 6, "1.23457e+06"), (0.0001234, 3, "0.000123"), (0.00001234, 3, "1.23e-05"),
-            (9.99, 2, "10"), (9.96, 2, "10"), (0.25, 1, "0.2"), (0.35, 1, "0.3"), (2.5, 1, "2"),
-            (1e100, 17, "1e+100"), (0.1, 17, "0.10000000000000001"),
+            (0.0, 6, "0"),
+            (-0.0, 3, "-0"),
+            (1.0, 6, "1"),
+            (123456.0, 6, "123456"),
+            (1234567.0, 6, "1.23457e+06"),
+            (0.0001234, 3, "0.000123"),
+            (0.00001234, 3, "1.23e-05"),
+            (9.99, 2, "10"),
+            (9.96, 2, "10"),
+            (0.25, 1, "0.2"),
+            (0.35, 1, "0.3"),
+            (2.5, 1, "2"),
+            (1e100, 17, "1e+100"),
+            (0.1, 17, "0.10000000000000001"),
         ];
         for (x, p, want) in cases {
             assert_eq!(general(x, p), want, "value {x} precision {p}");
         }
+    }
+
+    #[test]
+    fn parallel_blocks_join_in_order() {
+        let values: Vec<f64> = (0..3 * (ROWS_PER_TASK + 123))
+            .map(|i| i as f64 / 7.0)
+            .collect();
+        let whole = format_table(&values, 3, b",", b"", b"\n", None).unwrap();
+        assert_eq!(whole, format_block(&values, 3, b",", b"", b"\n", None));
     }
 
     #[test]

@@ -46,7 +46,7 @@ def test_fallback_and_kernel_write_the_same_bytes(precision: int | None) -> None
 
 def test_write_without_kernel_is_identical(tmp_path: Path, monkeypatch: pytest.MonkeyPatch
                                            ) -> None:
-    points = np.random.default_rng(2).normal(size=(1000, 2))
+    points = np.random.default_rng(2).normal(size=(40_000, 2))  # > 16384 rows: parallel
     write_points(tmp_path / "k.csv", points)
     monkeypatch.setattr(text_module, "_kernel_format_table", None)
     write_points(tmp_path / "p.csv", points)
