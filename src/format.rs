@@ -23,6 +23,13 @@ struct Decimal<'a> {
 /// Append `x` (finite) as Python's `repr(x)` does.
 pub fn push_shortest(out: &mut Vec<u8>, buffer: &mut ryu::Buffer, x: f64) {
     let text = buffer.format_finite(x).as_bytes();
+    // Ryu's fixed notation (no exponent) is Python's for decimal exponents -4..15; it also
+    // writes exponent -5 in fixed notation ("0.00001"), which Python writes as "1e-05".
+    let unsigned = text.strip_prefix(b"-").unwrap_or(text);
+    if !unsigned.contains(&b'e') && !unsigned.starts_with(b"0.0000") {
+        out.extend_from_slice(text);
+        return;
+    }
     let mut scratch = [0u8; 32];
     let dec = parse_ryu(text, &mut scratch);
     let exp = dec.exp;
