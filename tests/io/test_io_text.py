@@ -127,3 +127,22 @@ def test_progress_reports_the_bytes_written(tmp_path: Path,
     assert len(calls) > 3 and done == sorted(done)
     assert done[-1] == path.stat().st_size
     assert all(total >= d for d, total in calls)
+
+
+def test_cli_memory_budget_reserves_the_write(tmp_path: Path) -> None:
+    """`--memory-limit` covers the streamed write: WRITE_OVERHEAD_BYTES (16 MiB) is taken
+    from it before the refinement's own check. 10 points, 14 levels: about 2.5 MiB."""
+    from click.testing import CliRunner
+
+    from subdiv.cli.main import main
+    from subdiv.io import WRITE_OVERHEAD_BYTES
+
+    assert WRITE_OVERHEAD_BYTES == 16 * 2**20
+    star = Path(read_points.__code__.co_filename).parents[1] / "data" / "star.csv"
+    args = ["refine", "chaikin", "-k", "14", "-i", str(star), "-o", str(tmp_path / "o.csv")]
+    refused = CliRunner().invoke(main, [*args, "--memory-limit", "17"])
+    assert refused.exit_code == 2 and "memory budget" in refused.output
+    assert not (tmp_path / "o.csv").exists()
+    accepted = CliRunner().invoke(main, [*args, "--memory-limit", "40"])
+    assert accepted.exit_code == 0, accepted.output
+    assert len(read_points(tmp_path / "o.csv")) == 10 * 2**14
