@@ -134,3 +134,16 @@ def apply_stencils(
 
 def default_threads() -> int:
     """Threads of the default pool (all cores)."""
+
+def format_table(
+    values: npt.NDArray[np.float64],
+    sep: str,
+    row_start: str,
+    row_end: str,
+    precision: int | None = None,
+) -> bytes:
+    """Text of a ``(rows, cols)`` float64 table (``src/format.rs``): per row ``row_start``,
+    the values joined by ``sep``, then ``row_end``. Each value as Python's ``repr``
+    (``precision=None``, shortest round-trip, Ryu digits) or as ``"%.{precision}g"``
+    (``1 <= precision <= 17``). Raises ``ValueError`` for NaN/inf or a bad precision.
+    """
