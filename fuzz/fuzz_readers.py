@@ -19,6 +19,7 @@ same command runs hypothesis for the given ``-max_total_time`` (or ``-runs``).
 
 from __future__ import annotations
 
+import atexit
 import io
 import os
 import shutil
@@ -55,6 +56,7 @@ from subdiv.core.errors import InvalidPointsError, PointsFileError  # noqa: E402
 read_points = subdiv.io.points.read_points
 FORMATS = (*subdiv.io.points.READ_FORMATS, None)
 SCRATCH = Path(tempfile.mkdtemp(prefix="subdiv-fuzz-readers-files-"))
+atexit.register(shutil.rmtree, SCRATCH, True)
 
 
 class HangError(Exception):
