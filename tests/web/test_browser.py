@@ -124,8 +124,9 @@ def test_moving_the_slider_changes_curve_and_readout(page):
     alpha_before = page.get_attribute("#r-alpha", "data-alpha")
     slider = page.locator('input[type=range][data-param="t"]')
     slider.focus()
-    for _ in range(30):
-        page.keyboard.press("ArrowLeft")
+    # to the window's low end: far outside alpha's plateau around t = 1/2, so the readout
+    # must change (a few arrow steps can stay on the plateau, where alpha is 4 throughout)
+    page.keyboard.press("Home")
     settle(page)
     st = state(page)
     assert st["params"]["t"] != "1/2"
@@ -135,8 +136,9 @@ def test_moving_the_slider_changes_curve_and_readout(page):
     assert alpha != float(alpha_before)
     assert alpha == pytest.approx(subdiv.hoelder_regularity(scheme, service.WEB_JSR_BUDGET)
                                   .alpha, abs=1e-12)
-    assert page.get_attribute("#r-cert", "data-smoothness") == str(
-        certify(scheme.mask).smoothness)
+    certified = certify(scheme.mask).smoothness
+    assert page.get_attribute("#r-cert", "data-smoothness") == (
+        "none" if certified is None else str(certified))
     assert page.input_value('input.value[data-param="t"]') == st["params"]["t"]
 
 
