@@ -148,7 +148,7 @@ def test_d1_new_file_gets_the_umask_mode(tmp_path: Path) -> None:
 
 def test_d1_dev_stdout_and_dash_write_to_stdout(tmp_path: Path) -> None:
     """`-o /dev/stdout` failed or replaced the node; `-` is stdout."""
-    from subdiv.io.atomic import output_kind
+    from subdiv.core.atomic import output_kind
 
     # Checked before the real /dev/stdout is named: a writer that renamed over it would
     # replace this machine's /dev/stdout (it did, as root, before the fix).
@@ -391,3 +391,39 @@ def test_h3_csv_read_is_streamed_near_the_array(tmp_path: Path) -> None:
     assert rows == 2_000_000
     assert extra <= nbytes + 64 * 2**20, f"read used {extra / 2**20:.0f} MiB for " \
         f"a {nbytes / 2**20:.0f} MiB array"
+
+
+def test_figures_and_meshes_write_like_every_other_output(tmp_path) -> None:
+    """plot -o and subdiv surface -o go through the same open_output as refine -o."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    from subdiv.plotting.figures import save_figure
+    from subdiv.surface.nets import atomic_path
+
+    fig = Figure()
+    fig.add_subplot().plot([0, 1], [0, 1])
+    locked = tmp_path / "locked.png"
+    locked.write_bytes(b"keep")
+    locked.chmod(0o444)
+    with pytest.raises(PointsFileError, match="read-only"):
+        save_figure(fig, locked)
+    assert locked.read_bytes() == b"keep"
+    real = tmp_path / "real.png"
+    real.write_bytes(b"old")
+    real.chmod(0o600)
+    link = tmp_path / "link.png"
+    link.symlink_to(real)
+    save_figure(fig, link)
+    assert link.is_symlink() and real.read_bytes().startswith(b"\x89PNG")
+    assert stat.S_IMODE(real.stat().st_mode) == 0o600
+    mesh_locked = tmp_path / "mesh.obj"
+    mesh_locked.write_text("keep")
+    mesh_locked.chmod(0o444)
+    with pytest.raises(PointsFileError, match="read-only"), atomic_path(mesh_locked) as tmp:
+        Path(tmp).write_text("v 0 0 0\n")
+    assert mesh_locked.read_text() == "keep"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link.png", "locked.png",
+                                                          "mesh.obj", "real.png"]

@@ -2,7 +2,7 @@
 
 Formats: CSV, TSV, JSON, .npy, .npz, OBJ and PLY polylines (read and write) and SVG (write).
 Text is written in chunks with a fast float formatter; outputs are replaced atomically
-(:mod:`subdiv.io.atomic`).
+(:mod:`subdiv.core.atomic`).
 
 Examples
 --------

@@ -7,7 +7,7 @@ input raises :class:`~subdiv.core.errors.PointsFileError` (naming the line or po
 :class:`~subdiv.core.errors.InvalidPointsError` (NaN, inf, wrong shape); nothing else.
 
 Writes stream the text in chunks with a fast formatter (shortest round-trip, or
-``precision`` significant digits) and go through :func:`subdiv.io.atomic.open_output`:
+``precision`` significant digits) and go through :func:`subdiv.core.atomic.open_output`:
 a regular file is replaced atomically only when the write succeeded, keeping its mode;
 read-only files are refused; symlinks, FIFOs and devices are written through.
 
@@ -36,8 +36,8 @@ from typing import IO, Any
 
 import numpy as np
 
+from subdiv.core.atomic import open_output
 from subdiv.core.errors import InvalidPointsError, PointsFileError
-from subdiv.io.atomic import open_output
 from subdiv.io.meshes import obj_chunks, ply_chunks, read_obj, read_ply
 from subdiv.io.text import CHUNK_BYTES, TableReader, check_precision, table_chunks
 
@@ -515,7 +515,7 @@ def write_points(
 
     Text is streamed in chunks (memory: the array plus :data:`WRITE_OVERHEAD_BYTES`). A
     regular file is replaced only when the whole write succeeded (see
-    :mod:`subdiv.io.atomic` for symlinks, FIFOs, devices and read-only files). NaN or
+    :mod:`subdiv.core.atomic` for symlinks, FIFOs, devices and read-only files). NaN or
     infinite values are refused in every format before anything is written.
 
     Parameters

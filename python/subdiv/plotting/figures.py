@@ -31,7 +31,6 @@ Examples
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
@@ -39,6 +38,7 @@ from typing import Any
 import numpy as np
 import sympy
 
+from subdiv.core.atomic import open_output
 from subdiv.core.catalog import scheme
 from subdiv.core.errors import PointsFileError
 from subdiv.data import data_path
@@ -249,23 +249,20 @@ FIGURES: dict[str, Callable[[], Any]] = {
 
 
 def save_figure(fig: Any, path: str | os.PathLike[str], dpi: int = 130) -> Path:
-    """Save atomically (temporary file in the same folder, then rename)."""
+    """Save a figure the way ``-o PATH`` writes everything (:func:`subdiv.core.atomic.open_output`).
+
+    A regular file is replaced only when the figure is complete and keeps its mode; a
+    read-only file is refused; links, FIFOs and devices are written through; ``-`` is
+    standard output.
+    """
     target = Path(path)
     fmt = target.suffix.lstrip(".").lower()
     if fmt not in FORMATS:
         raise PointsFileError(f"unknown figure format {fmt!r}; use {', '.join(FORMATS)}")
-    if not target.parent.is_dir():
+    if str(path) != "-" and not target.parent.is_dir():
         raise PointsFileError(f"output folder {str(target.parent)!r} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=f".{fmt}",
-                               dir=target.parent)
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=dpi, format=fmt)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with open_output(path) as handle:
+        fig.savefig(handle, dpi=dpi, format=fmt)
     return target
 
 

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import shutil
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -30,6 +31,7 @@ from typing import Any
 
 import numpy as np
 
+from subdiv.core.atomic import open_output
 from subdiv.surface.errors import MeshError, NetError
 from subdiv.surface.refine import validate_net
 
@@ -156,8 +158,10 @@ def _first_content_line(text: str) -> int:
 
 @contextlib.contextmanager
 def atomic_path(path: str | os.PathLike[str]) -> Iterator[str]:
-    """A temporary file name beside ``path`` (same suffix), renamed onto ``path`` when the
-    block succeeds and removed when it fails, so no partial or clobbered file is left.
+    """A scratch file name for a writer that needs a name (meshio, trimesh); on success its
+    bytes go to ``path`` through :func:`subdiv.core.atomic.open_output`, so a regular file
+    is replaced only when complete (keeping its mode), a read-only file is refused, and
+    links, FIFOs and devices are written through. On failure nothing is written.
 
     Examples
     --------
@@ -171,20 +175,11 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[str]:
     target = Path(os.fspath(path))
     if target.is_dir():
         raise MeshError(f"{os.fspath(path)!r} is a folder; give a file name")
-    folder = target.parent if str(target.parent) else Path(".")
-    try:
-        handle, tmp = tempfile.mkstemp(prefix=f".{target.stem}.", suffix=target.suffix,
-                                       dir=folder)
-    except OSError as err:
-        raise MeshError(f"cannot write into {str(folder)!r}: {err.strerror or err}") from None
-    os.close(handle)
-    try:
+    with tempfile.TemporaryDirectory(prefix="subdiv-") as scratch:
+        tmp = os.path.join(scratch, f"out{target.suffix}")
         yield tmp
-        os.replace(tmp, target)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
+        with open(tmp, "rb") as source, open_output(path) as sink:
+            shutil.copyfileobj(source, sink, 1 << 20)
 
 
 def write_net(path: str | os.PathLike[str], net: Any, format: str | None = None) -> None:
