@@ -272,6 +272,18 @@ pub mod python {
         row_end: &str,
         precision: Option<usize>,
     ) -> PyResult<Bound<'py, PyBytes>> {
+        // A panic (a bug) becomes the kernel's InternalError, never a PanicException.
+        crate::python::guard(|| format_table_impl(py, values, sep, row_start, row_end, precision))
+    }
+
+    fn format_table_impl<'py>(
+        py: Python<'py>,
+        values: PyReadonlyArray2<'py, f64>,
+        sep: &str,
+        row_start: &str,
+        row_end: &str,
+        precision: Option<usize>,
+    ) -> PyResult<Bound<'py, PyBytes>> {
         if let Some(p) = precision {
             if !(1..=17).contains(&p) {
                 return Err(PyValueError::new_err(format!(

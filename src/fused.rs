@@ -20,14 +20,15 @@
 //! is `b` curves of `N x d`. Work is split across a rayon pool: blocks of one long
 //! curve, or whole curves of a batch of small ones.
 
-use crate::refine::{validate_plan, GhostMode, KernelError, Mask, PlanRow, Result};
+use crate::refine::{
+    ghost_log2_growth, may_overflow, overflow_error, validate_plan, GhostMode, KernelError, Mask,
+    PlanRow, Result,
+};
 use rayon::prelude::*;
-use std::collections::HashMap;
 use std::ops::{Add, AddAssign, Mul, Sub};
-use std::sync::{Arc, Mutex, OnceLock};
 
 macro_rules! bail {
-    ($($arg:tt)*) => { return Err(KernelError(format!($($arg)*))) };
+    ($($arg:tt)*) => { return Err(KernelError::new(format!($($arg)*))) };
 }
 
 /// Floating-point element type of the kernels (`f64` or `f32`).
@@ -43,15 +44,25 @@ pub trait Real:
     + Mul<Output = Self>
     + AddAssign
 {
+    /// Largest finite value, and the dtype's numpy name (for messages).
+    const MAX: f64;
+    const NAME: &'static str;
     fn from_f64(x: f64) -> Self;
+    fn to_f64(self) -> f64;
     /// `self * b + c`, fused (one rounding) where the caller runs with FMA enabled.
     fn mul_add(self, b: Self, c: Self) -> Self;
 }
 
 impl Real for f64 {
+    const MAX: f64 = f64::MAX;
+    const NAME: &'static str = "float64";
     #[inline(always)]
     fn from_f64(x: f64) -> Self {
         x
+    }
+    #[inline(always)]
+    fn to_f64(self) -> f64 {
+        self
     }
     #[inline(always)]
     fn mul_add(self, b: Self, c: Self) -> Self {
@@ -60,9 +71,15 @@ impl Real for f64 {
 }
 
 impl Real for f32 {
+    const MAX: f64 = f32::MAX as f64;
+    const NAME: &'static str = "float32";
     #[inline(always)]
     fn from_f64(x: f64) -> Self {
         x as f32
+    }
+    #[inline(always)]
+    fn to_f64(self) -> f64 {
+        self as f64
     }
     #[inline(always)]
     fn mul_add(self, b: Self, c: Self) -> Self {
@@ -95,6 +112,7 @@ struct Span {
 }
 
 /// A validated multi-level refinement, ready to run on any number of curves.
+#[derive(Clone)]
 pub struct Fused<T: Real> {
     m: usize,
     start: i128,
@@ -109,6 +127,7 @@ pub struct Fused<T: Real> {
     dense: Vec<T>,
     /// Broadcast form: `bg` groups per step, window `bw` rows, `bcast[r * bmd + j]` the
     /// weight of window row `r` for value `j` of the `bg * m * d` values of a step.
+    /// Built only where a specialisation of [`dense_bcast`] will use it (so it is tiny).
     bg: usize,
     bw: usize,
     bcast: Vec<T>,
@@ -122,6 +141,45 @@ pub struct Fused<T: Real> {
     /// Final level: global indices `first ..= first + rows - 1`.
     first: i128,
     rows: usize,
+    /// `log2` of the largest factor by which the refinement may grow magnitudes
+    /// (mask gain and ghost points, all levels): results are scanned for overflow only
+    /// when this bound cannot prove them finite.
+    log2_growth: f64,
+}
+
+/// Most bytes of per-thread level buffers before wide data is refined in column chunks
+/// (long masks on data with many columns: the buffers hold `span x d` values).
+const SCRATCH_BYTES: usize = 32 << 20;
+
+/// Shapes the broadcast kernels are specialised for: `(d, bg * m * d)`, window `<= 8`.
+const BCAST_SHAPES: [(usize, usize); 11] = [
+    (1, 4),
+    (1, 6),
+    (2, 4),
+    (2, 6),
+    (2, 8),
+    (3, 6),
+    (3, 9),
+    (3, 12),
+    (4, 8),
+    (4, 12),
+    (4, 16),
+];
+
+fn bcast_fits(d: usize, md: usize, bw: usize) -> bool {
+    (1..=8).contains(&bw) && BCAST_SHAPES.contains(&(d, md))
+}
+
+/// Zeroed buffer of `len` values; allocation failure is an error, not an abort.
+fn try_zeroed<T: Real>(len: usize, what: &str) -> Result<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).map_err(|_| {
+        KernelError::budget(format!(
+            "cannot allocate the kernel's {what} ({len} values)"
+        ))
+    })?;
+    v.resize(len, T::default());
+    Ok(v)
 }
 
 impl<T: Real> Fused<T> {
@@ -143,7 +201,7 @@ impl<T: Real> Fused<T> {
         let mut rows = n;
         for _ in 0..levels {
             let next = rows.checked_mul(mask.arity).ok_or_else(|| {
-                KernelError(format!(
+                KernelError::new(format!(
                     "output size overflows: {n} * {}^{levels}",
                     mask.arity
                 ))
@@ -155,17 +213,9 @@ impl<T: Real> Fused<T> {
             rows = next;
         }
         rows.checked_mul(d)
-            .ok_or_else(|| KernelError(format!("output size overflows ({rows} * {d})")))?;
-        Ok(Self::build(
-            &mask,
-            true,
-            GhostMode::None,
-            n,
-            d,
-            steps,
-            0,
-            rows,
-        ))
+            .ok_or_else(|| KernelError::new(format!("output size overflows ({rows} * {d})")))?;
+        let growth = levels as f64 * mask.gain().log2();
+        Self::build(&mask, true, GhostMode::None, n, d, steps, 0, rows, growth)
     }
 
     /// Open refinement of `n`-point polygons following `plan` (validated here).
@@ -196,7 +246,12 @@ impl<T: Real> Fused<T> {
             Some(lv) => (lv.out_first, lv.out_count),
             None => (0, n),
         };
-        Ok(Self::build(&mask, false, ghost, n, d, steps, first, rows))
+        let log2_gain = mask.gain().log2();
+        let growth = levels
+            .iter()
+            .map(|lv| log2_gain + ghost_log2_growth(ghost, lv.gl.max(lv.gr)))
+            .sum();
+        Self::build(&mask, false, ghost, n, d, steps, first, rows, growth)
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -209,52 +264,50 @@ impl<T: Real> Fused<T> {
         steps: Vec<Step>,
         first: i128,
         rows: usize,
-    ) -> Self {
+        log2_growth: f64,
+    ) -> Result<Self> {
         let m = mask.arity;
-        let rules: Vec<Vec<(usize, T)>> = (0..m)
-            .map(|k0| {
-                if k0 >= mask.coeffs.len() {
-                    return Vec::new();
-                }
-                let count = (mask.coeffs.len() - 1 - k0) / m + 1;
-                (0..count)
+        if T::MAX < f64::MAX {
+            if let Some(k) = mask.coeffs.iter().position(|c| c.abs() > T::MAX) {
+                return Err(KernelError::float_range(format!(
+                    "mask coefficient a_{} = {:e} overflows {} (largest {:e}); compute in \
+                     float64",
+                    mask.start as i128 + k as i128,
+                    mask.coeffs[k],
+                    T::NAME,
+                    T::MAX
+                )));
+            }
+        }
+        // Table sizes follow from the caps on arity and span (MAX_ARITY, MAX_TAPS): the
+        // residue tables hold `m` entries, `dense` `m * w <= len + m` values.
+        let trange: Vec<Option<(usize, usize)>> = (0..m).map(|k0| mask.nonzero_terms(k0)).collect();
+        let t0 = trange.iter().flatten().map(|r| r.0).min().unwrap_or(0);
+        let t1 = trange.iter().flatten().map(|r| r.1).max().unwrap_or(0);
+        let w = t1 - t0 + 1;
+        let dense_len = m
+            .checked_mul(w)
+            .ok_or_else(|| KernelError::budget("kernel table size overflows"))?;
+        let mut dense = try_zeroed::<T>(dense_len, "coefficient table")?;
+        let rules: Vec<Vec<(usize, T)>> = trange
+            .iter()
+            .enumerate()
+            .map(|(k0, tr)| match tr {
+                None => Vec::new(),
+                Some((lo, hi)) => (*lo..=*hi)
                     .filter_map(|t| {
                         let c = mask.coeffs[k0 + t * m];
                         (c != 0.0).then(|| (t, T::from_f64(c)))
                     })
-                    .collect()
+                    .collect(),
             })
             .collect();
-        let trange: Vec<Option<(usize, usize)>> = rules
-            .iter()
-            .map(|r| Some((r.first()?.0, r.last()?.0)))
-            .collect();
-        let t0 = trange.iter().flatten().map(|r| r.0).min().unwrap_or(0);
-        let t1 = trange.iter().flatten().map(|r| r.1).max().unwrap_or(0);
-        let w = t1 - t0 + 1;
-        let mut dense = vec![T::default(); m * w];
         for (k0, rule) in rules.iter().enumerate() {
             for &(t, c) in rule {
                 dense[k0 * w + (t1 - t)] = c;
             }
         }
-        // Steps of `bg` groups so that a step holds at least 4 values.
-        let md = m * d;
-        let bg = 4usize.div_ceil(md).max(1);
-        let bw = w + bg - 1;
-        let bmd = bg * md;
-        let mut bcast = vec![T::default(); bw * bmd];
-        for gi in 0..bg {
-            for k0 in 0..m {
-                for r in 0..w {
-                    let c = dense[k0 * w + r];
-                    for q in 0..d {
-                        bcast[(gi + r) * bmd + gi * md + k0 * d + q] = c;
-                    }
-                }
-            }
-        }
-        Fused {
+        let mut f = Fused {
             m,
             start: mask.start as i128,
             rules,
@@ -262,9 +315,9 @@ impl<T: Real> Fused<T> {
             t1,
             w,
             dense,
-            bg,
-            bw,
-            bcast,
+            bg: 1,
+            bw: w,
+            bcast: Vec::new(),
             avx2: detect_avx2(),
             closed,
             ghost,
@@ -273,7 +326,136 @@ impl<T: Real> Fused<T> {
             steps,
             first,
             rows,
+            log2_growth,
+        };
+        f.set_bcast();
+        Ok(f)
+    }
+
+    /// The broadcast table for the current `d` (empty where no specialisation fits).
+    fn set_bcast(&mut self) {
+        let (m, w, d) = (self.m, self.w, self.d);
+        // Steps of `bg` groups so that a step holds at least 4 values.
+        let md = m.saturating_mul(d);
+        let bg = 4usize.div_ceil(md).max(1);
+        let bw = w + bg - 1;
+        self.bg = bg;
+        self.bw = bw;
+        self.bcast = Vec::new();
+        if !bcast_fits(d, bg * md, bw) {
+            return;
         }
+        let bmd = bg * md;
+        let mut bcast = vec![T::default(); bw * bmd];
+        for gi in 0..bg {
+            for k0 in 0..m {
+                for r in 0..w {
+                    let c = self.dense[k0 * w + r];
+                    for q in 0..d {
+                        bcast[(gi + r) * bmd + gi * md + k0 * d + q] = c;
+                    }
+                }
+            }
+        }
+        self.bcast = bcast;
+    }
+
+    /// The same refinement for curves of `dc` columns (a column chunk of wide data).
+    fn with_columns(&self, dc: usize) -> Self {
+        let mut f = self.clone();
+        f.d = dc;
+        f.set_bcast();
+        f
+    }
+
+    /// Rows of each block of one curve, and whether a batch runs one task per curve.
+    fn blocking(&self, b: usize) -> (usize, bool) {
+        let block_rows = (BLOCK_VALUES / self.d).max(16);
+        (block_rows, self.rows <= block_rows * 2 && b > 1)
+    }
+
+    /// Upper bound of the values one thread's level buffers hold for blocks of
+    /// `block` final rows (levels `0 .. k-1`; the last level is written to `out`).
+    fn scratch_rows(&self, block: usize) -> (usize, usize) {
+        let k = self.steps.len();
+        if k == 0 {
+            return (0, 0);
+        }
+        let m = self.m;
+        let (mut need, mut most) = (block, 0usize);
+        for _ in 0..k {
+            // Rows a level needs for `need` finer rows: `need / m` groups plus the
+            // window, plus the end rows ghosts are made of (open polygons).
+            let e = (need / m).saturating_add(self.w).saturating_add(2);
+            let (buf, real) = if self.closed {
+                (e, e)
+            } else {
+                (e.saturating_mul(2).saturating_add(2), e.saturating_add(2))
+            };
+            most = most.max(buf);
+            need = real;
+        }
+        (most, need)
+    }
+
+    /// Bytes of one thread's working buffers for blocks of `block` rows and `d` columns.
+    fn scratch_bytes(&self, block: usize, d: usize) -> usize {
+        let buffers = if self.steps.len() >= 2 { 2 } else { 1 };
+        let (rows, rows0) = self.scratch_rows(block);
+        let values = rows.saturating_mul(d).saturating_mul(buffers);
+        // Level-0 copies (one per wrap of a closed polygon), spans and level programs.
+        let copies = (rows0 / self.n).saturating_add(2);
+        let prog = copies
+            .saturating_mul(24)
+            .saturating_add(self.steps.len().saturating_mul(256));
+        values
+            .saturating_mul(std::mem::size_of::<T>())
+            .saturating_add(prog)
+    }
+
+    /// Column chunk width for wide data: `d` itself unless one thread's buffers would
+    /// exceed [`SCRATCH_BYTES`].
+    fn column_chunk(&self) -> usize {
+        let mut dc = self.d;
+        while dc > 1 {
+            let block = (BLOCK_VALUES / dc).max(16).saturating_mul(2).min(self.rows);
+            if self.scratch_bytes(block, dc) <= SCRATCH_BYTES {
+                break;
+            }
+            dc = dc.div_ceil(2);
+        }
+        dc
+    }
+
+    /// Bytes the kernel allocates for a batch of `b` curves on `threads` threads (`0`: all
+    /// cores), beyond `points` and `out`: the coefficient tables, the per-thread level
+    /// buffers and, for wide data, the column-chunk copies. `None` if it overflows.
+    pub fn workspace_bytes(&self, b: usize, threads: usize) -> Option<usize> {
+        let size = std::mem::size_of::<T>();
+        let m = self.m;
+        let nnz: usize = self.rules.iter().map(Vec::len).sum();
+        let tables = m
+            .checked_mul(48)? // rules and trange headers
+            .checked_add(nnz.checked_mul(16)?)?
+            .checked_add(self.dense.len().checked_mul(size)?)?
+            .checked_add(self.bcast.len().checked_mul(size)?)?;
+        let dc = self.column_chunk();
+        let (block_rows, per_curve) = self.with_columns(dc).blocking(b);
+        let (units, block) = if per_curve {
+            (b, self.rows)
+        } else {
+            (self.rows.div_ceil(block_rows), block_rows.min(self.rows))
+        };
+        let live = effective_threads(threads).min(units.max(1));
+        let scratch = live.checked_mul(self.scratch_bytes(block, dc))?;
+        let chunks = if dc < self.d {
+            b.checked_mul(self.n.checked_add(self.rows)?)?
+                .checked_mul(dc)?
+                .checked_mul(size)?
+        } else {
+            0
+        };
+        tables.checked_add(scratch)?.checked_add(chunks)
     }
 
     /// Rows of the final level.
@@ -383,7 +565,12 @@ impl<T: Real> Fused<T> {
             let n = self.n as i128;
             let mut j = s0.rlo;
             while j <= s0.rhi {
-                let src = if self.closed { j.rem_euclid(n) } else { j };
+                // Control point `src` (an open plan's first level may start anywhere).
+                let src = if self.closed {
+                    j.rem_euclid(n)
+                } else {
+                    j - self.steps[0].in_first
+                };
                 let len = if self.closed {
                     (s0.rhi - j + 1).min(n - src)
                 } else {
@@ -502,7 +689,10 @@ impl<T: Real> Fused<T> {
     }
 
     /// Refine a batch: `points` holds `b` curves of `n x d`, `out` `b` curves of
-    /// `rows x d`. `threads == 0` uses the global pool (all cores).
+    /// `rows x d`. `threads == 0` uses all cores; more threads than cores are clamped.
+    ///
+    /// A finite input whose result overflows the dtype is refused (`out` then holds
+    /// unspecified values).
     pub fn run(&self, points: &[T], out: &mut [T], threads: usize) -> Result<()> {
         let (n, d, rows) = (self.n, self.d, self.rows);
         let in_len = n * d; // validated at construction
@@ -514,38 +704,140 @@ impl<T: Real> Fused<T> {
             );
         }
         let b = points.len() / in_len;
-        if out.len() != b * out_len {
+        if Some(out.len()) != b.checked_mul(out_len) {
             bail!(
-                "out has {} values, expected {b} curves x {rows} rows x {d} = {}",
-                out.len(),
-                b * out_len
+                "out has {} values, expected {b} curves x {rows} rows x {d}",
+                out.len()
             );
         }
         if b == 0 {
             return Ok(());
         }
-        let block_rows = (BLOCK_VALUES / d).max(16);
-        with_pool(threads, || {
-            if rows <= block_rows * 2 && b > 1 {
-                // Many small curves: one task per curve.
-                out.par_chunks_mut(out_len)
-                    .zip(points.par_chunks(in_len))
-                    .with_min_len(8)
-                    .for_each_init(Scratch::default, |s, (o, p)| {
-                        self.block(p, self.first, o, s);
-                    });
-            } else {
-                for (o, p) in out.chunks_mut(out_len).zip(points.chunks(in_len)) {
-                    o.par_chunks_mut(block_rows * d).enumerate().for_each_init(
-                        Scratch::default,
-                        |s, (t, chunk)| {
-                            let a = self.first + (t * block_rows) as i128;
-                            self.block(p, a, chunk, s);
-                        },
-                    );
-                }
+        let dc = self.column_chunk();
+        if dc < d {
+            self.run_columns(points, out, b, dc, threads)?;
+        } else {
+            self.run_direct(points, out, b, threads);
+        }
+        self.check_result(points, out)
+    }
+
+    fn run_direct(&self, points: &[T], out: &mut [T], b: usize, threads: usize) {
+        let (in_len, out_len, d) = (self.n * self.d, self.rows * self.d, self.d);
+        let (block_rows, per_curve) = self.blocking(b);
+        if per_curve {
+            // Many small curves: one task per curve.
+            for_units(out, out_len, threads, 8, |s, c, o| {
+                self.block(&points[c * in_len..(c + 1) * in_len], self.first, o, s);
+            });
+        } else {
+            for (o, p) in out.chunks_mut(out_len).zip(points.chunks(in_len)) {
+                for_units(o, block_rows * d, threads, 1, |s, t, chunk| {
+                    let a = self.first + (t * block_rows) as i128;
+                    self.block(p, a, chunk, s);
+                });
             }
-        })
+        }
+    }
+
+    /// Wide data in chunks of `dc` columns, each copied out, refined and copied back, so
+    /// the level buffers stay near [`SCRATCH_BYTES`] whatever the mask's span.
+    fn run_columns(
+        &self,
+        points: &[T],
+        out: &mut [T],
+        b: usize,
+        dc: usize,
+        threads: usize,
+    ) -> Result<()> {
+        let (n, d, rows) = (self.n, self.d, self.rows);
+        let size_in = b.checked_mul(n).and_then(|v| v.checked_mul(dc));
+        let size_out = b.checked_mul(rows).and_then(|v| v.checked_mul(dc));
+        let (Some(size_in), Some(size_out)) = (size_in, size_out) else {
+            return Err(KernelError::budget("column chunk size overflows"));
+        };
+        let mut pin = try_zeroed::<T>(size_in, "column chunk copy")?;
+        let mut pout = try_zeroed::<T>(size_out, "column chunk copy")?;
+        let mut c0 = 0;
+        while c0 < d {
+            let wc = dc.min(d - c0);
+            let sub = self.with_columns(wc);
+            for (dst, src) in pin.chunks_exact_mut(wc).zip(points.chunks_exact(d)) {
+                dst.copy_from_slice(&src[c0..c0 + wc]);
+            }
+            sub.run_direct(&pin[..b * n * wc], &mut pout[..b * rows * wc], b, threads);
+            for (dst, src) in out.chunks_exact_mut(d).zip(pout.chunks_exact(wc)) {
+                dst[c0..c0 + wc].copy_from_slice(src);
+            }
+            c0 += wc;
+        }
+        Ok(())
+    }
+
+    /// Refuse a non-finite result of finite input, scanning only when the growth bound
+    /// does not already prove every value finite.
+    fn check_result(&self, points: &[T], out: &[T]) -> Result<()> {
+        if self.log2_growth <= 0.0 {
+            return Ok(()); // |out| <= max |points|: finite
+        }
+        let max_in = points.iter().fold(0.0f64, |a, &x| a.max(x.to_f64().abs()));
+        if may_overflow(max_in, self.log2_growth, T::MAX)
+            && !out.iter().all(|&x| x.to_f64().is_finite())
+        {
+            return Err(overflow_error(T::NAME, self.log2_growth));
+        }
+        Ok(())
+    }
+}
+
+/// Threads a call may use: `0` (all) and counts above the global pool's size (the
+/// cores) are the pool's size.
+pub fn effective_threads(threads: usize) -> usize {
+    let all = rayon::current_num_threads();
+    if threads == 0 {
+        all
+    } else {
+        threads.min(all)
+    }
+}
+
+/// `f(scratch, unit_index, unit)` for every chunk of `unit` values of `out`, on at most
+/// `threads` threads of rayon's global pool (`0`: all of them).
+///
+/// One pool for the whole process: a thread count below the pool's size splits the units
+/// into that many contiguous runs, so no thread pool is ever made per `threads` value.
+/// One thread runs on the calling thread.
+fn for_units<T: Send, S: Default>(
+    out: &mut [T],
+    unit: usize,
+    threads: usize,
+    min_len: usize,
+    f: impl Fn(&mut S, usize, &mut [T]) + Sync + Send,
+) {
+    let unit = unit.max(1);
+    let units = out.len().div_ceil(unit);
+    let all = rayon::current_num_threads();
+    let threads = effective_threads(threads);
+    if threads <= 1 || units <= 1 {
+        let mut s = S::default();
+        for (i, c) in out.chunks_mut(unit).enumerate() {
+            f(&mut s, i, c);
+        }
+    } else if threads >= all {
+        out.par_chunks_mut(unit)
+            .enumerate()
+            .with_min_len(min_len)
+            .for_each_init(S::default, |s, (i, c)| f(s, i, c));
+    } else {
+        let per = units.div_ceil(threads);
+        out.par_chunks_mut(unit * per)
+            .enumerate()
+            .for_each(|(g, run)| {
+                let mut s = S::default();
+                for (i, c) in run.chunks_mut(unit).enumerate() {
+                    f(&mut s, g * per + i, c);
+                }
+            });
     }
 }
 
@@ -672,7 +964,7 @@ fn check_shape(n: usize, d: usize) -> Result<()> {
         bail!("points must have at least one row");
     }
     n.checked_mul(d)
-        .ok_or_else(|| KernelError(format!("points shape ({n}, {d}) overflows")))?;
+        .ok_or_else(|| KernelError::new(format!("points shape ({n}, {d}) overflows")))?;
     Ok(())
 }
 
@@ -908,34 +1200,6 @@ fn rows_dyn<T: Real>(f: &Fused<T>, src: &[T], mut k0: usize, mut idx: isize, out
     }
 }
 
-/// Run `f` on a pool of `threads` threads (`0`: rayon's global pool, all cores).
-/// Pools are built once per thread count and reused.
-pub fn with_pool<R: Send>(threads: usize, f: impl FnOnce() -> R + Send) -> Result<R> {
-    if threads == 0 {
-        return Ok(f());
-    }
-    static POOLS: OnceLock<Mutex<HashMap<usize, Arc<rayon::ThreadPool>>>> = OnceLock::new();
-    let pool = {
-        let mut pools = POOLS
-            .get_or_init(|| Mutex::new(HashMap::new()))
-            .lock()
-            .unwrap_or_else(|e| e.into_inner());
-        match pools.get(&threads) {
-            Some(p) => Arc::clone(p),
-            None => {
-                let p = rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
-                    .build()
-                    .map_err(|e| KernelError(format!("cannot start {threads} threads: {e}")))?;
-                let p = Arc::new(p);
-                pools.insert(threads, Arc::clone(&p));
-                p
-            }
-        }
-    };
-    Ok(pool.install(f))
-}
-
 // ---------------------------------------------------------------------------
 // Stencil tables
 // ---------------------------------------------------------------------------
@@ -947,6 +1211,8 @@ pub struct Stencils<T> {
     indices: Vec<usize>,
     weights: Vec<T>,
     n: usize,
+    /// `log2` of the largest row sum of `|weights|` (overflow bound, see `apply`).
+    log2_gain: f64,
 }
 
 impl<T: Real> Stencils<T> {
@@ -977,7 +1243,24 @@ impl<T: Real> Stencils<T> {
         if let Some(k) = weights.iter().position(|w| !w.is_finite()) {
             bail!("weights must be finite (weights[{k}] = {})", weights[k]);
         }
+        if let Some(k) = weights.iter().position(|w| w.abs() > T::MAX) {
+            return Err(KernelError::float_range(format!(
+                "weights[{k}] = {:e} overflows {}; compute in float64",
+                weights[k],
+                T::NAME
+            )));
+        }
+        let gain = indptr
+            .windows(2)
+            .map(|r| {
+                weights[r[0] as usize..r[1] as usize]
+                    .iter()
+                    .map(|w| w.abs())
+                    .sum::<f64>()
+            })
+            .fold(0.0, f64::max);
         Ok(Stencils {
+            log2_gain: gain.log2(),
             indptr: indptr.iter().map(|&v| v as usize).collect(),
             indices: indices.iter().map(|&v| v as usize).collect(),
             weights: weights.iter().map(|&w| T::from_f64(w)).collect(),
@@ -996,7 +1279,7 @@ impl<T: Real> Stencils<T> {
         let (in_len, rows) = (self.n * d, self.rows());
         let out_len = rows
             .checked_mul(d)
-            .ok_or_else(|| KernelError("output size overflows".into()))?;
+            .ok_or_else(|| KernelError::new("output size overflows"))?;
         if !points.len().is_multiple_of(in_len) {
             bail!(
                 "points buffer has {} values, not a multiple of n * d = {in_len}",
@@ -1004,27 +1287,34 @@ impl<T: Real> Stencils<T> {
             );
         }
         let b = points.len() / in_len;
-        if out.len() != b * out_len {
-            bail!("out has {} values, expected {}", out.len(), b * out_len);
+        if Some(out.len()) != b.checked_mul(out_len) {
+            bail!("out has {} values, expected {b} x {out_len}", out.len());
         }
         if b == 0 || rows == 0 {
             return Ok(());
         }
         let chunk = (BLOCK_VALUES / d).max(16);
-        with_pool(threads, || {
-            if rows <= chunk * 2 && b > 1 {
-                out.par_chunks_mut(out_len)
-                    .zip(points.par_chunks(in_len))
-                    .with_min_len(8)
-                    .for_each(|(o, p)| self.rows_into(p, d, 0, o));
-            } else {
-                for (o, p) in out.chunks_mut(out_len).zip(points.chunks(in_len)) {
-                    o.par_chunks_mut(chunk * d)
-                        .enumerate()
-                        .for_each(|(t, c)| self.rows_into(p, d, t * chunk, c));
-                }
+        if rows <= chunk * 2 && b > 1 {
+            for_units(out, out_len, threads, 8, |_: &mut (), c, o| {
+                self.rows_into(&points[c * in_len..(c + 1) * in_len], d, 0, o)
+            });
+        } else {
+            for (o, p) in out.chunks_mut(out_len).zip(points.chunks(in_len)) {
+                for_units(o, chunk * d, threads, 1, |_: &mut (), t, c| {
+                    self.rows_into(p, d, t * chunk, c)
+                });
             }
-        })
+        }
+        // Each row's magnitude is at most (sum of its |weights|) x max |points|.
+        if self.log2_gain > 0.0 {
+            let max_in = points.iter().fold(0.0f64, |a, &x| a.max(x.to_f64().abs()));
+            if may_overflow(max_in, self.log2_gain, T::MAX)
+                && !out.iter().all(|&x| x.to_f64().is_finite())
+            {
+                return Err(overflow_error(T::NAME, self.log2_gain));
+            }
+        }
+        Ok(())
     }
 
     fn rows_into(&self, p: &[T], d: usize, first: usize, out: &mut [T]) {
@@ -1278,5 +1568,131 @@ mod tests {
         assert!(Stencils::<f64>::new(&[1, 1], &[0], &[1.0], 3).is_err());
         assert!(Stencils::<f64>::new(&[0, 1], &[0], &[f64::NAN], 3).is_err());
         assert!(s.apply(&p, 1, &mut [0.0; 5], 1).is_err());
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Tests: hardening (caps, tables, chunking, overflow, threads)
+// ---------------------------------------------------------------------------
+
+#[cfg(test)]
+mod hardening {
+    use super::*;
+    use crate::refine::{refine_closed, refine_open, ErrorKind, MAX_ARITY, MAX_TAPS};
+    use crate::test_rng::Rng;
+
+    fn close(a: &[f64], b: &[f64]) -> bool {
+        let scale = b.iter().fold(1.0f64, |s, x| s.max(x.abs()));
+        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-12 * scale)
+    }
+
+    #[test]
+    fn caps_refuse_before_any_table() {
+        for arity in [MAX_ARITY as i64 + 1, 1 << 31, 1 << 62, i64::MAX] {
+            let e = Fused::<f64>::closed(2, 1, &[1.0, 1.0], 0, arity, 0)
+                .err()
+                .unwrap();
+            assert!(e.0.contains("arity"), "{}", e.0);
+        }
+        assert!(Fused::<f64>::closed(2, 1, &[1.0, 1.0], 0, MAX_ARITY as i64, 1).is_ok());
+        let long = vec![1.0; MAX_TAPS + 1];
+        assert!(Fused::<f64>::closed(2, 1, &long, 0, 2, 1).is_err());
+    }
+
+    #[test]
+    fn open_plans_may_start_anywhere() {
+        // The audit's cases: in_first != 0 on the first plan row.
+        let p = [0.0, 1.0];
+        let plan = [PlanRow::from([0, 0, -1, 1, 4])];
+        let (want, _) = refine_open(&p, 2, 1, &[1.0], 1, 4, &plan, 0).unwrap();
+        let f = Fused::<f64>::open(2, 1, &[1.0], 1, 4, &plan, 0).unwrap();
+        let mut out = vec![0.0; 4];
+        f.run(&p, &mut out, 1).unwrap();
+        assert_eq!(out, want);
+        let p = [1.0; 6];
+        let plan = [PlanRow::from([0, 1, 1, 0, 8])];
+        let (want, _) = refine_open(&p, 3, 2, &[0.25], -7, 4, &plan, 2).unwrap();
+        let f = Fused::<f64>::open(3, 2, &[0.25], -7, 4, &plan, 2).unwrap();
+        let mut out = vec![0.0; 16];
+        f.run(&p, &mut out, 1).unwrap();
+        assert!(close(&out, &want));
+    }
+
+    #[test]
+    fn wide_data_runs_in_column_chunks() {
+        // A long mask on many columns: buffers of span x d would be large.
+        let mut rng = Rng(5);
+        let (n, d, len) = (3, 20_000, 1200);
+        let c = rng.vec(len);
+        let p = rng.vec(n * d);
+        for levels in [1, 2] {
+            let f = Fused::<f64>::closed(n, d, &c, -600, 2, levels).unwrap();
+            assert!(f.column_chunk() < d);
+            let ws = f.workspace_bytes(1, 0).unwrap();
+            assert!(ws < 4 * SCRATCH_BYTES + 8 * (n + f.rows()) * d, "{ws}");
+            let mut out = vec![0.0; f.rows() * d];
+            f.run(&p, &mut out, 0).unwrap();
+            let (want, _) = refine_closed(&p, n, d, &c, -600, 2, levels).unwrap();
+            assert!(close(&out, &want));
+        }
+    }
+
+    #[test]
+    fn tables_stay_small_for_wide_data() {
+        // The broadcast table is built only where a specialisation uses it.
+        let c = vec![1.0 / 2000.0; 4000];
+        let f = Fused::<f64>::closed(2, 100_000, &c, -2000, 2, 1).unwrap();
+        assert!(f.bcast.is_empty());
+        assert!(f.workspace_bytes(1, 0).unwrap() < 64 << 20);
+        for &(d, md) in &BCAST_SHAPES {
+            // every listed shape has a kernel: dense_bcast does not fall back
+            let m = md / d;
+            if m < 2 {
+                continue;
+            }
+            let f = Fused::<f64>::closed(4, d, &vec![0.5; 2 * m], 0, m as i64, 1).unwrap();
+            if f.bg * f.m * f.d == md {
+                assert!(!f.bcast.is_empty(), "{d} {md}");
+            }
+        }
+    }
+
+    #[test]
+    fn float32_range_and_overflow_are_refused() {
+        let e = Fused::<f32>::closed(4, 2, &[1e39, 1.0, -1e39], -1, 2, 1)
+            .err()
+            .unwrap();
+        assert_eq!(e.1, ErrorKind::FloatRange);
+        let f = Fused::<f64>::closed(4, 1, &[1e256, 1e256], 0, 2, 3).unwrap();
+        let p = [1e100, 0.0, 0.0, 0.0];
+        let mut out = vec![0.0; 32];
+        assert_eq!(f.run(&p, &mut out, 1).unwrap_err().1, ErrorKind::FloatRange);
+        let f = Fused::<f32>::closed(4, 1, &[1e20, 1e20], 0, 2, 2).unwrap();
+        let mut out = vec![0.0f32; 16];
+        let e = f.run(&[1.0, 2.0, 3.0, 4.0], &mut out, 1).unwrap_err();
+        assert_eq!(e.1, ErrorKind::FloatRange);
+        // the same values are fine when the bound proves them finite
+        let f = Fused::<f32>::closed(4, 1, &[0.5, 0.5], 0, 2, 2).unwrap();
+        assert!(f.run(&[3e38, 3e38, 3e38, 3e38], &mut out, 1).is_ok());
+        let (_, e) = (
+            0,
+            refine_closed(&p, 4, 1, &[1e256, 1e256], 0, 2, 3).unwrap_err(),
+        );
+        assert_eq!(e.1, ErrorKind::FloatRange);
+    }
+
+    #[test]
+    fn every_thread_count_gives_the_same_result() {
+        let c = [-1.0, 0.0, 9.0, 16.0, 9.0, 0.0, -1.0].map(|x| x / 16.0);
+        let mut rng = Rng(9);
+        let p = rng.vec(3 * 700 * 2);
+        let f = Fused::<f64>::closed(700, 2, &c, -3, 2, 5).unwrap();
+        let mut want = vec![0.0; 3 * f.rows() * 2];
+        f.run(&p, &mut want, 1).unwrap();
+        for threads in [0, 2, 3, 7, 4096, usize::MAX] {
+            let mut out = vec![0.0; want.len()];
+            f.run(&p, &mut out, threads).unwrap();
+            assert_eq!(out, want, "threads {threads}");
+        }
     }
 }

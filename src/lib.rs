@@ -11,19 +11,76 @@ mod test_rng;
 
 #[cfg(feature = "python")]
 mod python {
-    use crate::fused::{Fused, Real, Stencils};
-    use crate::refine::{self, KernelError, PlanRow};
+    use crate::fused::{effective_threads, Fused, Real, Stencils};
+    use crate::refine::{self, ErrorKind, KernelError as RustError, PlanRow, MAX_ARITY, MAX_TAPS};
     use numpy::ndarray::{Array2, ArrayView1, ArrayView2};
     use numpy::{
-        Element, IntoPyArray, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1,
+        BorrowError, Element, IntoPyArray, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1,
         PyReadonlyArray2, PyUntypedArrayMethods,
     };
     use pyo3::exceptions::{PyTypeError, PyValueError};
     use pyo3::prelude::*;
+    use rayon::prelude::*;
     use std::borrow::Cow;
+    use std::panic::{catch_unwind, AssertUnwindSafe};
 
-    fn value_error(e: KernelError) -> PyErr {
-        PyValueError::new_err(e.0)
+    // Every refusal is a `KernelError` (a `ValueError`); the subclasses say which kind,
+    // so the Python layer can map each to its `SubdivError` subclass.
+    pyo3::create_exception!(
+        subdiv._kernel,
+        KernelError,
+        PyValueError,
+        "Invalid kernel arguments."
+    );
+    pyo3::create_exception!(
+        subdiv._kernel,
+        BudgetError,
+        KernelError,
+        "Work tables or buffers over the kernel's or the caller's budget."
+    );
+    pyo3::create_exception!(
+        subdiv._kernel,
+        FloatRangeError,
+        KernelError,
+        "Coefficients outside the dtype's range, or an overflowing result."
+    );
+    pyo3::create_exception!(
+        subdiv._kernel,
+        BufferBusyError,
+        KernelError,
+        "An array another call is writing right now (one out= shared by concurrent calls)."
+    );
+    pyo3::create_exception!(
+        subdiv._kernel,
+        InternalError,
+        KernelError,
+        "A bug in the kernel, caught at the boundary (a panic), instead of a BaseException."
+    );
+
+    fn value_error(e: RustError) -> PyErr {
+        match e.1 {
+            ErrorKind::Invalid => KernelError::new_err(e.0),
+            ErrorKind::Budget => BudgetError::new_err(e.0),
+            ErrorKind::FloatRange => FloatRangeError::new_err(e.0),
+        }
+    }
+
+    /// Run a whole entry point, turning any panic (a bug) into `InternalError`: a panic
+    /// must never reach Python as `pyo3_runtime.PanicException`, a `BaseException`.
+    pub(crate) fn guard<R>(f: impl FnOnce() -> PyResult<R>) -> PyResult<R> {
+        match catch_unwind(AssertUnwindSafe(f)) {
+            Ok(r) => r,
+            Err(payload) => {
+                let what = payload
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| payload.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "unknown panic".into());
+                Err(InternalError::new_err(format!(
+                    "internal error in the refinement kernel (please report it): {what}"
+                )))
+            }
+        }
     }
 
     /// Row-major contiguous data of a 2-D view (copies only when needed).
@@ -48,7 +105,7 @@ mod python {
         d: usize,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let arr = Array2::from_shape_vec((rows, d), data)
-            .map_err(|e| PyValueError::new_err(format!("internal shape error: {e}")))?;
+            .map_err(|e| KernelError::new_err(format!("internal shape error: {e}")))?;
         Ok(arr.into_pyarray(py))
     }
 
@@ -63,17 +120,19 @@ mod python {
         arity: i64,
         levels: i64,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let pv = points.as_array();
-        let cv = coeffs.as_array();
-        let (n, d) = pv.dim();
-        let (data, rows) = py
-            .allow_threads(|| {
-                let p = c_data(&pv);
-                let c = c_data1(&cv);
-                refine::refine_closed(&p, n, d, &c, start, arity, levels)
-            })
-            .map_err(value_error)?;
-        to_pyarray(py, data, rows, d)
+        guard(|| {
+            let pv = points.as_array();
+            let cv = coeffs.as_array();
+            let (n, d) = pv.dim();
+            let (data, rows) = py
+                .allow_threads(|| {
+                    let p = c_data(&pv);
+                    let c = c_data1(&cv);
+                    refine::refine_closed(&p, n, d, &c, start, arity, levels)
+                })
+                .map_err(value_error)?;
+            to_pyarray(py, data, rows, d)
+        })
     }
 
     /// Open-polygon refinement following a per-level plan.
@@ -88,36 +147,26 @@ mod python {
         plan: PyReadonlyArray2<'py, i64>,
         ghost_mode: i64,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let pv = points.as_array();
-        let cv = coeffs.as_array();
-        let plv = plan.as_array();
-        let (n, d) = pv.dim();
-        if plv.ncols() != 5 {
-            return Err(PyValueError::new_err(format!(
-                "plan must have shape (levels, 5), got ({}, {})",
-                plv.nrows(),
-                plv.ncols()
-            )));
-        }
-        let rows: Vec<PlanRow> = plv
-            .rows()
-            .into_iter()
-            .map(|r| PlanRow::from([r[0], r[1], r[2], r[3], r[4]]))
-            .collect();
-        let (data, out_rows) = py
-            .allow_threads(|| {
-                let p = c_data(&pv);
-                let c = c_data1(&cv);
-                refine::refine_open(&p, n, d, &c, start, arity, &rows, ghost_mode)
-            })
-            .map_err(value_error)?;
-        to_pyarray(py, data, out_rows, d)
+        guard(|| {
+            let pv = points.as_array();
+            let cv = coeffs.as_array();
+            let (n, d) = pv.dim();
+            let rows = plan_rows(&plan)?;
+            let (data, out_rows) = py
+                .allow_threads(|| {
+                    let p = c_data(&pv);
+                    let c = c_data1(&cv);
+                    refine::refine_open(&p, n, d, &c, start, arity, &rows, ghost_mode)
+                })
+                .map_err(value_error)?;
+            to_pyarray(py, data, out_rows, d)
+        })
     }
 
     fn plan_rows(plan: &PyReadonlyArray2<'_, i64>) -> PyResult<Vec<PlanRow>> {
         let plv = plan.as_array();
         if plv.ncols() != 5 {
-            return Err(PyValueError::new_err(format!(
+            return Err(KernelError::new_err(format!(
                 "plan must have shape (levels, 5), got ({}, {})",
                 plv.nrows(),
                 plv.ncols()
@@ -130,6 +179,19 @@ mod python {
             .collect())
     }
 
+    /// Byte range `[start, end)` of a C-contiguous array's data.
+    fn byte_range<T: Element>(a: &Bound<'_, PyArray3<T>>) -> (usize, usize) {
+        let start = a.data() as usize;
+        (start, start + a.len() * std::mem::size_of::<T>())
+    }
+
+    fn busy(what: &str) -> PyErr {
+        BufferBusyError::new_err(format!(
+            "{what} is being written by another call running at the same time (one buffer \
+             shared by concurrent calls); give each concurrent call its own out= array"
+        ))
+    }
+
     /// Contiguous input and output slices of 3-D arrays of one dtype, then `f`
     /// with the GIL released.
     fn with_arrays<T: Real + Element>(
@@ -138,24 +200,32 @@ mod python {
         out: &Bound<'_, PyAny>,
         f: impl FnOnce(usize, usize, &[T], &mut [T]) -> refine::Result<()> + Send,
     ) -> PyResult<()> {
-        let p = points.downcast::<PyArray3<T>>()?.try_readonly()?;
-        let o = out.downcast::<PyArray3<T>>()?;
-        let mut ow = o.try_readwrite().map_err(|e| {
-            PyValueError::new_err(format!("out is not writeable or aliases points: {e}"))
+        let pa = points.downcast::<PyArray3<T>>()?;
+        let oa = out.downcast::<PyArray3<T>>()?;
+        if !pa.is_c_contiguous() {
+            return Err(KernelError::new_err("points must be C-contiguous"));
+        }
+        if !oa.is_c_contiguous() {
+            return Err(KernelError::new_err("out must be C-contiguous"));
+        }
+        let ((p0, p1), (o0, o1)) = (byte_range(pa), byte_range(oa));
+        if p0 < o1 && o0 < p1 {
+            return Err(KernelError::new_err(
+                "out aliases points (their memory overlaps); pass a separate out buffer",
+            ));
+        }
+        let p = pa.try_readonly().map_err(|_| busy("points"))?;
+        let mut ow = oa.try_readwrite().map_err(|e| match e {
+            BorrowError::NotWriteable => KernelError::new_err("out is not writeable"),
+            _ => busy("out"),
         })?;
-        if !p.is_c_contiguous() {
-            return Err(PyValueError::new_err("points must be C-contiguous"));
-        }
-        if !ow.is_c_contiguous() {
-            return Err(PyValueError::new_err("out must be C-contiguous"));
-        }
         let (n, d) = (p.shape()[1], p.shape()[2]);
         let ps = p
             .as_slice()
-            .map_err(|_| PyValueError::new_err("points must be C-contiguous"))?;
+            .map_err(|_| KernelError::new_err("points must be C-contiguous"))?;
         let os = ow
             .as_slice_mut()
-            .map_err(|_| PyValueError::new_err("out must be C-contiguous"))?;
+            .map_err(|_| KernelError::new_err("out must be C-contiguous"))?;
         py.allow_threads(|| f(n, d, ps, os)).map_err(value_error)
     }
 
@@ -175,9 +245,54 @@ mod python {
         Ok(f64s)
     }
 
+    /// The arguments of a fused refinement that do not depend on the dtype.
+    struct FusedArgs {
+        coeffs: Vec<f64>,
+        start: i64,
+        arity: i64,
+        levels: i64,
+        rows: Vec<PlanRow>,
+        ghost_mode: i64,
+        closed: bool,
+    }
+
+    impl FusedArgs {
+        fn build<T: Real>(&self, n: usize, d: usize) -> refine::Result<Fused<T>> {
+            let a = self;
+            if a.closed {
+                Fused::<T>::closed(n, d, &a.coeffs, a.start, a.arity, a.levels)
+            } else {
+                Fused::<T>::open(n, d, &a.coeffs, a.start, a.arity, &a.rows, a.ghost_mode)
+            }
+        }
+    }
+
+    /// The kernel's workspace for `b` curves, refused when over `budget` bytes.
+    fn check_workspace<T: Real>(
+        f: &Fused<T>,
+        b: usize,
+        threads: usize,
+        budget: Option<u64>,
+    ) -> refine::Result<()> {
+        let Some(budget) = budget else {
+            return Ok(());
+        };
+        match f.workspace_bytes(b, threads) {
+            Some(need) if need as u64 <= budget => Ok(()),
+            need => Err(RustError::budget(format!(
+                "the refinement kernel needs {} of working tables and buffers, over the \
+                 remaining memory budget of {:.1} MiB",
+                need.map_or("more than the address space".into(), |v| {
+                    format!("{:.1} MiB", v as f64 / 1048576.0)
+                }),
+                budget as f64 / 1048576.0
+            ))),
+        }
+    }
+
     /// Fused multi-level refinement of a batch into `out` (see the stub).
     #[pyfunction]
-    #[pyo3(signature = (points, out, coeffs, start, arity, levels, plan, ghost_mode, closed, threads))]
+    #[pyo3(signature = (points, out, coeffs, start, arity, levels, plan, ghost_mode, closed, threads, budget=None))]
     #[allow(clippy::too_many_arguments)]
     fn refine_into(
         py: Python<'_>,
@@ -191,41 +306,93 @@ mod python {
         ghost_mode: i64,
         closed: bool,
         threads: usize,
+        budget: Option<u64>,
     ) -> PyResult<()> {
-        let f64s = check_3d(points, out)?;
-        let cv = coeffs.as_array();
-        let c = c_data1(&cv).into_owned();
-        let rows = if closed {
-            Vec::new()
-        } else {
-            plan_rows(&plan)?
-        };
-        fn go<T: Real>(
-            n: usize,
-            d: usize,
-            p: &[T],
-            o: &mut [T],
-            c: &[f64],
-            (start, arity, levels, ghost_mode, closed, threads): (i64, i64, i64, i64, bool, usize),
-            rows: &[PlanRow],
-        ) -> refine::Result<()> {
-            let f = if closed {
-                Fused::<T>::closed(n, d, c, start, arity, levels)?
-            } else {
-                Fused::<T>::open(n, d, c, start, arity, rows, ghost_mode)?
+        guard(|| {
+            let f64s = check_3d(points, out)?;
+            let cv = coeffs.as_array();
+            let args = FusedArgs {
+                coeffs: c_data1(&cv).into_owned(),
+                start,
+                arity,
+                levels,
+                rows: if closed {
+                    Vec::new()
+                } else {
+                    plan_rows(&plan)?
+                },
+                ghost_mode,
+                closed,
             };
-            f.run(p, o, threads)
-        }
-        let args = (start, arity, levels, ghost_mode, closed, threads);
-        if f64s {
-            with_arrays::<f64>(py, points, out, |n, d, p, o| {
-                go(n, d, p, o, &c, args, &rows)
-            })
-        } else {
-            with_arrays::<f32>(py, points, out, |n, d, p, o| {
-                go(n, d, p, o, &c, args, &rows)
-            })
-        }
+            fn go<T: Real>(
+                n: usize,
+                p: &[T],
+                d: usize,
+                o: &mut [T],
+                args: &FusedArgs,
+                threads: usize,
+                budget: Option<u64>,
+            ) -> refine::Result<()> {
+                let f = args.build::<T>(n, d)?;
+                check_workspace(&f, p.len() / (n * d).max(1), threads, budget)?;
+                f.run(p, o, threads)
+            }
+            if f64s {
+                with_arrays::<f64>(py, points, out, |n, d, p, o| {
+                    go(n, p, d, o, &args, threads, budget)
+                })
+            } else {
+                with_arrays::<f32>(py, points, out, |n, d, p, o| {
+                    go(n, p, d, o, &args, threads, budget)
+                })
+            }
+        })
+    }
+
+    /// Bytes `refine_into` allocates beyond `points` and `out` (see the stub).
+    #[pyfunction]
+    #[pyo3(signature = (n, d, b, coeffs, start, arity, levels, plan, ghost_mode, closed, threads, itemsize))]
+    #[allow(clippy::too_many_arguments)]
+    fn workspace_bytes(
+        n: usize,
+        d: usize,
+        b: usize,
+        coeffs: PyReadonlyArray1<'_, f64>,
+        start: i64,
+        arity: i64,
+        levels: i64,
+        plan: PyReadonlyArray2<'_, i64>,
+        ghost_mode: i64,
+        closed: bool,
+        threads: usize,
+        itemsize: usize,
+    ) -> PyResult<Option<usize>> {
+        guard(|| {
+            let cv = coeffs.as_array();
+            let args = FusedArgs {
+                coeffs: c_data1(&cv).into_owned(),
+                start,
+                arity,
+                levels,
+                rows: if closed {
+                    Vec::new()
+                } else {
+                    plan_rows(&plan)?
+                },
+                ghost_mode,
+                closed,
+            };
+            let need = match itemsize {
+                8 => args
+                    .build::<f64>(n, d)
+                    .map(|f| f.workspace_bytes(b, threads)),
+                4 => args
+                    .build::<f32>(n, d)
+                    .map(|f| f.workspace_bytes(b, threads)),
+                _ => return Err(KernelError::new_err("itemsize must be 8 or 4")),
+            };
+            need.map_err(value_error)
+        })
     }
 
     /// Apply a CSR stencil table to a batch into `out` (see the stub).
@@ -240,42 +407,71 @@ mod python {
         out: &Bound<'_, PyAny>,
         threads: usize,
     ) -> PyResult<()> {
-        let f64s = check_3d(points, out)?;
-        let (ip, ix, w) = (indptr.as_array(), indices.as_array(), weights.as_array());
-        let (ip, ix, w) = (c_data1(&ip), c_data1(&ix), c_data1(&w));
-        fn go<T: Real>(
-            n: usize,
-            d: usize,
-            p: &[T],
-            o: &mut [T],
-            (ip, ix, w): (&[i64], &[i64], &[f64]),
-            threads: usize,
-        ) -> refine::Result<()> {
-            Stencils::<T>::new(ip, ix, w, n)?.apply(p, d, o, threads)
-        }
-        let t = (&ip[..], &ix[..], &w[..]);
-        if f64s {
-            with_arrays::<f64>(py, points, out, |n, d, p, o| go(n, d, p, o, t, threads))
-        } else {
-            with_arrays::<f32>(py, points, out, |n, d, p, o| go(n, d, p, o, t, threads))
-        }
+        guard(|| {
+            let f64s = check_3d(points, out)?;
+            let (ip, ix, w) = (indptr.as_array(), indices.as_array(), weights.as_array());
+            let (ip, ix, w) = (c_data1(&ip), c_data1(&ix), c_data1(&w));
+            fn go<T: Real>(
+                n: usize,
+                d: usize,
+                p: &[T],
+                o: &mut [T],
+                (ip, ix, w): (&[i64], &[i64], &[f64]),
+                threads: usize,
+            ) -> refine::Result<()> {
+                Stencils::<T>::new(ip, ix, w, n)?.apply(p, d, o, threads)
+            }
+            let t = (&ip[..], &ix[..], &w[..]);
+            if f64s {
+                with_arrays::<f64>(py, points, out, |n, d, p, o| go(n, d, p, o, t, threads))
+            } else {
+                with_arrays::<f32>(py, points, out, |n, d, p, o| go(n, d, p, o, t, threads))
+            }
+        })
     }
 
-    /// Number of threads of the default pool (all cores).
+    /// Panic inside the kernel on purpose (tests of the boundary guard: the caller must see
+    /// `InternalError`, an ordinary exception, and the process must keep running).
+    #[pyfunction]
+    fn _panic_for_tests(inside_pool: bool) -> PyResult<()> {
+        guard(|| {
+            if inside_pool {
+                let v: Vec<usize> = (0..64).collect();
+                v.par_iter().for_each(|&i| {
+                    if i == 37 {
+                        panic!("deliberate panic in a pool thread");
+                    }
+                });
+            }
+            panic!("deliberate panic on the calling thread")
+        })
+    }
+
+    /// Number of threads of the default pool (all cores): the most a call uses.
     #[pyfunction]
     fn default_threads() -> usize {
-        rayon::current_num_threads()
+        effective_threads(0)
     }
 
     #[pymodule]
     fn _kernel(m: &Bound<'_, PyModule>) -> PyResult<()> {
+        let py = m.py();
         m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+        m.add("MAX_ARITY", MAX_ARITY)?;
+        m.add("MAX_TAPS", MAX_TAPS)?;
+        m.add("KernelError", py.get_type::<KernelError>())?;
+        m.add("BudgetError", py.get_type::<BudgetError>())?;
+        m.add("FloatRangeError", py.get_type::<FloatRangeError>())?;
+        m.add("BufferBusyError", py.get_type::<BufferBusyError>())?;
+        m.add("InternalError", py.get_type::<InternalError>())?;
         m.add_function(wrap_pyfunction!(refine_closed, m)?)?;
         m.add_function(wrap_pyfunction!(refine_open, m)?)?;
         m.add_function(wrap_pyfunction!(refine_into, m)?)?;
+        m.add_function(wrap_pyfunction!(workspace_bytes, m)?)?;
         m.add_function(wrap_pyfunction!(apply_stencils, m)?)?;
         m.add_function(wrap_pyfunction!(default_threads, m)?)?;
         crate::format::python::register(m)?;
+        m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
         Ok(())
     }
 }

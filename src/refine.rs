@@ -17,9 +17,40 @@
 use std::borrow::Cow;
 use std::fmt;
 
-/// Error raised for invalid arguments (mapped to `ValueError` in Python).
+/// What kind of refusal a [`KernelError`] is (each maps to its own Python exception).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ErrorKind {
+    /// Invalid arguments: shapes, mask, plan, caps.
+    Invalid,
+    /// Work tables or buffers larger than the kernel accepts to allocate.
+    Budget,
+    /// Coefficients outside the float range of the dtype, or a non-finite result
+    /// from finite input (overflow).
+    FloatRange,
+}
+
+/// Error raised for invalid arguments (mapped to `ValueError` subclasses in Python).
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct KernelError(pub String);
+pub struct KernelError(pub String, pub ErrorKind);
+
+impl KernelError {
+    /// An invalid-argument error.
+    pub fn new(msg: impl Into<String>) -> Self {
+        KernelError(msg.into(), ErrorKind::Invalid)
+    }
+    pub fn budget(msg: impl Into<String>) -> Self {
+        KernelError(msg.into(), ErrorKind::Budget)
+    }
+    pub fn float_range(msg: impl Into<String>) -> Self {
+        KernelError(msg.into(), ErrorKind::FloatRange)
+    }
+}
+
+/// Largest arity the kernels accept. No published stationary scheme comes near it; it
+/// keeps the per-residue tables (one entry per residue class) small.
+pub const MAX_ARITY: usize = 1 << 16;
+/// Most mask coefficients (the span `stop - start + 1`, interior zeros included).
+pub const MAX_TAPS: usize = 1 << 20;
 
 impl fmt::Display for KernelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -32,7 +63,7 @@ impl std::error::Error for KernelError {}
 pub type Result<T> = std::result::Result<T, KernelError>;
 
 macro_rules! bail {
-    ($($arg:tt)*) => { return Err(KernelError(format!($($arg)*))) };
+    ($($arg:tt)*) => { return Err(KernelError::new(format!($($arg)*))) };
 }
 
 /// Ghost-point extension rule for open polygons.
@@ -76,12 +107,29 @@ impl<'a> Mask<'a> {
             bail!("arity must be >= 2, got {arity}");
         }
         let arity = usize::try_from(arity)
-            .map_err(|_| KernelError(format!("arity {arity} does not fit in usize")))?;
+            .ok()
+            .filter(|&m| m <= MAX_ARITY)
+            .ok_or_else(|| {
+                KernelError::new(format!(
+                    "arity {arity} is too large: the kernel accepts 2 <= arity <= {MAX_ARITY} \
+                     (its per-residue tables and index arithmetic would overflow beyond that)"
+                ))
+            })?;
         if coeffs.is_empty() {
             bail!("coeffs must be non-empty");
         }
+        if coeffs.len() > MAX_TAPS {
+            bail!(
+                "the mask has {} coefficients (span); the kernel accepts at most {MAX_TAPS}",
+                coeffs.len()
+            );
+        }
         if let Some(pos) = coeffs.iter().position(|c| !c.is_finite()) {
-            bail!("coeffs must be finite (coeffs[{pos}] = {})", coeffs[pos]);
+            return Err(KernelError::float_range(format!(
+                "coeffs must be finite (coeffs[{pos}] = {}): a coefficient beyond the float \
+                 range",
+                coeffs[pos]
+            )));
         }
         // Residue classes k0 >= len have no terms at all; store only the others.
         let nonzero = (0..arity.min(coeffs.len()))
@@ -99,6 +147,21 @@ impl<'a> Mask<'a> {
             arity,
             nonzero,
         })
+    }
+
+    /// Largest sum of `|coefficient|` over the residue classes: one level multiplies the
+    /// largest magnitude of a polygon by at most this (`inf` if the sum overflows).
+    pub(crate) fn gain(&self) -> f64 {
+        let m = self.arity;
+        (0..m.min(self.coeffs.len()))
+            .map(|k0| {
+                self.coeffs[k0..]
+                    .iter()
+                    .step_by(m)
+                    .map(|c| c.abs())
+                    .sum::<f64>()
+            })
+            .fold(0.0, f64::max)
     }
 
     /// Non-zero term range `(s_lo, s_hi)` of residue class `k0`.
@@ -130,6 +193,54 @@ impl<'a> Mask<'a> {
     }
 }
 
+/// `log2` of the factor by which ghost points may exceed the largest magnitude of the
+/// polygon they extend: `2a - b` (reflection) is at most 3 times it, `a - g (b - a)`
+/// (linear, `g` up to `gmax`) at most `2 gmax + 1` times.
+pub(crate) fn ghost_log2_growth(ghost: GhostMode, gmax: usize) -> f64 {
+    match (ghost, gmax) {
+        (_, 0) | (GhostMode::None, _) => 0.0,
+        (GhostMode::Reflect, _) => 3f64.log2(),
+        (GhostMode::Linear, g) => (2.0 * g as f64 + 1.0).log2(),
+    }
+}
+
+/// Whether a result may have overflowed: inputs of magnitude up to `max_in`, grown by at
+/// most `2^log2_growth`, may reach `limit` (one bit of margin for rounding). When this is
+/// false the result is proven finite and need not be scanned.
+pub(crate) fn may_overflow(max_in: f64, log2_growth: f64, limit: f64) -> bool {
+    if max_in == 0.0 {
+        return false;
+    }
+    let bound = max_in.log2() + log2_growth;
+    bound.is_nan() || bound >= limit.log2() - 1.0
+}
+
+/// The refusal for a non-finite result computed from finite input.
+pub(crate) fn overflow_error(dtype: &str, log2_growth: f64) -> KernelError {
+    KernelError::float_range(format!(
+        "the refined values overflow {dtype}: the input is finite but the result is not \
+         (the mask and boundary can grow values by up to 2^{log2_growth:.1}); scale the \
+         points or the mask down{}",
+        if dtype == "float32" {
+            ", or compute in float64"
+        } else {
+            ""
+        }
+    ))
+}
+
+/// Refuse a non-finite `out` unless the growth bound already proves it finite.
+fn check_result(points: &[f64], out: &[f64], log2_growth: f64) -> Result<()> {
+    if log2_growth <= 0.0 {
+        return Ok(()); // |out| <= max |points|, finite
+    }
+    let max_in = points.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if may_overflow(max_in, log2_growth, f64::MAX) && !out.iter().all(|x| x.is_finite()) {
+        return Err(overflow_error("float64", log2_growth));
+    }
+    Ok(())
+}
+
 fn check_points(points: &[f64], n: usize, d: usize) -> Result<()> {
     if d == 0 {
         bail!("points must have at least one column (d >= 1)");
@@ -139,7 +250,7 @@ fn check_points(points: &[f64], n: usize, d: usize) -> Result<()> {
     }
     let total = n
         .checked_mul(d)
-        .ok_or_else(|| KernelError(format!("points shape ({n}, {d}) overflows")))?;
+        .ok_or_else(|| KernelError::new(format!("points shape ({n}, {d}) overflows")))?;
     if points.len() != total {
         bail!(
             "points buffer has {} values, expected {n} * {d} = {total}",
@@ -153,14 +264,14 @@ fn check_points(points: &[f64], n: usize, d: usize) -> Result<()> {
 fn zeroed(len: usize) -> Result<Vec<f64>> {
     let mut v = Vec::new();
     v.try_reserve_exact(len)
-        .map_err(|_| KernelError(format!("cannot allocate an output of {len} values")))?;
+        .map_err(|_| KernelError::new(format!("cannot allocate an output of {len} values")))?;
     v.resize(len, 0.0);
     Ok(v)
 }
 
 fn size_mul(a: usize, b: usize, what: &str) -> Result<usize> {
     a.checked_mul(b)
-        .ok_or_else(|| KernelError(format!("{what} overflows ({a} * {b})")))
+        .ok_or_else(|| KernelError::new(format!("{what} overflows ({a} * {b})")))
 }
 
 #[inline]
@@ -220,7 +331,7 @@ pub fn refine_closed(
     let mut rows = n;
     for _ in 0..levels {
         rows = rows.checked_mul(mask.arity).ok_or_else(|| {
-            KernelError(format!(
+            KernelError::new(format!(
                 "output size overflows: {n} * {}^{levels}",
                 mask.arity
             ))
@@ -239,6 +350,7 @@ pub fn refine_closed(
         cur = Cow::Owned(out);
         cur_n = next_n;
     }
+    check_result(points, &cur, levels as f64 * mask.gain().log2())?;
     Ok((cur.into_owned(), cur_n))
 }
 
@@ -282,7 +394,7 @@ pub(crate) struct Level {
 
 fn to_usize(v: i64, what: &str, k: usize) -> Result<usize> {
     usize::try_from(v)
-        .map_err(|_| KernelError(format!("plan row {k}: {what} must be >= 0, got {v}")))
+        .map_err(|_| KernelError::new(format!("plan row {k}: {what} must be >= 0, got {v}")))
 }
 
 /// Validate the whole plan against the mask, the input size and ghost mode.
@@ -340,7 +452,9 @@ pub(crate) fn validate_plan(
         let e_len = gl
             .checked_add(n_in)
             .and_then(|v| v.checked_add(gr))
-            .ok_or_else(|| KernelError(format!("plan row {k}: extended polygon size overflows")))?;
+            .ok_or_else(|| {
+                KernelError::new(format!("plan row {k}: extended polygon size overflows"))
+            })?;
         size_mul(e_len, d, "extended polygon size")?;
         size_mul(out_count, d, "output size")?;
 
@@ -484,6 +598,12 @@ pub fn refine_open(
         cur = Cow::Owned(out);
         cur_n = lv.out_count;
     }
+    let log2_gain = mask.gain().log2();
+    let growth: f64 = levels
+        .iter()
+        .map(|lv| log2_gain + ghost_log2_growth(ghost, lv.gl.max(lv.gr)))
+        .sum();
+    check_result(points, &cur, growth)?;
     Ok((cur.into_owned(), cur_n))
 }
 

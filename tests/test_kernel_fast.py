@@ -20,7 +20,13 @@ from hypothesis import strategies as st
 
 import subdiv
 from conftest import TEST_SCHEMES, make_scheme
-from subdiv import InvalidArgumentError, InvalidPointsError, OutputBufferError, StencilTable
+from subdiv import (
+    InvalidArgumentError,
+    InvalidPointsError,
+    OutputBufferError,
+    StencilTable,
+    _kernel,
+)
 from subdiv.core.errors import BoundaryError, MemoryBudgetError
 
 pytestmark = pytest.mark.skipif(not subdiv.rust_available(), reason="Rust kernel not built")
@@ -217,15 +223,25 @@ def test_peak_memory_is_about_the_output() -> None:
     assert peak <= 1.2 * out.nbytes, (peak, out.nbytes)
 
 
+def _workspace(levels: int, itemsize: int) -> int:
+    """The fused kernel's own tables and level buffers for chaikin on (1000, 2) points."""
+    mask = subdiv.scheme("chaikin").mask
+    return _kernel.workspace_bytes(1000, 2, 1, mask.to_numpy(), mask.start, mask.arity, levels,
+                                   np.zeros((0, 5), dtype=np.int64), 0, True, 0, itemsize)
+
+
 def test_memory_budget_counts_what_is_allocated() -> None:
     P = np.zeros((1000, 2))
-    need = 1000 * 2**6 * 2 * 8
-    subdiv.refine("chaikin", P, 6, memory_limit=need)  # the fused kernel: output only
+    out_bytes = 1000 * 2**6 * 2 * 8
+    need = out_bytes + _workspace(6, 8)  # the fused kernel: the output and its workspace
+    assert _workspace(6, 8) < out_bytes // 2
+    subdiv.refine("chaikin", P, 6, memory_limit=need)
     with pytest.raises(MemoryBudgetError):
         subdiv.refine("chaikin", P, 6, memory_limit=need - 1)
     with pytest.raises(MemoryBudgetError):
-        subdiv.refine("chaikin", P, 6, memory_limit=need, backend="numpy")
-    subdiv.refine("chaikin", P, 6, memory_limit=need // 2, dtype=np.float32)
+        subdiv.refine("chaikin", P, 6, memory_limit=out_bytes, backend="numpy")
+    subdiv.refine("chaikin", P, 6, memory_limit=out_bytes // 2 + _workspace(6, 4),
+                  dtype=np.float32)
 
 
 # stencil tables -----------------------------------------------------------------------------

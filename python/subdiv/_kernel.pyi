@@ -8,14 +8,42 @@ where ``a_e = coeffs[e - start]`` for ``e = start .. start + len(coeffs) - 1`` a
 zero elsewhere. An output needs only the inputs with non-zero coefficients.
 
 All computation is in float64 and runs with the GIL released. Invalid arguments
-raise ``ValueError``; arrays of the wrong dtype or dimensionality raise ``TypeError``.
-Inputs may have any strides (non-C-contiguous inputs are copied internally).
+raise :class:`KernelError` (a ``ValueError``) or one of its subclasses; arrays of the wrong
+dtype or dimensionality raise ``TypeError``. Inputs may have any strides (non-C-contiguous
+inputs are copied internally). No input makes the kernel abort the process: table sizes are
+checked before they are allocated, and a panic (a bug) is caught at the boundary and raised
+as :class:`InternalError`, never as pyo3's ``PanicException`` (a ``BaseException``).
+
+Caps: ``2 <= arity <= MAX_ARITY`` (65 536) and ``len(coeffs) <= MAX_TAPS`` (1 048 576).
+A finite input whose result overflows the dtype raises :class:`FloatRangeError`, as does a
+coefficient beyond the dtype's range. ``threads`` above the cores are clamped: every call
+shares one pool of all cores (``default_threads()``), and ``threads=t`` splits a call's work
+into ``t`` parts.
 """
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
+MAX_ARITY: int
+MAX_TAPS: int
+
+class KernelError(ValueError):
+    """Invalid kernel arguments."""
+
+class BudgetError(KernelError):
+    """Work tables or buffers over the caller's budget (``refine_into(budget=...)``), or an
+    allocation the machine refused."""
+
+class FloatRangeError(KernelError):
+    """A coefficient beyond the dtype's range, or a non-finite result of finite input."""
+
+class BufferBusyError(KernelError):
+    """An array another call is writing at this moment (one ``out=`` shared by concurrent
+    calls)."""
+
+class InternalError(KernelError):
+    """A panic inside the kernel, caught at its boundary (a bug; please report it)."""
 
 def refine_closed(
     points: npt.NDArray[np.float64],
@@ -95,6 +123,7 @@ def refine_into(
     ghost_mode: int,
     closed: bool,
     threads: int,
+    budget: int | None = None,
 ) -> None:
     """Fused multi-level refinement of a batch, written into ``out``.
 
@@ -110,12 +139,35 @@ def refine_into(
         levels: closed only: number of levels (``plan`` is ignored).
         plan, ghost_mode: open only: as for ``refine_open`` (``levels`` is ignored).
         closed: periodic (True) or open (False).
-        threads: ``0`` all cores, else the number of threads.
+        threads: ``0`` all cores, else the number of threads (clamped to the cores).
+        budget: bytes the kernel may allocate for its own tables and buffers (see
+            ``workspace_bytes``); ``None``: no limit. Checked before any allocation.
 
     Raises:
         TypeError: arrays not 3-D, or dtypes not both float64 or both float32.
-        ValueError: invalid mask, plan or shapes; non-contiguous or read-only ``out``.
+        KernelError: invalid mask, plan or shapes; non-contiguous, read-only or aliasing
+            ``out``. BudgetError over ``budget``; FloatRangeError on overflow (``out`` then
+            holds unspecified values); BufferBusyError when another call is writing ``out``.
     """
+
+def workspace_bytes(
+    n: int,
+    d: int,
+    b: int,
+    coeffs: npt.NDArray[np.float64],
+    start: int,
+    arity: int,
+    levels: int,
+    plan: npt.NDArray[np.int64],
+    ghost_mode: int,
+    closed: bool,
+    threads: int,
+    itemsize: int,
+) -> int | None:
+    """Bytes ``refine_into`` allocates besides ``points`` and ``out`` for ``b`` curves of
+    ``n x d`` (``itemsize`` 8 or 4): coefficient tables, per-thread level buffers and, for
+    data wide enough that the buffers would pass 32 MiB a thread, column-chunk copies.
+    An upper bound; ``None`` if it overflows. Arguments as for ``refine_into``."""
 
 def apply_stencils(
     indptr: npt.NDArray[np.int64],
@@ -133,7 +185,8 @@ def apply_stencils(
     """
 
 def default_threads() -> int:
-    """Threads of the default pool (all cores)."""
+    """Threads of the one shared pool (all cores, or ``RAYON_NUM_THREADS``): the most any
+    call uses."""
 
 def format_table(
     values: npt.NDArray[np.float64],
@@ -147,3 +200,7 @@ def format_table(
     (``precision=None``, shortest round-trip, Ryu digits) or as ``"%.{precision}g"``
     (``1 <= precision <= 17``). Raises ``ValueError`` for NaN/inf or a bad precision.
     """
+
+def _panic_for_tests(inside_pool: bool) -> None:
+    """Panic on purpose (on the calling thread or in a pool thread), to test that the
+    boundary turns it into :class:`InternalError`."""

@@ -14,8 +14,10 @@ from __future__ import annotations
 
 __all__ = [
     "BoundaryError",
+    "FloatOverflowError",
     "InvalidArgumentError",
     "InvalidPointsError",
+    "KernelError",
     "MaskError",
     "MemoryBudgetError",
     "OutputBufferError",
@@ -25,6 +27,7 @@ __all__ = [
     "SchemeError",
     "ShapeDataError",
     "SubdivError",
+    "SubdivWarning",
     "UnknownSchemeError",
     "WorkLimitError",
 ]
@@ -134,3 +137,17 @@ class WorkLimitError(SubdivError):
 
 class ShapeDataError(SubdivError):
     """Functional data (x_i, f_i) unusable for a shape check: lengths, NaN, repeated x."""
+
+
+class FloatOverflowError(SubdivError):
+    """Float coefficients or refined values outside the range of the dtype: a coefficient
+    that overflows float64 (or float32), or finite points whose refinement overflows."""
+
+
+class KernelError(SubdivError):
+    """The compiled kernel refused its arguments, or failed on an internal error that its
+    boundary caught (a bug to report; the process keeps running)."""
+
+
+class SubdivWarning(UserWarning):
+    """A request subdiv adjusted rather than refused (e.g. ``threads`` above the cores)."""

@@ -98,9 +98,13 @@ class RefinementPlan:
         k = len(self.sizes) - 1 if level is None else level
         m_k = self.arity**k
         first = self.first_indices[k]
-        idx = np.arange(first, first + self.sizes[k], dtype=np.float64)
+        params = np.arange(first, first + self.sizes[k], dtype=np.float64)
         mu = float(self.shift)
-        return (idx + mu) / m_k - mu
+        # In place: one array of N floats at any moment (the memory budget counts 8 N).
+        params += mu
+        params /= m_k
+        params -= mu
+        return params
 
 
 def _rule_offsets(mask: Mask) -> list[tuple[int, int]]:

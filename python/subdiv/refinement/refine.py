@@ -20,17 +20,23 @@ True
 from __future__ import annotations
 
 import os
+import warnings
 from typing import Any, Literal
 
 import numpy as np
 
 from subdiv.core.convert import as_mask
 from subdiv.core.errors import (
+    FloatOverflowError,
     InvalidArgumentError,
     InvalidPointsError,
+    KernelError,
+    MaskError,
     MemoryBudgetError,
     OutputBufferError,
     SchemeError,
+    SubdivError,
+    SubdivWarning,
 )
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
@@ -39,6 +45,9 @@ from subdiv.refinement.plan import GHOST_MODE_CODES, RefinementPlan, make_plan
 
 __all__ = [
     "DEFAULT_MEMORY_LIMIT",
+    "MAX_ARITY",
+    "MAX_START",
+    "MAX_TAPS",
     "InvalidArgumentError",
     "OutputBufferError",
     "estimate_bytes",
@@ -79,6 +88,51 @@ except ImportError:  # pragma: no cover - exercised only without the built exten
 
 
 DTYPES = (np.dtype(np.float64), np.dtype(np.float32))
+
+MAX_ARITY = 2**16
+"""Largest arity :func:`refine` accepts (the compiled kernel's cap, ``_kernel.MAX_ARITY``)."""
+MAX_TAPS = 2**20
+"""Most coefficients (the span ``stop - start + 1``) of a mask :func:`refine` accepts."""
+MAX_START = 2**40
+"""Largest ``|start|`` of a mask :func:`refine` accepts: indices stay inside 64 bits."""
+
+
+def check_kernel_caps(mask: Mask) -> None:
+    """Refuse a mask beyond the refinement caps (:data:`MAX_ARITY`, :data:`MAX_TAPS`,
+    :data:`MAX_START`) with a :class:`~subdiv.errors.MaskError`.
+
+    Examples
+    --------
+    >>> check_kernel_caps(Mask([1, 1], arity=2**31))
+    Traceback (most recent call last):
+    ...
+    subdiv.errors.MaskError: arity 2147483648 is over the refinement limit of 65536 ...
+    """
+    if mask.arity > MAX_ARITY:
+        raise MaskError(
+            f"arity {mask.arity} is over the refinement limit of {MAX_ARITY} (the kernel "
+            "keeps a table per residue class); use an arity of at most 65536")
+    if len(mask) > MAX_TAPS:
+        raise MaskError(
+            f"the mask spans {len(mask):,} coefficients, over the refinement limit of "
+            f"{MAX_TAPS:,}")
+    if abs(mask.start) > MAX_START or abs(mask.stop) > MAX_START:
+        raise MaskError(
+            f"the mask's exponents {mask.start}..{mask.stop} are beyond +-2^40, the "
+            "refinement limit (indices must fit in 64 bits); shift the mask towards 0")
+
+
+def _kernel_error(err: Exception) -> SubdivError:
+    """The SubdivError for a refusal of the compiled kernel (the kernel's own exception
+    classes, all ``ValueError``, say which kind it is)."""
+    message = str(err)
+    if isinstance(err, _kernel.FloatRangeError):
+        return FloatOverflowError(message)
+    if isinstance(err, _kernel.BudgetError):
+        return MemoryBudgetError(message)
+    if isinstance(err, _kernel.BufferBusyError):
+        return OutputBufferError(message)
+    return KernelError(message)
 
 
 def rust_available() -> bool:
@@ -183,7 +237,8 @@ def estimate_bytes(plan: RefinementPlan, columns: int, itemsize: int = 8,
     """Peak bytes a refinement allocates.
 
     The reference backend holds the last two levels at once; the fused kernel (``fused``)
-    allocates only the output (its per-thread block buffers are a few hundred KiB).
+    the output, plus its workspace (tables and per-thread buffers, which the kernel itself
+    checks against what is left of the budget).
 
     Examples
     --------
@@ -199,6 +254,20 @@ def estimate_bytes(plan: RefinementPlan, columns: int, itemsize: int = 8,
     return itemsize * columns * (last + previous)
 
 
+def extra_bytes(plan: RefinementPlan, return_parameters: bool) -> int:
+    """Bytes a refinement allocates besides the levels: the parameters of the output points
+    (``return_parameters``, 8 N bytes, computed in place).
+
+    Examples
+    --------
+    >>> from subdiv.core.catalog import scheme
+    >>> plan = make_plan(scheme("chaikin").mask, 4, 2)
+    >>> extra_bytes(plan, True)
+    128
+    """
+    return 8 * plan.sizes[-1] if return_parameters else 0
+
+
 def check_memory_limit(limit: Any) -> int:
     """The byte budget: ``None`` gives :data:`DEFAULT_MEMORY_LIMIT`; else a positive int."""
     if limit is None:
@@ -210,15 +279,18 @@ def check_memory_limit(limit: Any) -> int:
 
 
 def _check_budget(plan: RefinementPlan, columns: int, limit: int | None, itemsize: int = 8,
-                  fused: bool = False) -> None:
+                  fused: bool = False, extra: int = 0) -> int:
+    """Refuse a refinement over the budget; return the bytes left for the kernel's tables."""
     budget = check_memory_limit(limit)
-    need = estimate_bytes(plan, columns, itemsize, fused)
+    need = estimate_bytes(plan, columns, itemsize, fused) + extra
     if need > budget:
         raise MemoryBudgetError(
             f"{len(plan.sizes) - 1} level(s) would produce {plan.sizes[-1]:,} points x "
-            f"{columns} coordinates, about {need / 2**20:,.0f} MiB, over the memory budget "
-            f"of {budget / 2**20:,.0f} MiB; use fewer levels or raise memory_limit"
+            f"{columns} coordinates, about {need / 2**20:,.0f} MiB with what the call "
+            f"allocates besides, over the memory budget of {budget / 2**20:,.0f} MiB; use "
+            "fewer levels or raise memory_limit"
         )
+    return budget - need
 
 
 def refine(
@@ -255,13 +327,17 @@ def refine(
         Also return the parameter value of each output point (see :mod:`subdiv.plan`).
     memory_limit : int, optional
         Byte budget for what the call allocates, checked before any allocation (default
-        :data:`DEFAULT_MEMORY_LIMIT`). The compiled kernel allocates only the output (nothing
-        when ``out`` is given); the numpy backend holds the last two levels.
+        :data:`DEFAULT_MEMORY_LIMIT`): the output (unless ``out`` is given), the compiled
+        kernel's tables and per-thread buffers (``_kernel.workspace_bytes``) and the
+        parameters (``return_parameters``, :func:`extra_bytes`); the numpy backend holds the
+        last two levels.
     out : ndarray, optional
         A C-contiguous, writeable array of the result's shape and dtype to write into; it
         is returned. Must not share memory with ``points``.
     threads : int, optional
-        Threads that share the output (default: all cores). Ignored by the numpy backend.
+        Threads that share the output (default: all cores). More than the cores are clamped
+        to the cores with a :class:`~subdiv.errors.SubdivWarning`; every call shares one
+        pool. Ignored by the numpy backend.
     dtype : float64 or float32, optional
         Floating-point type of the computation and the result (default float64; with
         ``out`` given, ``out.dtype`` must equal it).
@@ -281,9 +357,16 @@ def refine(
     InvalidArgumentError
         ``threads < 1`` or an unsupported ``dtype``.
     MemoryBudgetError
-        The result would exceed ``memory_limit``.
+        What the call allocates would exceed ``memory_limit``.
+    MaskError
+        A mask beyond the refinement caps (:data:`MAX_ARITY`, :data:`MAX_TAPS`,
+        :data:`MAX_START`).
+    FloatOverflowError
+        A coefficient beyond the dtype's range, or finite points whose refinement overflows
+        the dtype (never returned as inf or NaN; ``out`` then holds unspecified values).
 
-    All checks happen before any work is done.
+    All checks happen before any work is done, except the overflow check, which happens
+    after it (only where a bound on the mask's growth cannot exclude overflow).
 
     Examples
     --------
@@ -304,6 +387,7 @@ def refine(
         raise InvalidArgumentError(f"closed must be True or False, got {closed!r}")
     check_memory_limit(memory_limit)
     mask = as_mask(scheme)
+    check_kernel_caps(mask)
     arr = validate_points(points, kind)
     batched = arr.ndim == 3
     n = arr.shape[-2]
@@ -316,20 +400,32 @@ def refine(
     use_rust = backend == "rust" or (backend == "auto" and _kernel is not None)
     if use_rust and _kernel is None:
         raise SchemeError("the Rust kernel is not built; install subdiv with maturin")
+    extra = extra_bytes(plan, return_parameters)
     if use_rust:
-        if out is None:
-            _check_budget(plan, b * d, memory_limit, kind.itemsize, fused=True)
-            out = np.empty(shape, dtype=kind)
-        _fused(mask, arr.reshape(b, n, d), out.reshape(b, plan.output_size, d), plan,
-               nthreads)
+        fresh = out is None
+        left = _check_budget(plan, b * d if fresh else 0, memory_limit, kind.itemsize,
+                             fused=True, extra=extra)
+        if fresh:
+            out = _allocate(shape, kind)
+        # A subclass (np.matrix, a memmap) is written through a plain view of its memory.
+        target = out if type(out) is np.ndarray else out.view(np.ndarray)
+        _fused(mask, arr.reshape(b, n, d), target.reshape(b, plan.output_size, d), plan,
+               nthreads, left)
     else:
-        _check_budget(plan, b * d, memory_limit)
+        # The levels, plus the result's copy into the output dtype or layout.
+        _check_budget(plan, b * d, memory_limit,
+                      extra=extra + kind.itemsize * b * d * plan.output_size)
         flat = np.ascontiguousarray(
             arr.transpose(1, 0, 2).reshape(n, -1) if batched else arr, dtype=np.float64
         )
-        result = run(mask, flat, plan, "numpy")
+        if kind.itemsize == 4 and np.abs(mask.to_numpy()).max() > np.finfo(np.float32).max:
+            raise FloatOverflowError(
+                "a mask coefficient is beyond the float32 range; compute in float64")
+        with np.errstate(over="ignore", invalid="ignore"):  # overflow is refused below
+            result = run(mask, flat, plan, "numpy")
         if batched:
             result = result.reshape(result.shape[0], b, d).transpose(1, 0, 2)
+        _check_finite_result(result, kind)
         if out is None:
             out = np.ascontiguousarray(result, dtype=kind)
         else:
@@ -337,6 +433,27 @@ def refine(
     if return_parameters:
         return out, plan.parameters()
     return out
+
+
+def _allocate(shape: tuple[int, ...], kind: np.dtype) -> np.ndarray:
+    try:
+        return np.empty(shape, dtype=kind)
+    except MemoryError:
+        raise MemoryBudgetError(
+            f"cannot allocate the result of shape {shape} ({kind}); the machine refused the "
+            "memory: use fewer levels or a smaller memory_limit") from None
+
+
+def _check_finite_result(result: np.ndarray, kind: np.dtype) -> None:
+    """Refuse a non-finite result of finite input (overflow), in the output dtype."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        total = np.sum(result, dtype=kind)
+        finite = np.isfinite(total) or np.all(np.isfinite(result.astype(kind, copy=False)))
+    if not finite:
+        raise FloatOverflowError(
+            f"the refined values overflow {kind}: the input is finite but the result is not; "
+            "scale the points or the mask down" + (", or compute in float64"
+                                                   if kind.itemsize == 4 else ""))
 
 
 def _check_dtype(dtype: Any, out: Any) -> np.dtype:
@@ -351,16 +468,38 @@ def _check_dtype(dtype: Any, out: Any) -> np.dtype:
     return kind
 
 
+_CORES: list[int] = []
+
+
+def available_threads() -> int:
+    """Threads of the kernel's one shared pool (the cores; ``RAYON_NUM_THREADS`` sets it):
+    the most any call uses.
+
+    Examples
+    --------
+    >>> available_threads() >= 1
+    True
+    """
+    if not _CORES:
+        _CORES.append(_kernel.default_threads() if _kernel is not None else
+                      len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+                      else os.cpu_count() or 1)
+    return _CORES[0]
+
+
 def _check_threads(threads: Any) -> int:
-    """0 for the default pool (all cores), else the validated thread count."""
+    """0 for the default pool (all cores), else the validated thread count, clamped to
+    :func:`available_threads` with a :class:`~subdiv.errors.SubdivWarning`."""
     if threads is None:
         return 0
     if isinstance(threads, bool) or not isinstance(threads, int | np.integer):
         raise InvalidArgumentError(f"threads must be a positive integer, got {threads!r}")
     if threads < 1:
         raise InvalidArgumentError(f"threads must be >= 1, got {threads}")
-    if threads > 4096:
-        raise InvalidArgumentError(f"threads={threads} is more than 4096")
+    if threads > 1 and threads > (cores := available_threads()):
+        warnings.warn(f"threads={threads} is more than the {cores} available; using {cores}",
+                      SubdivWarning, stacklevel=3)
+        return cores
     return int(threads)
 
 
@@ -381,14 +520,29 @@ def _check_out(out: Any, shape: tuple[int, ...], kind: np.dtype, points: np.ndar
         raise OutputBufferError("out shares memory with points; pass a separate buffer")
 
 
+def _plan_rows(plan: RefinementPlan) -> np.ndarray:
+    try:
+        return plan.as_array()
+    except OverflowError:
+        raise MaskError(
+            "the refinement's indices do not fit in 64 bits (the mask's exponents are far from "
+            "0 for this many levels); shift the mask towards 0 or use fewer levels") from None
+
+
 def _fused(mask: Mask, points3: np.ndarray, out3: np.ndarray, plan: RefinementPlan,
-           threads: int) -> None:
-    """Run the fused kernel on a (b, n, d) batch into the (b, N, d) view ``out3``."""
+           threads: int, budget: int | None = None) -> None:
+    """Run the fused kernel on a (b, n, d) batch into the (b, N, d) view ``out3``; the
+    kernel refuses tables and buffers over ``budget`` bytes (before allocating them)."""
     ghost_mode = GHOST_MODE_CODES.get(plan.boundary, 0)
     levels = len(plan.sizes) - 1
     points3 = np.ascontiguousarray(points3)
-    _kernel.refine_into(points3, out3, mask.to_numpy(), mask.start, mask.arity, levels,
-                        plan.as_array(), ghost_mode, plan.closed, threads)
+    if budget is not None:
+        budget = min(budget, 2**63)  # the kernel takes a u64; beyond it, no limit
+    try:
+        _kernel.refine_into(points3, out3, mask.to_numpy(), mask.start, mask.arity, levels,
+                            _plan_rows(plan), ghost_mode, plan.closed, threads, budget)
+    except _kernel.KernelError as err:
+        raise _kernel_error(err) from None
 
 
 def run(mask: Mask, flat: np.ndarray, plan: RefinementPlan, backend: Backend) -> np.ndarray:
@@ -402,8 +556,14 @@ def run(mask: Mask, flat: np.ndarray, plan: RefinementPlan, backend: Backend) ->
         if _kernel is None:
             raise SchemeError("the Rust kernel is not built; install subdiv with maturin")
         levels = len(plan.sizes) - 1
-        if plan.closed:
-            return _kernel.refine_closed(flat, coeffs, mask.start, mask.arity, levels)
-        return _kernel.refine_open(flat, coeffs, mask.start, mask.arity, plan.as_array(),
-                                   ghost_mode)
+        try:
+            if plan.closed:
+                return _kernel.refine_closed(flat, coeffs, mask.start, mask.arity, levels)
+            return _kernel.refine_open(flat, coeffs, mask.start, mask.arity, _plan_rows(plan),
+                                       ghost_mode)
+        except _kernel.KernelError as err:
+            raise _kernel_error(err) from None
+    if not np.all(np.isfinite(coeffs)):
+        raise FloatOverflowError(
+            "a mask coefficient is beyond the float64 range; scale the mask down")
     return numpy_backend.run_plan(flat, coeffs, mask.start, plan, ghost_mode)

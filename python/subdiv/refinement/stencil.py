@@ -41,10 +41,13 @@ from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
 from subdiv.refinement.matrix import subdivision_matrix
 from subdiv.refinement.refine import (
+    _allocate,
     _check_dtype,
+    _check_finite_result,
     _check_out,
     _check_threads,
     _kernel,
+    _kernel_error,
     validate_points,
 )
 
@@ -186,16 +189,22 @@ class StencilTable:
         if out is not None:
             _check_out(out, shape, kind, arr)
         else:
-            out = np.empty(shape, dtype=kind)
+            out = _allocate(shape, kind)
         if _kernel is not None:
-            _kernel.apply_stencils(self.indptr, self.indices, self.weights,
-                                   np.ascontiguousarray(arr.reshape(b, self.n, d)),
-                                   out.reshape(b, rows, d), nthreads)
+            target = out if type(out) is np.ndarray else out.view(np.ndarray)
+            try:
+                _kernel.apply_stencils(self.indptr, self.indices, self.weights,
+                                       np.ascontiguousarray(arr.reshape(b, self.n, d)),
+                                       target.reshape(b, rows, d), nthreads)
+            except _kernel.KernelError as err:
+                raise _kernel_error(err) from None
             return out
         mat = self.to_matrix()
         result = [mat @ arr[k].astype(np.float64) for k in range(b)] if batched else \
             mat @ arr.astype(np.float64)
-        out[...] = np.asarray(result)
+        result = np.asarray(result)
+        _check_finite_result(result, kind)
+        out[...] = result
         return out
 
 
