@@ -16,7 +16,8 @@ Run with atheris (``pip install atheris``), for N seconds::
 
     python fuzz/fuzz_kernel.py -max_total_time=20 fuzz/corpus/kernel
 
-or without atheris, driven by hypothesis (``--hypothesis`` examples)::
+or without atheris, driven by hypothesis (``--hypothesis`` examples; without atheris
+installed, the first form also runs under hypothesis for the given time)::
 
     python fuzz/fuzz_kernel.py --hypothesis 2000
 
@@ -31,13 +32,18 @@ import warnings
 
 import numpy as np
 
-if __name__ == "__main__" and "--hypothesis" not in sys.argv:
+try:
     import atheris
-
-    with atheris.instrument_imports(include=["subdiv"]):  # coverage of subdiv's Python layer
-        import subdiv
-else:
+except ImportError:  # the hypothesis fallback below runs the same target
     atheris = None
+if atheris is not None and __name__ == "__main__" and "--hypothesis" not in sys.argv:
+    # Coverage of subdiv's Python layer (its public API imports lazily: name the modules).
+    with atheris.instrument_imports(include=["subdiv"]):
+        import subdiv.core.mask
+        import subdiv.refinement.numpy_backend
+        import subdiv.refinement.plan
+        import subdiv.refinement.refine
+        import subdiv.refinement.stencil
 import subdiv
 from subdiv import _kernel
 from subdiv.core.errors import SubdivError, SubdivWarning
@@ -171,7 +177,11 @@ def one_input(data: bytes) -> None:
         crash_hunt(draw)
 
 
-def run_hypothesis(examples: int) -> None:
+def run_hypothesis(examples: int, seconds: float | None = None) -> None:
+    """The target driven by hypothesis: ``examples`` inputs, or batches of them until
+    ``seconds`` have passed."""
+    import time
+
     from hypothesis import HealthCheck, given, settings
     from hypothesis import strategies as st
 
@@ -181,13 +191,22 @@ def run_hypothesis(examples: int) -> None:
     def fuzz(data: bytes) -> None:
         one_input(data)
 
+    end = time.monotonic() + (seconds or 0)
     fuzz()
+    while seconds is not None and time.monotonic() < end:
+        fuzz()
 
 
 def main(argv: list[str]) -> int:
     warnings.simplefilter("ignore")  # overflow casts of hostile values are expected
     if argv[1:2] == ["--hypothesis"]:
         run_hypothesis(int(argv[2]) if len(argv) > 2 else 500)
+        return 0
+    if atheris is None:
+        seconds = next((float(a.split("=", 1)[1]) for a in argv
+                        if a.startswith("-max_total_time=")), 20.0)
+        print(f"atheris is not installed: running the target under hypothesis for {seconds} s")
+        run_hypothesis(200, seconds)
         return 0
     atheris.Setup(argv, one_input)
     atheris.Fuzz()
