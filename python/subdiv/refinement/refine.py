@@ -99,14 +99,14 @@ MAX_START = 2**40
 
 def check_kernel_caps(mask: Mask) -> None:
     """Refuse a mask beyond the refinement caps (:data:`MAX_ARITY`, :data:`MAX_TAPS`,
-    :data:`MAX_START`) with a :class:`~subdiv.errors.MaskError`.
+    :data:`MAX_START`) with a :class:`~subdiv.core.errors.MaskError`.
 
     Examples
     --------
     >>> check_kernel_caps(Mask([1, 1], arity=2**31))
     Traceback (most recent call last):
     ...
-    subdiv.errors.MaskError: arity 2147483648 is over the refinement limit of 65536 ...
+    subdiv.core.errors.MaskError: arity 2147483648 is over the refinement limit of 65536 ...
     """
     if mask.arity > MAX_ARITY:
         raise MaskError(
@@ -336,7 +336,7 @@ def refine(
         is returned. Must not share memory with ``points``.
     threads : int, optional
         Threads that share the output (default: all cores). More than the cores are clamped
-        to the cores with a :class:`~subdiv.errors.SubdivWarning`; every call shares one
+        to the cores with a :class:`~subdiv.core.errors.SubdivWarning`; every call shares one
         pool. Ignored by the numpy backend.
     dtype : float64 or float32, optional
         Floating-point type of the computation and the result (default float64; with
@@ -489,7 +489,7 @@ def available_threads() -> int:
 
 def _check_threads(threads: Any) -> int:
     """0 for the default pool (all cores), else the validated thread count, clamped to
-    :func:`available_threads` with a :class:`~subdiv.errors.SubdivWarning`."""
+    :func:`available_threads` with a :class:`~subdiv.core.errors.SubdivWarning`."""
     if threads is None:
         return 0
     if isinstance(threads, bool) or not isinstance(threads, int | np.integer):
