@@ -449,8 +449,8 @@ mod python {
 
     /// Number of threads of the default pool (all cores): the most a call uses.
     #[pyfunction]
-    fn default_threads() -> usize {
-        effective_threads(0)
+    fn default_threads() -> PyResult<usize> {
+        guard(|| Ok(effective_threads(0)))
     }
 
     #[pymodule]
