@@ -9,10 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from isolated import run_isolated
 
 import subdiv
 from subdiv.core.errors import MemoryBudgetError
+
+from .isolated import run_isolated
 
 MIB = 2**20
 SLACK_MIB = 12  # allocator and page-table overhead, numpy's small temporaries

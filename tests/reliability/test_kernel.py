@@ -16,7 +16,6 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
-from isolated import PYTHON_DIR, run_isolated
 
 import subdiv
 from conftest import make_scheme
@@ -33,6 +32,8 @@ from subdiv.core.errors import (
 from subdiv.refinement.plan import GHOST_MODE_CODES, make_plan
 from subdiv.refinement.refine import MAX_ARITY, MAX_TAPS, _kernel_error
 from subdiv.refinement.stencil import StencilTable
+
+from .isolated import PYTHON_DIR, run_isolated
 
 ROOT = Path(__file__).resolve().parents[2]
 FOUR = subdiv.scheme("four-point", w="1/16")
@@ -167,12 +168,16 @@ def test_in_range_result_is_not_refused() -> None:
     assert np.all(out == 1e50)
 
 
-def test_coefficient_beyond_float64_is_float_overflow_error() -> None:
-    # was ValueError: coeffs must be finite (coeffs[0] = inf)
-    scheme = subdiv.Scheme.from_mask("[(10^64)^5, 1, 1]")
+def test_coefficient_beyond_float64_is_a_subdiv_error() -> None:
+    # was ValueError: coeffs must be finite (coeffs[0] = inf); the mask itself may refuse
+    # it first (MaskError), else the refinement does (FloatOverflowError)
     for backend in ("rust", "numpy"):
-        with pytest.raises(FloatOverflowError):
-            subdiv.refine(scheme, np.eye(4, 2), backend=backend)
+        with pytest.raises((MaskError, FloatOverflowError)):
+            subdiv.refine(subdiv.Scheme.from_mask("[(10^64)^5, 1, 1]"), np.eye(4, 2),
+                          backend=backend)
+    with pytest.raises(_kernel.FloatRangeError, match="finite"):
+        _kernel.refine_closed(np.eye(4, 2), np.array([np.inf, 1.0]), 0, 2, 1)
+    assert isinstance(_kernel_error(_kernel.FloatRangeError("x")), FloatOverflowError)
 
 
 def test_stencil_table_overflow_is_refused() -> None:

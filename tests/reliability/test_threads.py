@@ -7,12 +7,13 @@ import warnings
 
 import numpy as np
 import pytest
-from isolated import run_isolated
 
 import subdiv
 from subdiv.core.errors import SubdivWarning
 from subdiv.refinement.refine import available_threads
 from subdiv.refinement.stencil import StencilTable
+
+from .isolated import run_isolated
 
 
 def test_distinct_thread_counts_do_not_accumulate_os_threads() -> None:

@@ -101,12 +101,14 @@ def check_kernel_caps(mask: Mask) -> None:
     """Refuse a mask beyond the refinement caps (:data:`MAX_ARITY`, :data:`MAX_TAPS`,
     :data:`MAX_START`) with a :class:`~subdiv.core.errors.MaskError`.
 
+    A :class:`~subdiv.core.mask.Mask` already keeps its arity and start within
+    ``MAX_MASK_ARITY`` and ``MAX_MASK_START``; this is the refinement's own guard, in the
+    kernel's terms (the kernel checks the same caps again).
+
     Examples
     --------
-    >>> check_kernel_caps(Mask([1, 1], arity=2**31))
-    Traceback (most recent call last):
-    ...
-    subdiv.core.errors.MaskError: arity 2147483648 is over the refinement limit of 65536 ...
+    >>> check_kernel_caps(Mask([1, 1], arity=3)) is None
+    True
     """
     if mask.arity > MAX_ARITY:
         raise MaskError(
