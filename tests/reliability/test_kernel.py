@@ -272,3 +272,11 @@ def test_fuzz_corpus_replays() -> None:
         warnings.simplefilter("ignore", RuntimeWarning)  # casts of hostile values
         for path in files:
             fuzz_kernel.one_input(path.read_bytes())
+
+
+def test_kernel_limits_benchmark_smoke() -> None:
+    proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "kernel_limits.py"),
+                           "--smoke"], capture_output=True, text=True, timeout=300,
+                          env={"PYTHONPATH": str(PYTHON_DIR), "PATH": "/usr/bin:/bin"})
+    assert proc.returncode == 0, proc.stderr
+    assert "died" not in proc.stdout and "MaskError" in proc.stdout, proc.stdout

@@ -1,0 +1,97 @@
+"""The kernel's refusals and its memory on hostile shapes (issue 11, kernel findings).
+
+Each case runs in a fresh interpreter: import subdiv, warm up, note the peak RSS, run the
+call, and report the outcome, the wall seconds and the growth of the peak RSS over that
+baseline. For the calls that run (long masks on wide data), the ratio of that growth to the
+output's size says how close the kernel stays to "memory in proportion to the output"
+(before the column chunks, 4000 taps on 10^5 columns took more than 4 GiB for 3 MiB).
+
+Run: ``PYTHONPATH=python python benchmarks/kernel_limits.py`` (about 15 s);
+``--smoke`` runs the quick refusals only, in seconds.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+PYTHON_DIR = Path(__file__).resolve().parents[1] / "python"
+
+CHILD = """
+import json, resource, time, warnings
+import numpy as np, subdiv
+from subdiv import _kernel
+warnings.simplefilter("ignore")
+subdiv.refine("chaikin", np.eye(4, 2))
+def rss():
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+before = rss()
+start = time.perf_counter()
+out = None
+try:
+{body}
+    outcome = "ok"
+except Exception as err:
+    outcome = type(err).__name__
+seconds = time.perf_counter() - start
+print(json.dumps({{"outcome": outcome, "seconds": seconds, "growth": rss() - before,
+                  "out_bytes": getattr(out, "nbytes", 0)}}))
+"""
+
+QUICK = [
+    ("arity 2^31, levels 0",
+     "subdiv.refine(subdiv.Mask([1, 1], arity=2**31), np.zeros((2, 1)), 0)"),
+    ("_kernel arity 2^62", "_kernel.refine_closed(np.zeros((2, 1)), np.ones(2), 0, 2**62, 1)"),
+    ("_kernel in_first != 0 plan",
+     "_kernel.refine_into(np.ones((1, 3, 2)), np.zeros((1, 8, 2)), np.array([0.25]), -7, 4,"
+     " 1, np.array([[0, 1, 1, 0, 8]]), 2, False, 0)"),
+    ("float32 coefficient 1e39",
+     "subdiv.refine(subdiv.Mask([1e39, 1.0, -1e39], start=-1), np.eye(4, 2), dtype=np.float32)"),
+    ("overflow [1e256, 1e256] k=3",
+     "subdiv.refine(subdiv.Mask([1e256, 1e256]), np.full((4, 2), 1e100), 3)"),
+    ("threads=4096", "out = subdiv.refine('chaikin', np.eye(4, 2), 3, threads=4096)"),
+    ("levels=30 over the budget", "subdiv.refine('chaikin', np.zeros((1000, 2)), 30)"),
+    ("return_parameters over 40 MiB",
+     "subdiv.refine('chaikin', np.zeros((1000, 1)), 12, return_parameters=True,"
+     " memory_limit=40 * 2**20)"),
+]
+HEAVY = [
+    ("4000 taps on (2, 10^5)",
+     "out = subdiv.refine(subdiv.Mask([1 / 2000] * 4000, start=-2000), np.zeros((2, 100000)))"),
+    ("1000 taps on (4, 10^5)",
+     "out = subdiv.refine(subdiv.Mask([1 / 500] * 1000, start=-500), np.zeros((4, 100000)))"),
+]
+
+
+def run(body: str) -> dict:
+    code = CHILD.format(body=textwrap.indent(body, "    "))
+    env = dict(os.environ, PYTHONPATH=str(PYTHON_DIR), RUST_BACKTRACE="0")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env=env, timeout=600)
+    if proc.returncode != 0:
+        return {"outcome": f"died ({proc.returncode})", "seconds": 0, "growth": 0,
+                "out_bytes": 0}
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--smoke", action="store_true", help="the quick refusals only")
+    args = ap.parse_args(argv)
+    cases = QUICK if args.smoke else QUICK + HEAVY
+    print(f"{'case':32} {'outcome':20} {'seconds':>8} {'peak MiB':>9} {'peak/output':>12}")
+    for name, body in cases:
+        r = run(body)
+        ratio = f"{r['growth'] / r['out_bytes']:.1f}" if r["out_bytes"] else "-"
+        print(f"{name:32} {r['outcome']:20} {r['seconds']:8.3f} {r['growth'] / 2**20:9.1f} "
+              f"{ratio:>12}", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
