@@ -370,7 +370,11 @@ impl<T: Real> Fused<T> {
 
     /// Rows of each block of one curve, and whether a batch runs one task per curve.
     fn blocking(&self, b: usize) -> (usize, bool) {
-        let block_rows = (BLOCK_VALUES / self.d).max(16);
+        self.blocking_for(self.d, b)
+    }
+
+    fn blocking_for(&self, d: usize, b: usize) -> (usize, bool) {
+        let block_rows = (BLOCK_VALUES / d).max(16);
         (block_rows, self.rows <= block_rows * 2 && b > 1)
     }
 
@@ -440,7 +444,7 @@ impl<T: Real> Fused<T> {
             .checked_add(self.dense.len().checked_mul(size)?)?
             .checked_add(self.bcast.len().checked_mul(size)?)?;
         let dc = self.column_chunk();
-        let (block_rows, per_curve) = self.with_columns(dc).blocking(b);
+        let (block_rows, per_curve) = self.blocking_for(dc, b);
         let (units, block) = if per_curve {
             (b, self.rows)
         } else {

@@ -110,7 +110,10 @@ def check_kernel_caps(mask: Mask) -> None:
     >>> check_kernel_caps(Mask([1, 1], arity=3)) is None
     True
     """
-    if mask.arity > MAX_ARITY:
+    arity, start, span = mask.arity, mask.start, len(mask)
+    if arity <= MAX_ARITY and span <= MAX_TAPS and -MAX_START <= start <= MAX_START - span:
+        return  # the common case, in one comparison chain (this runs on every refine call)
+    if arity > MAX_ARITY:
         raise MaskError(
             f"arity {mask.arity} is over the refinement limit of {MAX_ARITY} (the kernel "
             "keeps a table per residue class); use an arity of at most 65536")
@@ -405,8 +408,11 @@ def refine(
     extra = extra_bytes(plan, return_parameters)
     if use_rust:
         fresh = out is None
-        left = _check_budget(plan, b * d if fresh else 0, memory_limit, kind.itemsize,
-                             fused=True, extra=extra)
+        if fresh or extra:
+            left = _check_budget(plan, b * d if fresh else 0, memory_limit, kind.itemsize,
+                                 fused=True, extra=extra)
+        else:  # into the caller's buffer: only the kernel's workspace, checked by the kernel
+            left = check_memory_limit(memory_limit)
         if fresh:
             out = _allocate(shape, kind)
         # A subclass (np.matrix, a memmap) is written through a plain view of its memory.
