@@ -81,3 +81,12 @@ def test_budget_message_names_the_limit() -> None:
     with pytest.raises(MemoryBudgetError, match="memory budget"):
         subdiv.refine("chaikin", np.zeros((1000, 2)), 6, memory_limit=1000 * 64 * 16,
                       return_parameters=True)
+
+
+def test_an_allocation_the_machine_refuses_is_a_budget_error() -> None:
+    # memory_limit=2**80 with levels=40 raised numpy's MemoryError on the Rust path
+    got = run_isolated("""
+        outcome(lambda: subdiv.refine("chaikin", np.zeros((4, 2)), 40, memory_limit=2**80))
+    """, memory_limit_mib=2048)
+    assert got["error"] == "MemoryBudgetError" and got["subdiv"], got
+    assert got["mib"] < 20, got
