@@ -316,7 +316,8 @@ def test_the_library_message_is_passed_through(client):
     reply = client.post("/api/refine", json={"scheme": "chaikin", "points": SQUARE,
                                              "levels": 60})
     with pytest.raises(subdiv.MemoryBudgetError) as err:
-        subdiv.refine("chaikin", SQUARE, 60, memory_limit=service.WEB_MEMORY_LIMIT)
+        subdiv.refine("chaikin", SQUARE, 60, memory_limit=service.WEB_MEMORY_LIMIT,
+                      return_parameters=True)
     assert error_of(reply) == " ".join(str(err.value).split())
 
 
