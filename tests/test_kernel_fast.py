@@ -29,7 +29,11 @@ from subdiv import (
 )
 from subdiv.core.errors import BoundaryError, MemoryBudgetError
 
-pytestmark = pytest.mark.skipif(not subdiv.rust_available(), reason="Rust kernel not built")
+pytestmark = [
+    pytest.mark.skipif(not subdiv.rust_available(), reason="Rust kernel not built"),
+    # random masks: most fail the sum rules on purpose (the kernel must still agree)
+    pytest.mark.filterwarnings("ignore::subdiv.SubdivWarning"),
+]
 
 FLOAT32_TOL = 1e-5
 NAMES = TEST_SCHEMES

@@ -118,3 +118,62 @@ def test_cli_limit_command(tmp_path) -> None:
     assert res.exit_code == 0 and out.exists()
     bad = CliRunner().invoke(main, ["limit", "four-point", "-p", "w=1/2", "-i", str(src)])
     assert bad.exit_code == 2 and "error:" in bad.output
+
+
+# tangents the stencil cannot reach are NaN, listed, never copied control points ---------
+
+def test_interior_ends_are_nan_and_listed_not_copied() -> None:
+    four = scheme("four-point", w="1/16")
+    zig = np.loadtxt(__import__("subdiv").data_path("zigzag.csv"), delimiter=",",
+                     skiprows=1)
+    res = limit_points(four, zig, closed=False, boundary="interior")
+    # the tangent stencil has offsets -2..2: the two points at each end are out of reach
+    assert res.undetermined == {"tangents": (0, 1, len(zig) - 2, len(zig) - 1)}
+    ends = list(res.undetermined["tangents"])
+    assert np.all(np.isnan(res.tangents[ends]))
+    assert not np.any(np.isclose(res.tangents[ends], zig[ends]))
+    # where the stencil reaches, the value does not depend on the end treatment
+    inner = [i for i in range(len(zig)) if i not in ends]
+    reflect = limit_points(four, zig, closed=False, boundary="reflect")
+    assert np.allclose(res.tangents[inner], reflect.tangents[inner])
+    assert not reflect.undetermined and reflect.note() is None
+    # the four-point scheme interpolates: every position is determined
+    assert np.allclose(res.points, zig)
+    assert "tangents undetermined (NaN) at control points 0, 1" in res.note()
+    assert res.to_dict()["tangents"][0] == [None, None]
+
+
+def test_interior_positions_out_of_reach_are_nan() -> None:
+    pts = np.random.default_rng(5).normal(size=(6, 2))
+    res = limit_points("chaikin", pts, closed=False, boundary="interior")
+    assert set(res.undetermined) == {"points", "tangents"}
+    for i in res.undetermined["points"]:
+        assert np.all(np.isnan(res.points[i]))
+
+
+def test_derivatives_beyond_the_hoelder_bound_are_refused_unless_forced() -> None:
+    from subdiv.analysis.limit import check_smoothness
+
+    four = scheme("four-point", w="1/16")  # alpha = 2: C^1, not C^2
+    assert check_smoothness(four, 1) is None
+    with pytest.raises(LimitError, match="alpha = 2"):
+        check_smoothness(four, 2)
+    assert check_smoothness(four, 2, force=True) == "not proven C^2 (alpha = 2)"
+    with pytest.raises(LimitError, match="C\\^2"):
+        basic_limit_function(four, level=3, derivative=2)
+    with pytest.raises(LimitError, match="does not exist"):  # forced, but there is none
+        basic_limit_function(four, level=3, derivative=2, force=True)
+    # the quadratic B-spline (alpha = 2): phi'' is the step function 1, -2, 1 (right-sided)
+    quad = scheme("b-spline", degree=2)
+    with pytest.raises(LimitError):
+        basic_limit_function(quad, level=2, derivative=2)
+    x, y = basic_limit_function(quad, level=2, derivative=2, force=True)
+    assert np.array_equal(y, np.select([x < -0.5, x < 0.5], [1.0, -2.0], 1.0))
+
+
+def test_one_basic_limit_function() -> None:
+    import subdiv
+    import subdiv.plotting
+
+    assert subdiv.basic_limit_function is basic_limit_function
+    assert not hasattr(subdiv.plotting, "basic_limit_function")

@@ -40,16 +40,39 @@ def test_plot_family_one_line_per_value() -> None:
     assert len(lines) == 4
 
 
-def test_basic_limit_function_and_derivatives() -> None:
-    x, (phi, d1) = plotting.basic_limit_function("b-spline", levels=7, derivatives=1)
-    # cubic B-spline: support [-2, 2], phi(0) = 2/3, phi'(-1) = 1/2
-    assert x.min() >= -2 - 1e-12 and x.max() <= 2 + 1e-12
-    # level-7 control points approach the limit at rate 4^-7: about 2e-5 here
-    assert phi[np.argmin(np.abs(x))] == pytest.approx(2 / 3, abs=1e-4)
-    assert np.interp(-1.0, x, d1) == pytest.approx(0.5, abs=1e-2)
-    scheme = subdiv.scheme("four-point", w="1/16")
-    lines = plotting.plot_basic_limit_function(scheme, levels=6, derivatives=1)
+def test_basic_limit_function_plot_is_the_exact_one() -> None:
+    from scipy.interpolate import BSpline
+
+    lines = plotting.plot_basic_limit_function("b-spline", levels=5, derivatives=1)
     assert [ln.get_label() for ln in lines] == ["phi", "phi'"]
+    x, phi = lines[0].get_data()
+    basis = BSpline.basis_element(np.arange(-2.0, 3.0), extrapolate=False)
+    assert np.allclose(phi, np.nan_to_num(basis(x)), atol=1e-14)  # exact, not refined
+    x1, d1 = lines[1].get_data()
+    assert np.allclose(d1, np.nan_to_num(basis.derivative()(x1)), atol=1e-12)
+    # the four-point scheme (alpha = 2): phi' exists; it matches the slope of phi
+    four = subdiv.scheme("four-point", w="1/16")
+    _, ax = plt.subplots()
+    lines = plotting.plot_basic_limit_function(four, levels=8, derivatives=1, ax=ax)
+    (x, phi), (_, d1) = lines[0].get_data(), lines[1].get_data()
+    assert np.allclose(d1, np.gradient(phi, x), atol=2e-2)
+    assert "unproven" not in ax.get_title()
+
+
+def test_derivatives_the_scheme_lacks_are_refused_or_titled_unproven() -> None:
+    four = subdiv.scheme("four-point", w="1/16")  # alpha = 2
+    with pytest.raises(subdiv.LimitError, match="C\\^2"):
+        plotting.plot_basic_limit_function(four, levels=6, derivatives=3)
+    for comb in (False, True):
+        with pytest.raises(subdiv.LimitError, match="C\\^2"):
+            plotting.plot_curvature(four, STAR, levels=3, comb=comb)
+    _, ax = plt.subplots()
+    lines = plotting.plot_basic_limit_function(four, levels=6, derivatives=3, ax=ax,
+                                               force=True)
+    assert len(lines) == 4 and "not proven C^2" in ax.get_title()
+    _, ax = plt.subplots()
+    plotting.plot_curvature(four, STAR, levels=3, comb=True, ax=ax, force=True)
+    assert "unproven: not proven C^2" in ax.get_title()
 
 
 def test_curvature_plot_and_comb() -> None:

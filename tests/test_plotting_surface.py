@@ -20,6 +20,7 @@ from subdiv.plotting.surface import (
     torus_figure,
 )
 from subdiv.surface import refine, surface_regularity, torus_net
+from subdiv.surface.errors import NetError
 
 
 def test_plot_surface_draws_the_refined_grid_closed_in_both_directions() -> None:
@@ -50,7 +51,7 @@ def test_open_patch_without_net_and_given_axes() -> None:
     fig.canvas.draw()
     rows, cols = refine("b-spline", net, 2, closed=False).shape[:2]
     assert len(artists["surface"].get_paths()) == (rows - 1) * (cols - 1)
-    with pytest.raises(TypeError, match="3-D"):
+    with pytest.raises(NetError, match="3-D"):
         plot_net(net, ax=plt.figure().add_subplot())
     plt.close("all")
 

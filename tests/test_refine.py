@@ -252,3 +252,30 @@ def test_non_finite_points_found_even_when_the_sum_overflows() -> None:
     bad[4, 1] = np.nan
     with pytest.raises(InvalidPointsError, match=r"first at index \(4, 1\)"):
         subdiv.refine("chaikin", bad, 1)
+
+
+# a mask without a limit: refined as asked, with a warning -------------------------------
+
+@pytest.mark.parametrize(("text", "says"), [("[1, 4, 6, 4, 1]", "not normalised"),
+                                           ("[1, 1, 1]", "fails the sum rules")])
+def test_refining_with_a_non_convergent_mask_warns(text: str, says: str) -> None:
+    import subdiv
+    from subdiv.refinement.refine import convergence_warning
+
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    with pytest.warns(subdiv.SubdivWarning, match=says):
+        out = subdiv.refine(text, square, levels=1)
+    assert out.shape == (8, 2)
+    assert convergence_warning(text) is not None
+    assert convergence_warning("[1, 4, 6, 4, 1]/8") is None
+
+
+def test_refining_with_a_convergent_mask_is_silent() -> None:
+    import warnings
+
+    import subdiv
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        subdiv.refine("chaikin", np.eye(4, 2), levels=2)
+        subdiv.refine(subdiv.scheme("four-point", w=0.1), np.eye(4, 2), levels=2)

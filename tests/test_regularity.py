@@ -269,3 +269,31 @@ def test_wang_li_sweep_budget_claims_in_the_doc() -> None:
         r = at(t)
         assert not r.exact and 0.02 < r.upper - r.lower < 0.04
     assert at("-1").lower > 0 and at("2.5").lower > 0
+
+
+def test_float_mask_near_a_special_value_is_analysed_as_floats() -> None:
+    """four-point w = 1/16 - 1e-13 (a float): alpha is 1.999998175, as the exact rational
+    with the same value gives; w = 1/16 itself has two more sum-rule factors and alpha 2."""
+    from fractions import Fraction
+
+    import subdiv
+
+    w = 0.0625 - 1e-13
+    near = hoelder_regularity(subdiv.scheme("four-point", w=w))
+    exact = hoelder_regularity(subdiv.scheme("four-point", w=str(Fraction(w))))
+    assert exact.alpha == pytest.approx(1.999998175, abs=1e-9)
+    assert near.alpha == pytest.approx(exact.alpha, abs=1e-9) and near.alpha < 2 - 1e-6
+    assert near.order == exact.order == 2
+    assert "analysed as given in floating point, not rounded" in near.message
+    assert "tolerance 1e-11" in near.message
+    special = hoelder_regularity(subdiv.scheme("four-point", w=0.0625))
+    assert special.alpha == 2.0 and special.order == 4 and "tolerance" not in special.message
+
+
+def test_float_sum_rules_rounded_are_not_labelled_exact() -> None:
+    from subdiv.core.mask import Mask
+
+    # Chaikin with 3e-13 added to one coefficient: the sum rules hold only to 3e-13
+    r = hoelder_regularity(Mask([0.25, 0.75, 0.75, 0.25 + 3e-13], start=-1))
+    assert not r.exact and "rounded to a mask with the sum rules" in r.message
+    assert "bounds, not exact" in str(r)

@@ -167,7 +167,8 @@ def test_verify_whole_extent_exact_equals_float(boundary: str) -> None:
     assert exact.points_per_level == approx.points_per_level
     # the whole extent [0, 6] at spacing 1/8, not a window that narrows each level
     assert exact.points_per_level[-1] >= 6 * 8 - 1
-    interior = verify(FIVE, x, f, levels=3, prop="convex").points_per_level[-1]
+    interior = verify(FIVE, x, f, levels=3, prop="convex",
+                      boundary="interior").points_per_level[-1]
     assert interior < exact.points_per_level[-1]
     assert exact.preserved == approx.preserved
     from subdiv.analysis.shape import _exact_levels
@@ -204,6 +205,45 @@ def test_preservation_estimates_in_the_papers_doc(order: int, prop: str, doc: fl
                 total += x
                 f.append(total)
             diffs = f[:]
+        # the estimate is for the bi-infinite pattern: check where the data determine the
+        # points (the finite data's ends follow no pattern)
         v = verify(FIVE, np.arange(float(len(f))), [float(x) for x in f], levels=6,
-                   prop=prop, exact=True)
+                   prop=prop, exact=True, boundary="interior")
         assert v.preserved == preserved, (factor, v.first_violation)
+
+
+def test_verify_default_checks_the_whole_data_range() -> None:
+    # the README example: 6 points, 6 levels of the dual four-point scheme
+    x, f = [0, 1, 2, 3, 4, 5], [0, 1, 4, 9, 16, 25]
+    v = verify(FIVE, x, f, levels=6, prop="convex", exact=True)
+    assert v.boundary == "linear" and v.points_per_level == (6, 10, 20, 40, 80, 160, 320)
+    # dual scheme: the last level's points sit 1/128 inside each end of [0, 5]
+    assert v.checked_range == (1 / 128, 5 - 1 / 128) and v.data_range == (0.0, 5.0)
+    assert v.coverage == pytest.approx(1 - 2 / 128 / 5)
+    assert v.extent() == ("checked x in [0.0078125, 4.99219] = 99.7% of the data range, "
+                          "320 points at level 6")
+    narrow = verify(FIVE, x, f, levels=6, prop="convex", boundary="interior")
+    assert narrow.points_per_level[-1] == 6 and narrow.coverage < 0.02
+    assert "1.56% of the data range" in str(narrow)
+
+
+def test_shape_cli_states_the_checked_extent() -> None:
+    from click.testing import CliRunner
+
+    from subdiv.cli.main import main
+    from subdiv.data import data_path
+
+    args = ["shape", "wang-li-2018", "-p", "t=1/2", "-i", str(data_path("convex-a.csv"))]
+    out = CliRunner().invoke(main, args)
+    assert out.exit_code == 0, out.output
+    assert ("linear ends; checked x in [0, 6] = 100% of the data range, 385 points at level 6"
+            in out.output)
+    narrow = CliRunner().invoke(main, [*args, "--boundary", "interior"])
+    assert "= 1.56% of the data range, 7 points at level 6" in narrow.output
+
+
+@pytest.mark.parametrize("order", [1, "monotone"])
+def test_order_by_number_or_name(order) -> None:
+    assert induction_bound(FIVE, order).bound == induction_bound(FIVE, 1).bound
+    with pytest.raises(ShapeDataError):
+        induction_bound(FIVE, "concave")

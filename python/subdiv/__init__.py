@@ -56,7 +56,8 @@ for _name in ("LimitError", "basic_limit_function", "limit_points", "limit_stenc
     _PUBLIC[_name] = ("subdiv.analysis.limit", _name)
 for _name in ("BoundaryError", "InvalidArgumentError", "InvalidPointsError", "MaskError",
               "MemoryBudgetError", "OutputBufferError", "ParameterError", "ParseError",
-              "PointsFileError", "SchemeError", "SubdivError", "UnknownSchemeError"):
+              "PointsFileError", "SchemeError", "SubdivError", "SubdivWarning",
+              "UnknownSchemeError"):
     _PUBLIC[_name] = ("subdiv.core.errors", _name)
 
 __all__ = sorted([*_PUBLIC, "__version__"])
@@ -112,6 +113,7 @@ if TYPE_CHECKING:  # static checkers see the names the lazy loader gives
         PointsFileError,
         SchemeError,
         SubdivError,
+        SubdivWarning,
         UnknownSchemeError,
     )
     from subdiv.core.mask import Mask

@@ -19,14 +19,21 @@ Examples
 from __future__ import annotations
 
 import itertools
+import warnings
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from subdiv.core.convert import as_mask
+from subdiv.core._checks import check_bool, check_int
+from subdiv.core.convert import as_mask, label_of
 from subdiv.core.display import Display, Table
-from subdiv.core.errors import InvalidArgumentError, InvalidPointsError, MemoryBudgetError
+from subdiv.core.errors import (
+    InvalidArgumentError,
+    InvalidPointsError,
+    MemoryBudgetError,
+    SubdivWarning,
+)
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
 from subdiv.refinement.refine import check_memory_limit, validate_points
@@ -98,6 +105,8 @@ def box_counting_dimension(points: Any, closed: bool = True, scales: int = 8) ->
     >>> round(box_counting_dimension(np.column_stack([t, t**2]), closed=False).dimension, 1)
     1.0
     """
+    closed = check_bool(closed, "closed", InvalidPointsError)
+    scales = check_int(scales, "scales", lo=2, hi=24, error=InvalidPointsError)
     pts = validate_points(points)
     if pts.ndim != 2 or pts.shape[1] < 2 or pts.shape[0] < 16:
         raise InvalidPointsError("box counting needs an (N, d) curve with d >= 2, N >= 16")
@@ -216,7 +225,9 @@ def fractal_report(scheme: Scheme | Mask | str, points: Any, levels: int = 8,
     True
     """
     mask = as_mask(scheme)
-    label = scheme if isinstance(scheme, str) else getattr(scheme, "label", "custom")
+    label = label_of(scheme)
+    levels = check_int(levels, "levels", lo=1, hi=24, error=InvalidPointsError)
+    closed = check_bool(closed, "closed", InvalidPointsError)
     P = validate_points(points)
     if P.ndim != 2:
         raise InvalidPointsError("fractal_report takes one curve of shape (n, d)")
@@ -228,11 +239,13 @@ def fractal_report(scheme: Scheme | Mask | str, points: Any, levels: int = 8,
     boundary = "reflect"
     maxima = []
     current = P
-    for _ in range(levels):
-        current = subdiv_refine(mask, current, 1, closed=closed, boundary=boundary,
-                                memory_limit=memory_limit)
-        steps = np.diff(np.vstack([current, current[:1]]) if closed else current, axis=0)
-        maxima.append(float(np.max(np.linalg.norm(steps, axis=1))))
+    with warnings.catch_warnings():  # the report itself states non-convergence
+        warnings.simplefilter("ignore", SubdivWarning)
+        for _ in range(levels):
+            current = subdiv_refine(mask, current, 1, closed=closed, boundary=boundary,
+                                    memory_limit=memory_limit)
+            steps = np.diff(np.vstack([current, current[:1]]) if closed else current, axis=0)
+            maxima.append(float(np.max(np.linalg.norm(steps, axis=1))))
     tail = maxima[-4:] if len(maxima) >= 4 else maxima
     ratios = [b / a for a, b in itertools.pairwise(tail) if a > 0]
     rate = float(np.exp(np.mean(np.log(ratios)))) if ratios else float("nan")

@@ -58,6 +58,7 @@ from typing import Any
 import numpy as np
 
 from subdiv.analysis.errors import AnalysisError
+from subdiv.core._checks import check_int, check_real
 from subdiv.core.display import Display, Table
 
 __all__ = ["DEFAULT_TIME_LIMIT", "JSRBudget", "JSRError", "JSRResult", "check_time_limit",
@@ -100,10 +101,26 @@ class JSRBudget:
     candidates: int = 3
 
     def __post_init__(self) -> None:
-        if self.max_length < 1 or self.max_products < 1 or self.max_vertices < 1:
-            raise JSRError("JSR budget limits must be >= 1")
-        if not self.max_time > 0 or not self.tol > 0:
-            raise JSRError("max_time and tol must be positive")
+        for name in ("max_length", "max_products", "max_vertices", "candidates"):
+            check_int(getattr(self, name), name, lo=1, error=JSRError)
+        check_int(self.max_length, "max_length", hi=64, error=JSRError)
+        check_real(self.max_time, "max_time", positive=True, error=JSRError)
+        check_real(self.tol, "tol", positive=True, hi=1.0, error=JSRError)
+
+
+def check_budget(budget: Any, default: JSRBudget | None = None) -> JSRBudget:
+    """``budget`` when it is a :class:`JSRBudget`; ``default`` (or ``JSRBudget()``) for None.
+
+    Examples
+    --------
+    >>> check_budget(None).max_length
+    12
+    """
+    if budget is None:
+        return default or JSRBudget()
+    if not isinstance(budget, JSRBudget):
+        raise JSRError(f"budget must be a JSRBudget, got {type(budget).__name__}")
+    return budget
 
 
 @dataclass(frozen=True, repr=False)
@@ -472,7 +489,7 @@ def joint_spectral_radius(matrices: Any, budget: JSRBudget | None = None,
     >>> round(r.lower, 6), r.product
     (1.618034, (0, 1))
     """
-    budget = budget or JSRBudget()
+    budget = check_budget(budget)
     if time_limit is not None:
         budget = replace(budget, max_time=check_time_limit(time_limit))
     start = time.monotonic()
@@ -487,8 +504,11 @@ def joint_spectral_radius(matrices: Any, budget: JSRBudget | None = None,
     if not np.all(np.isfinite(mats)):
         raise JSRError("matrices contain NaN or infinite entries")
     if hint is not None:
-        hint = tuple(int(e) for e in hint)
-        if not hint or min(hint) < 0 or max(hint) >= mats.shape[0]:
+        if isinstance(hint, str) or not hasattr(hint, "__iter__"):
+            raise JSRError(f"hint must be a product: a sequence of matrix indices, got "
+                           f"{hint!r}")
+        hint = tuple(check_int(e, "a hint index", error=JSRError) for e in hint)
+        if not hint or len(hint) > 64 or min(hint) < 0 or max(hint) >= mats.shape[0]:
             hint = None  # a hint from another family: ignore rather than fail
     return _jsr(mats, budget, start, deadline, hint)
 

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
@@ -42,7 +42,8 @@ import numpy as np
 import sympy
 
 from subdiv.analysis.errors import AnalysisError
-from subdiv.core.convert import as_mask
+from subdiv.core._checks import check_bool, check_choice, check_int
+from subdiv.core.convert import SchemeLike, as_mask
 from subdiv.core.display import DISPLAY_ROWS, Display, Table
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
@@ -53,6 +54,7 @@ __all__ = [
     "LimitEvaluation",
     "Stencil",
     "basic_limit_function",
+    "check_smoothness",
     "limit_points",
     "limit_stencil",
     "limit_table",
@@ -113,7 +115,11 @@ def _window(mask: Mask, x: Fraction, n: int, exact: bool) -> list[Any]:
                              f"product: the {n}-th derivative does not exist")
         B = sympy.Matrix.hstack(*basis)
         M = sympy.Matrix(moments) * B
-        sol, params = M.gauss_jordan_solve(sympy.Matrix(target))
+        try:
+            sol, params = M.gauss_jordan_solve(sympy.Matrix(target))
+        except ValueError:  # no solution of the moment conditions
+            raise LimitError(f"the derivative of order {n} does not exist: no eigenvector of the "
+                             "periodic product meets the moment conditions") from None
         sol = sol.subs({p: 0 for p in params})
         vec = B * sol
         for d in reversed(pre):
@@ -148,15 +154,50 @@ class Stencil:
         return np.array([float(w) for w in self.weights])
 
 
+_WHAT = ("position", "tangent (first derivative)", "second derivative (curvature)")
+
+
 def _check_smooth(mask: Mask, n: int) -> None:
+    """Refuse (LimitError) a derivative of order n unless the Hoelder bound exceeds n."""
     from subdiv.analysis.regularity import hoelder_regularity
 
     reg = hoelder_regularity(mask)
     if reg.alpha is None or reg.upper <= n:
         got = "no continuous limit" if reg.alpha is None or reg.upper <= 0 else \
             f"alpha = {reg.alpha:.6g}"
-        what = ["position", "tangent", "curvature"][n] if n < 3 else f"derivative {n}"
-        raise LimitError(f"the {what} needs a C^{n} limit (alpha > {n}); this scheme has {got}")
+        what = _WHAT[n] if n < 3 else f"derivative of order {n}"
+        raise LimitError(f"the {what} needs a C^{n} limit (alpha > {n}); this scheme has {got}"
+                         " (force=True / --force draws it anyway, titled as unproven)")
+
+
+def check_smoothness(scheme: SchemeLike, order: int, force: bool = False) -> str | None:
+    """Whether derivatives of order ``order`` of the limit exist: the certified Hoelder bound
+    must exceed ``order`` (the check :func:`limit_stencil` and :func:`basic_limit_function`
+    make).
+
+    Returns None when they exist. Otherwise raises :class:`LimitError`, or, with
+    ``force=True``, returns the note ``"not proven C^k"`` that a forced plot or table must
+    carry.
+
+    Examples
+    --------
+    >>> check_smoothness("b-spline", 2) is None
+    True
+    >>> from subdiv.core.catalog import scheme
+    >>> check_smoothness(scheme("four-point", w="1/16"), 2, force=True)
+    'not proven C^2 (alpha = 2)'
+    """
+    mask = as_mask(scheme)
+    order = check_int(order, "the derivative order", lo=0, hi=64, error=LimitError)
+    force = check_bool(force, "force", LimitError)
+    try:
+        _check_smooth(mask, order)
+    except LimitError as err:
+        if not force:
+            raise
+        got = str(err).split("this scheme has ")[-1].split(" (force")[0]
+        return f"not proven C^{order} ({got})"
+    return None
 
 
 def limit_stencil(scheme: Scheme | Mask | str, order: int = 0, check: bool = True) -> Stencil:
@@ -182,8 +223,8 @@ def limit_stencil(scheme: Scheme | Mask | str, order: int = 0, check: bool = Tru
     ((2, 1, -1, -2), ['-1/12', '2/3', '-2/3', '1/12'])
     """
     mask = as_mask(scheme)
-    if order < 0:
-        raise LimitError(f"the derivative order must be >= 0, got {order}")
+    order = check_int(order, "the derivative order", lo=0, hi=64, error=LimitError)
+    check = check_bool(check, "check", LimitError)
     if check:
         _check_smooth(mask, order)
     m = mask.arity
@@ -225,7 +266,17 @@ def _float_position_stencil(mask: Mask, u: float) -> Stencil:
     return Stencil(0, tuple(p for p, _ in pairs), tuple(w for _, w in pairs))
 
 
-def _apply(stencil: Stencil, points: np.ndarray, closed: bool, boundary: str) -> np.ndarray:
+def _reach(stencil: Stencil, n: int) -> tuple[int, int]:
+    """Control points ``lo .. n - hi - 1`` of an open n-gon have the whole stencil inside."""
+    offs = stencil.offsets
+    return max(0, -min(offs)), max(0, max(offs))
+
+
+def _apply(stencil: Stencil, points: np.ndarray, closed: bool, boundary: str,
+           unreached: float | None = None) -> np.ndarray:
+    """The stencil at every control point. For an open polygon with ``boundary="interior"``
+    the points whose stencil leaves the polygon keep their control point, or get
+    ``unreached`` (NaN for limit quantities) when it is given."""
     n = points.shape[0]
     w = stencil.as_float()
     offs = np.array(stencil.offsets)
@@ -234,15 +285,17 @@ def _apply(stencil: Stencil, points: np.ndarray, closed: bool, boundary: str) ->
         for o, c in zip(offs, w, strict=True):
             out += c * points[(np.arange(n) + o) % n]
         return out
-    lo, hi = max(0, -int(offs.min())), max(0, int(offs.max()))
+    lo, hi = _reach(stencil, n)
     if boundary == "interior":
-        out = points.copy()
+        out = points.copy() if unreached is None else np.full_like(points, unreached)
         if n - hi > lo:
             idx = np.arange(lo, n - hi)
             out[idx] = sum(c * points[idx + o] for o, c in zip(offs, w, strict=True))
         return out
     if n < 2:
-        return points.copy()
+        if stencil.order == 0 or unreached is None:
+            return points.copy()
+        return np.full_like(points, unreached)
     ext = np.empty((n + lo + hi, points.shape[1]))
     ext[lo:lo + n] = points
     for g in range(1, lo + 1):
@@ -284,16 +337,27 @@ def project_to_limit(scheme: Scheme | Mask | str, refined_points: Any, levels: i
     """
     from subdiv.refinement.plan import BOUNDARY_MODES
 
-    if boundary not in BOUNDARY_MODES:
-        raise LimitError(f"unknown boundary {boundary!r}; choose {', '.join(BOUNDARY_MODES)}")
-    del levels
+    boundary = check_choice(boundary, "boundary", BOUNDARY_MODES, LimitError)
+    closed = check_bool(closed, "closed", LimitError)
+    check_int(levels, "levels", lo=0, error=LimitError)
     stencil = limit_stencil(scheme, 0)
-    arr = np.asarray(refined_points, dtype=float)
+    arr = _points(refined_points, batch=True)
     if arr.ndim == 3:
         return np.stack([_apply(stencil, a, closed, boundary) for a in arr])
-    if arr.ndim != 2 or arr.shape[0] < 1:
-        raise LimitError(f"points must have shape (n, d) or (b, n, d), got {arr.shape}")
     return _apply(stencil, arr, closed, boundary)
+
+
+def _points(points: Any, batch: bool = False) -> np.ndarray:
+    from subdiv.core.errors import InvalidPointsError
+    from subdiv.refinement.refine import validate_points
+
+    try:
+        arr = validate_points(points)
+    except InvalidPointsError as err:
+        raise LimitError(str(err)) from None
+    if arr.ndim == 3 and not batch:
+        raise LimitError(f"points must be a finite (n, d) array, got shape {arr.shape}")
+    return arr
 
 
 @dataclass(frozen=True, repr=False)
@@ -302,19 +366,42 @@ class LimitEvaluation(Display):
 
     ``tangents`` is None when the limit is not C^1, ``curvature`` None when it is not C^2
     (curvature is the signed planar curvature for d = 2, its magnitude for other d).
+    Values a stencil cannot reach (an open polygon with ``boundary="interior"``: the control
+    points near the ends) are NaN, and ``undetermined`` lists their indices per quantity
+    (``{"tangents": (0, 1, 5, 6)}``; empty when everything is determined).
     """
 
     points: np.ndarray
     tangents: np.ndarray | None
     curvature: np.ndarray | None
     second: np.ndarray | None
+    undetermined: dict[str, tuple[int, ...]] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form."""
+        """JSON-ready form (NaN becomes null)."""
         def lst(a: np.ndarray | None) -> Any:
-            return None if a is None else a.tolist()
+            if a is None:
+                return None
+            return np.where(np.isnan(a), None, a.astype(object)).tolist()
         return {"points": lst(self.points), "tangents": lst(self.tangents),
-                "curvature": lst(self.curvature)}
+                "curvature": lst(self.curvature),
+                "undetermined": {k: list(v) for k, v in self.undetermined.items()}}
+
+    def note(self) -> str | None:
+        """One line naming the undetermined indices, or None.
+
+        Examples
+        --------
+        >>> LimitEvaluation(np.zeros((3, 2)), None, None, None, {"tangents": (0, 2)}).note()
+        'tangents undetermined (NaN) at control points 0, 2: the stencil leaves the open \
+polygon there (boundary "interior"); use --boundary reflect or linear for values there'
+        """
+        if not self.undetermined:
+            return None
+        parts = [f"{what} undetermined (NaN) at control points "
+                 f"{', '.join(map(str, idx))}" for what, idx in self.undetermined.items()]
+        return ("; ".join(parts) + ": the stencil leaves the open polygon there (boundary "
+                '"interior"); use --boundary reflect or linear for values there')
 
     def _display_summary(self) -> str:
         n, d = self.points.shape
@@ -343,9 +430,13 @@ class LimitEvaluation(Display):
         return Table(rows, head, f"first {shown} of {n} rows" if shown < n else "")
 
 
-def limit_points(scheme: Scheme | Mask | str, points: Any, closed: bool = True,
+def limit_points(scheme: SchemeLike, points: Any, closed: bool = True,
                  boundary: str = "reflect") -> LimitEvaluation:
     """Exact limit positions, tangents and curvature at the control points.
+
+    For an open polygon with ``boundary="interior"``, a quantity whose stencil would reach
+    past the ends is NaN (never a copied control point), listed in
+    :attr:`LimitEvaluation.undetermined`.
 
     Examples
     --------
@@ -353,22 +444,38 @@ def limit_points(scheme: Scheme | Mask | str, points: Any, closed: bool = True,
     >>> line = np.array([[0.0, 0.0], [1.0, 2.0], [2.0, 4.0], [3.0, 6.0]])
     >>> limit_points("b-spline", line, closed=False).tangents[1].tolist()
     [1.0, 2.0]
+    >>> res = limit_points("b-spline", line, closed=False, boundary="interior")
+    >>> res.tangents[0].tolist(), res.undetermined["tangents"]
+    ([nan, nan], (0, 3))
     """
     from subdiv.analysis.regularity import hoelder_regularity
+    from subdiv.refinement.plan import BOUNDARY_MODES
 
     mask = as_mask(scheme)
-    arr = np.asarray(points, dtype=float)
-    if arr.ndim != 2 or arr.shape[0] < 1 or not np.all(np.isfinite(arr)):
-        raise LimitError(f"points must be a finite (n, d) array, got shape {arr.shape}")
+    closed = check_bool(closed, "closed", LimitError)
+    boundary = check_choice(boundary, "boundary", BOUNDARY_MODES, LimitError)
+    arr = _points(points)
     reg = hoelder_regularity(mask)
     if reg.lower is None or reg.upper <= 0:
         raise LimitError(f"the scheme has no continuous limit ({reg.message})")
-    pos = _apply(limit_stencil(mask, 0, check=False), arr, closed, boundary)
+    n = arr.shape[0]
+    undetermined: dict[str, tuple[int, ...]] = {}
+
+    def evaluate(order: int, what: str) -> np.ndarray:
+        stencil = limit_stencil(mask, order, check=False)
+        if not closed and boundary == "interior":
+            lo, hi = _reach(stencil, n)
+            missing = tuple(i for i in range(n) if i < lo or i >= n - hi)
+            if missing:
+                undetermined[what] = missing
+        return _apply(stencil, arr, closed, boundary, unreached=np.nan)
+
+    pos = evaluate(0, "points")
     tan = second = curv = None
     if reg.upper > 1:
-        tan = _apply(limit_stencil(mask, 1, check=False), arr, closed, boundary)
+        tan = evaluate(1, "tangents")
     if reg.upper > 2 and tan is not None:
-        second = _apply(limit_stencil(mask, 2, check=False), arr, closed, boundary)
+        second = evaluate(2, "curvature")
         speed = np.linalg.norm(tan, axis=1)
         with np.errstate(divide="ignore", invalid="ignore"):
             if arr.shape[1] == 2:
@@ -379,16 +486,24 @@ def limit_points(scheme: Scheme | Mask | str, points: Any, closed: bool = True,
                 s2 = np.sum(second * second, axis=1)
                 cross = np.sqrt(np.maximum(t2 * s2 - ts**2, 0.0))
             curv = np.where(speed > 0, cross / speed**3, np.nan)
-    return LimitEvaluation(pos, tan, curv, second)
+        if "tangents" in undetermined:  # curvature needs the tangent as well
+            both = sorted(set(undetermined.get("curvature", ())) | set(undetermined["tangents"]))
+            undetermined["curvature"] = tuple(both)
+    return LimitEvaluation(pos, tan, curv, second, undetermined)
 
 
-def basic_limit_function(scheme: Scheme | Mask | str, level: int = 4, derivative: int = 0
-                         ) -> tuple[np.ndarray, np.ndarray]:
+def basic_limit_function(scheme: SchemeLike, level: int = 4, derivative: int = 0,
+                         force: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """The basic limit function (or a derivative) at the m-adic points ``i / m^level``.
 
     Returns ``(x, values)`` with x on the parameter line (control point 0 at 0), covering
     the support. Values are exact for rational masks (computed in rationals, returned as
     floats): ``phi(l/m^k) = sum_i p^k_i phi(l - i)`` with ``p^k = S^k delta``.
+
+    A derivative of order n needs a certified Hoelder bound above n
+    (:func:`check_smoothness`); otherwise :class:`LimitError` is raised, unless ``force``
+    is given, in which case the formal values are returned and the caller must label them
+    unproven (:func:`subdiv.plotting.plot_basic_limit_function` titles the plot so).
 
     Examples
     --------
@@ -397,11 +512,10 @@ def basic_limit_function(scheme: Scheme | Mask | str, level: int = 4, derivative
     0.666667
     """
     mask = as_mask(scheme)
-    if level < 0 or level > 16:
-        raise LimitError(f"level must be in 0..16, got {level}")
-    if derivative < 0:
-        raise LimitError(f"the derivative order must be >= 0, got {derivative}")
-    _check_smooth(mask, derivative)
+    level = check_int(level, "level", lo=0, hi=16, error=LimitError)
+    derivative = check_int(derivative, "the derivative order", lo=0, hi=64, error=LimitError)
+    if not check_bool(force, "force", LimitError):
+        _check_smooth(mask, derivative)
     m = mask.arity
     exact = _rational(mask)
     sigma = sympy.Rational(mask.start, m - 1)
@@ -462,11 +576,25 @@ def limit_table(
     >>> t.shape
     (8, 4)
     """
+    from subdiv.core.errors import SubdivError
+
     if stencil is None:
         st = limit_stencil(scheme, order)
         offsets, weights = st.offsets, st.weights
     else:
+        if isinstance(stencil, str) or not isinstance(stencil, Sequence) or len(stencil) != 2:
+            raise LimitError(f"stencil must be a pair (offsets, weights), got {stencil!r}")
         offsets, weights = stencil
+    order = check_int(order, "order", lo=0, hi=64, error=LimitError)
+    try:
+        offsets = [check_int(o, "a stencil offset", error=LimitError) for o in offsets]
+        weights = [float(w) for w in weights]
+    except (TypeError, ValueError) as err:
+        raise LimitError(f"stencil weights must be real numbers: {err}") from None
+    except SubdivError:
+        raise
+    if len(offsets) != len(weights) or not offsets or not np.all(np.isfinite(weights)):
+        raise LimitError("a stencil needs as many finite weights as offsets (at least one)")
     refined = refinement_table(scheme, n, levels, closed=True)
     local = StencilTable.from_local(offsets, weights, refined.shape[0])
     return local @ refined

@@ -29,8 +29,10 @@ from typing import Any
 import numpy as np
 import sympy
 
-from subdiv.analysis.errors import LmaxError
+from subdiv.analysis.errors import AnalysisError, LmaxError
 from subdiv.analysis.symbols import analyse_symbol, difference_mask
+from subdiv.core._checks import check_int
+from subdiv.core.convert import SchemeLike, as_mask
 from subdiv.core.display import Display, Table
 from subdiv.core.mask import Mask
 
@@ -86,6 +88,16 @@ def lstep_norm_values(coeffs: Sequence[Number], start: int, arity: int, levels: 
     >>> lstep_norm_values([Fraction(1, 2), Fraction(1, 2)], 0, 2, 1)
     Fraction(1, 2)
     """
+    arity = check_int(arity, "arity", lo=2, error=AnalysisError)
+    levels = check_lmax(levels, arity)
+    start = check_int(start, "start", error=AnalysisError)
+    if isinstance(coeffs, str) or not isinstance(coeffs, Sequence | np.ndarray) or not all(
+            isinstance(c, Fraction | float | int | np.floating | np.integer)
+            and not isinstance(c, bool) for c in coeffs) or len(coeffs) == 0:
+        raise AnalysisError(f"coeffs must be a non-empty sequence of Fractions or floats, "
+                            f"got {coeffs!r}")
+    if any(isinstance(c, float | np.floating) and not np.isfinite(c) for c in coeffs):
+        raise AnalysisError("coeffs must be finite")
     acc = list(coeffs)
     for level in range(1, levels):
         acc = _convolve_dilated(acc, coeffs, arity**level)
@@ -107,13 +119,13 @@ def _as_fractions(mask: Mask) -> list[Fraction] | None:
     return out
 
 
-def lstep_norm(mask: Mask, n: int, levels: int) -> Number:
+def lstep_norm(mask: SchemeLike, n: int, levels: int) -> Number:
     """``||((1/m) S_{n+1})^L||_inf`` for a bound mask, exact when the mask is rational.
 
     Parameters
     ----------
-    mask : Mask
-        A mask with no free parameters.
+    mask : Scheme, Mask or str
+        A scheme with no free parameters.
     n : int
         The smoothness order tested (uses ``S_{n+1}``).
     levels : int
@@ -130,8 +142,9 @@ def lstep_norm(mask: Mask, n: int, levels: int) -> Number:
     >>> lstep_norm(scheme("four-point", w="1/16").mask, 1, 2)
     Fraction(3, 4)
     """
+    mask = as_mask(mask)
     check_lmax(levels, mask.arity)
-    mask.require_bound()
+    n = check_int(n, "n", lo=0, error=AnalysisError)
     diff = difference_mask(mask, n + 1).scale(sympy.Rational(1, mask.arity))
     exact = _as_fractions(diff)
     if exact is not None:
@@ -237,7 +250,7 @@ class Certificate(Display):
                      f"stopped: {self.reason}")
 
 
-def certify(mask: Mask, lmax: int = DEFAULT_LMAX) -> Certificate:
+def certify(mask: SchemeLike, lmax: int = DEFAULT_LMAX) -> Certificate:
     """The largest n such that some L <= lmax gives ``||((1/m) S_{n+1})^L|| < 1``.
 
     A sufficient condition for C^n. Masks failing the sum rules are reported as not
@@ -249,9 +262,11 @@ def certify(mask: Mask, lmax: int = DEFAULT_LMAX) -> Certificate:
     >>> c = certify(scheme("four-point", w="1/16").mask)
     >>> c.smoothness, c.witness.levels
     (1, 2)
+    >>> certify("[1, 4, 6, 4, 1]/8").smoothness
+    2
     """
+    mask = as_mask(mask)
     lmax = check_lmax(lmax, mask.arity)
-    mask.require_bound()
     info = analyse_symbol(mask)
     if not info.sum_rules_hold:
         return Certificate(None, None, (), (), lmax, str(info.convergence_reason), False)

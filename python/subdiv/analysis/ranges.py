@@ -48,7 +48,10 @@ import sympy
 from subdiv.analysis.errors import RangeError
 from subdiv.analysis.norms import DEFAULT_LMAX, check_lmax, lstep_norm, lstep_norm_values
 from subdiv.analysis.symbols import analyse_symbol, difference_mask, exact_text
+from subdiv.core._checks import check_int, check_names, check_text
+from subdiv.core.convert import SchemeLike, as_mask, label_of
 from subdiv.core.display import Display, Table
+from subdiv.core.errors import SubdivError
 from subdiv.core.mask import Mask, exact_value
 from subdiv.core.parse import parse_expression, to_text
 
@@ -186,6 +189,13 @@ def exact_l1_set(pieces: Sequence[Sequence[sympy.Poly]], bound: int,
     >>> [str(i) for i in exact_l1_set([[sympy.Poly(t, t)]], 1)]
     ['-1 < t < 1']
     """
+    bound = check_int(bound, "bound", lo=1, error=RangeError)
+    name = check_text(name, "name", RangeError)
+    if isinstance(pieces, str) or not isinstance(pieces, Sequence) or not all(
+            isinstance(row, Sequence) and not isinstance(row, str)
+            and all(isinstance(p, sympy.Poly) and len(p.gens) == 1 for p in row)
+            for row in pieces):
+        raise RangeError("pieces must be a sequence of rows of one-variable sympy.Poly")
     flat = [p for row in pieces for p in row]
     fr = [[_poly_fracs(p) for p in row] for row in pieces]
 
@@ -510,9 +520,11 @@ class OneParameterRanges(Display):
 def _check_window(window: tuple[Any, Any] | None) -> tuple[float, float] | None:
     if window is None:
         return None
+    if isinstance(window, str) or not isinstance(window, Sequence) or len(window) != 2:
+        raise RangeError(f"an interval must be a pair (low, high), got {window!r}")
     try:  # text is parsed by our grammar, never sympified
         lo, hi = (float(exact_value(w)) for w in window)
-    except (TypeError, ValueError) as err:
+    except (TypeError, ValueError, SubdivError) as err:
         raise RangeError(f"the interval ends must be numbers, got {window!r}: {err}") from None
     if not (math.isfinite(lo) and math.isfinite(hi)):
         raise RangeError(f"the interval must be finite, got [{lo}, {hi}]")
@@ -538,7 +550,7 @@ def _pieces(diff: Mask, gens: Sequence[sympy.Symbol]) -> list[list[sympy.Poly]]:
     return rows
 
 
-def one_parameter_ranges(mask: Mask, parameter: str | None = None, lmax: int = DEFAULT_LMAX,
+def one_parameter_ranges(mask: SchemeLike, parameter: str | None = None, lmax: int = DEFAULT_LMAX,
                          nmax: int | None = None, window: tuple[Any, Any] | None = None,
                          grid: int = GRID_POINTS, label: str = "custom",
                          family: str = "") -> OneParameterRanges:
@@ -546,8 +558,9 @@ def one_parameter_ranges(mask: Mask, parameter: str | None = None, lmax: int = D
 
     Parameters
     ----------
-    mask : Mask
-        A mask with exactly one free parameter.
+    mask : Scheme, Mask or str
+        A scheme with exactly one free parameter (anything
+        :func:`subdiv.core.convert.as_mask` accepts).
     parameter : str, optional
         Its name (checked against the mask).
     lmax : int
@@ -556,6 +569,10 @@ def one_parameter_ranges(mask: Mask, parameter: str | None = None, lmax: int = D
         Largest n; default: the largest n for which ``S_{n+1}`` exists somewhere.
     window : (low, high), optional
         Where L > 1 is scanned; default from the exact C^0 set.
+    grid : int
+        Scan points for L > 1 (3 .. 100000).
+    label : str
+        Name in the report; default: the Scheme's label (``"custom"`` for a bare mask).
 
     Raises
     ------
@@ -571,9 +588,18 @@ def one_parameter_ranges(mask: Mask, parameter: str | None = None, lmax: int = D
     >>> str(r.orders[0].exact[0])
     '-1/4 < w < 1/4'
     """
+    label = label_of(mask, label) if label == "custom" else check_text(label, "label",
+                                                                        RangeError)
+    mask = as_mask(mask, bound=False)
     lmax = check_lmax(lmax, mask.arity)
+    grid = check_int(grid, "grid", lo=3, hi=100_000, error=RangeError)
+    if nmax is not None:
+        nmax = check_int(nmax, "nmax", lo=0, hi=64, error=RangeError)
+    family = check_text(family, "family", RangeError)
     win = _check_window(window)
     params = mask.parameters
+    if parameter is not None:
+        check_text(parameter, "parameter", RangeError)
     if parameter is not None and parameter not in params:
         raise RangeError(f"the scheme has no parameter {parameter!r}; its free parameters "
                          f"are {list(params) or 'none'}")
@@ -630,7 +656,7 @@ def one_parameter_ranges(mask: Mask, parameter: str | None = None, lmax: int = D
 # ---------------------------------------------------------------------------------------
 # two parameters
 
-def restrict_to_line(mask: Mask, line: str) -> tuple[Mask, str]:
+def restrict_to_line(mask: SchemeLike, line: str) -> tuple[Mask, str]:
     """Substitute a relation ``name = expression`` (e.g. ``"u=1-v"``) into the mask.
 
     Examples
@@ -639,7 +665,8 @@ def restrict_to_line(mask: Mask, line: str) -> tuple[Mask, str]:
     >>> restrict_to_line(scheme("tan-wang-shi-2017").mask, "u=1-v")[0].parameters
     ('v',)
     """
-    name, sep, rhs = line.partition("=")
+    mask = as_mask(mask, bound=False)
+    name, sep, rhs = check_text(line, "line", RangeError).partition("=")
     name = name.strip()
     if not sep:
         raise RangeError(f"--line must look like 'u=1-v', got {line!r}")
@@ -808,7 +835,7 @@ def _grid_norms(diff: Mask, names: tuple[str, str], us: np.ndarray, vs: np.ndarr
     return _batch_lstep_norms(base, diff.start, diff.arity, levels)
 
 
-def two_parameter_regions(mask: Mask, names: tuple[str, str] | None = None,
+def two_parameter_regions(mask: SchemeLike, names: tuple[str, str] | None = None,
                           lmax: int = 4, grid: tuple[int, int] = (41, 21),
                           window: tuple[tuple[Any, Any], tuple[Any, Any]] | None = None,
                           label: str = "custom") -> TwoParameterRegions:
@@ -816,8 +843,8 @@ def two_parameter_regions(mask: Mask, names: tuple[str, str] | None = None,
 
     Parameters
     ----------
-    mask : Mask
-        A mask with exactly two free parameters.
+    mask : Scheme, Mask or str
+        A scheme with exactly two free parameters.
     names : (str, str), optional
         The parameter order (u, v); checked against the mask.
     lmax : int
@@ -834,11 +861,21 @@ def two_parameter_regions(mask: Mask, names: tuple[str, str] | None = None,
     >>> r.polygon(0).bounded
     True
     """
+    label = label_of(mask, label) if label == "custom" else check_text(label, "label",
+                                                                        RangeError)
+    mask = as_mask(mask, bound=False)
     lmax = check_lmax(lmax, mask.arity)
     params = mask.parameters
     if names is None:
         names = tuple(params)  # type: ignore[assignment]
-    assert names is not None
+    names = check_names(names, "names", error=RangeError)  # type: ignore[assignment]
+    if isinstance(grid, str) or not isinstance(grid, Sequence) or len(grid) != 2:
+        raise RangeError(f"grid must be a pair of point counts (nu, nv), got {grid!r}")
+    grid = (check_int(grid[0], "grid[0]", error=RangeError),
+            check_int(grid[1], "grid[1]", error=RangeError))
+    if window is not None and (isinstance(window, str) or not isinstance(window, Sequence)
+                               or len(window) != 2):
+        raise RangeError(f"window must be ((u0, u1), (v0, v1)), got {window!r}")
     missing = [p for p in names if p not in params]
     if missing:
         raise RangeError(f"the scheme has no parameter(s) {missing}; its free parameters are "

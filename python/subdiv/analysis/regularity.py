@@ -66,9 +66,18 @@ from typing import Any
 import numpy as np
 import sympy
 
-from subdiv.analysis.jsr import JSRBudget, JSRResult, joint_spectral_radius
+from subdiv.analysis.errors import AnalysisError
+from subdiv.analysis.jsr import JSRBudget, JSRResult, check_budget, joint_spectral_radius
 from subdiv.analysis.sweep import SweepStore, run_chunks
-from subdiv.core.convert import as_mask
+from subdiv.core._checks import (
+    check_bool,
+    check_int,
+    check_names,
+    check_path,
+    check_real,
+    check_text,
+)
+from subdiv.core.convert import as_mask, label_of
 from subdiv.core.display import Display, Table
 from subdiv.core.errors import ParameterError
 from subdiv.core.mask import Mask, exact_value
@@ -101,11 +110,37 @@ DEFAULT_SWEEP_BUDGET = JSRBudget(max_length=12, max_time=3.0, max_vertices=120,
 NO_LIMIT = "no continuous limit"
 
 
-def _float_division(coeffs: np.ndarray, m: int) -> tuple[int, np.ndarray]:
-    """Multiplicity of sigma and the quotient for a float mask (tolerance 1e-11)."""
+SNAP_TOL = 1e-11
+"""Relative remainder up to which a float mask is taken to satisfy the sum rules."""
+ROUNDOFF_TOL = 64 * float(np.finfo(float).eps)
+"""Relative remainder per coefficient that floating-point division itself leaves."""
+
+
+@dataclass(frozen=True)
+class _FloatFactor:
+    """How the float division went: ``rounded`` is the largest remainder beyond round-off
+    that was set to 0 (only for the sum rules themselves), ``near`` the remainder of the
+    first division refused although it was within :data:`SNAP_TOL`."""
+
+    count: int
+    quotient: np.ndarray
+    rounded: float = 0.0
+    near: float | None = None
+
+
+def _float_factor(coeffs: np.ndarray, m: int) -> _FloatFactor:
+    """Divide a float mask by sigma while the remainder is round-off.
+
+    A remainder beyond round-off but within :data:`SNAP_TOL` is accepted only for the first
+    division (the sum rules, without which nothing can be analysed) and reported as a
+    rounding; for a further factor it is refused, so a mask a hair away from a special
+    value with more sum rules is analysed as the float mask it is (its alpha differs from
+    the special value's by far more than the hair).
+    """
     count = 0
     scale = max(1.0, float(np.max(np.abs(coeffs))))
     cur = coeffs.astype(float)
+    rounded, near = 0.0, None
     while len(cur) >= m:
         rem = cur.copy()
         n = len(rem)
@@ -113,13 +148,25 @@ def _float_division(coeffs: np.ndarray, m: int) -> tuple[int, np.ndarray]:
         for i in range(n - m, -1, -1):
             quo[i] = rem[i + m - 1]
             rem[i:i + m] -= quo[i]
-        if np.max(np.abs(rem[: m - 1])) > 1e-11 * scale * n:
+        size = float(np.max(np.abs(rem[: m - 1]))) / (scale * n)
+        if size > SNAP_TOL:
             break
+        if size > ROUNDOFF_TOL:
+            if count > 0:
+                near = size
+                break
+            rounded = size
         cur, count = quo, count + 1
-    return count, cur
+    return _FloatFactor(count, cur, rounded, near)
 
 
-def difference_factor(mask: Mask) -> tuple[int, np.ndarray, Mask | None]:
+def _float_division(coeffs: np.ndarray, m: int) -> tuple[int, np.ndarray]:
+    """Multiplicity of sigma and the quotient for a float mask (see :func:`_float_factor`)."""
+    found = _float_factor(coeffs, m)
+    return found.count, found.quotient
+
+
+def difference_factor(mask: Scheme | Mask | str) -> tuple[int, np.ndarray, Mask | None]:
     """``(N, b, exact_b)``: multiplicity N of sigma in a(z) and ``b = a / sigma^N``.
 
     ``b`` is returned as floats starting at exponent 0 (the shift does not matter for the
@@ -131,7 +178,7 @@ def difference_factor(mask: Mask) -> tuple[int, np.ndarray, Mask | None]:
     >>> n, exact.coefficients
     (4, (-1/16, 1/4, -1/16))
     """
-    mask.require_bound()
+    mask = as_mask(mask)
     m = mask.arity
     if mask.is_exact:
         count, cur = 0, mask
@@ -143,9 +190,12 @@ def difference_factor(mask: Mask) -> tuple[int, np.ndarray, Mask | None]:
             cur, count = nxt, count + 1
         return count, np.array([float(c) for c in cur.coefficients]), cur
     count, quo = _float_division(mask.to_numpy(), m)
+    return count, _trim(quo), None
+
+
+def _trim(quo: np.ndarray) -> np.ndarray:
     nz = np.flatnonzero(np.abs(quo) > 0)
-    quo = quo[nz[0]: nz[-1] + 1] if nz.size else quo
-    return count, quo, None
+    return quo[nz[0]: nz[-1] + 1] if nz.size else quo
 
 
 def transition_matrices(coeffs: Sequence[float], arity: int) -> np.ndarray:
@@ -159,8 +209,13 @@ def transition_matrices(coeffs: Sequence[float], arity: int) -> np.ndarray:
     >>> transition_matrices([-1, 4, -1], 2)[0].tolist()
     [[-1.0, 0.0], [-1.0, 4.0]]
     """
-    b = np.asarray(coeffs, dtype=float)
-    m = int(arity)
+    m = check_int(arity, "arity", lo=2, hi=64, error=AnalysisError)
+    try:
+        b = np.asarray(coeffs, dtype=float)
+    except (TypeError, ValueError):
+        b = np.empty(0)
+    if b.ndim != 1 or b.size == 0 or b.size > 10_000 or not np.all(np.isfinite(b)):
+        raise AnalysisError(f"coeffs must be 1 to 10000 finite real numbers, got {coeffs!r}")
     s = len(b) - 1
     size = max(1, math.ceil(s / (m - 1)))
     out = np.zeros((m, size, size))
@@ -302,17 +357,29 @@ def hoelder_regularity(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
     >>> hoelder_regularity(Mask.from_text("[1, 1, 1]")).message
     'no continuous limit: the sub-mask sums 1, 2 are not all 1'
     """
-    label = scheme.label if isinstance(scheme, Scheme) else (
-        scheme if isinstance(scheme, str) else "custom")
-    mask = as_mask(scheme, bound=False)
-    mask.require_bound()
+    label = label_of(scheme)
+    mask = as_mask(scheme)
+    budget = check_budget(budget)
     m = mask.arity
     sums = mask.submask_sums()
     if not all(abs(float(s) - 1) < 1e-12 for s in sums):
         sums_text = ", ".join(to_text(s) for s in sums)
         return Regularity(label, m, None, None, None, True, 0, False, None,
                           f"{NO_LIMIT}: the sub-mask sums {sums_text} are not all 1")
-    n, b, exact_b = difference_factor(mask)
+    float_note, rounded = "", False
+    if mask.is_exact:
+        n, b, exact_b = difference_factor(mask)
+    else:
+        found = _float_factor(mask.to_numpy(), m)
+        n, b, exact_b = found.count, _trim(found.quotient), None
+        if found.rounded:
+            rounded = True
+            float_note = (f"; rounded to a mask with the sum rules (relative remainder "
+                          f"{found.rounded:.1e} set to 0, tolerance {SNAP_TOL:g}): not exact")
+        if found.near is not None:
+            float_note += (f"; within {found.near:.1e} of a mask with {n + 1} sum-rule "
+                           f"factors (tolerance {SNAP_TOL:g}), analysed as given in floating "
+                           "point, not rounded to it")
     mats = transition_matrices(b, m)
     res = joint_spectral_radius(mats, budget, hint=hint)
     alpha, lower, upper = _log(res.lower, m), _log(res.upper, m), _log(res.lower, m)
@@ -328,7 +395,8 @@ def hoelder_regularity(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
         msg = "continuity undecided: the bounds straddle alpha = 0"
     dm = tuple(to_text(c) for c in exact_b.coefficients) if exact_b is not None else \
         tuple(repr(float(c)) for c in b)
-    return Regularity(label, m, alpha, lower, upper, res.exact, n, conv, res, msg, dm)
+    return Regularity(label, m, alpha, lower, upper, res.exact and not rounded, n, conv, res,
+                      msg + float_note, dm)
 
 
 # ---------------------------------------------------------------------------------------
@@ -336,6 +404,8 @@ def hoelder_regularity(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
 
 def _exact_number(x: Any) -> sympy.Expr:
     if isinstance(x, float):
+        if not math.isfinite(x):
+            raise ParameterError(f"a parameter value must be finite, got {x!r}")
         return sympy.Rational(Fraction(repr(x)))
     if isinstance(x, Fraction):
         return sympy.Rational(x.numerator, x.denominator)
@@ -350,7 +420,10 @@ def exact_grid(lo: Any, hi: Any, count: int) -> list[sympy.Expr]:
     >>> [str(x) for x in exact_grid("-1", "2.5", 8)]
     ['-1', '-1/2', '0', '1/2', '1', '3/2', '2', '5/2']
     """
+    count = check_int(count, "count", lo=1, hi=100_000, error=ParameterError)
     a, b = _exact_number(lo), _exact_number(hi)
+    if not (a.is_real and b.is_real):
+        raise ParameterError(f"grid ends must be real numbers, got {lo!r}, {hi!r}")
     if count < 2:
         return [a]
     return [a + (b - a) * sympy.Rational(i, count - 1) for i in range(count)]
@@ -552,22 +625,35 @@ def regularity_sweep(scheme: Scheme | Mask | str, parameter: str, values: Sequen
     [1.0, 2.0]
     """
     mask = as_mask(scheme, bound=False)
-    _check_parameter(mask, [parameter])
+    _check_parameter(mask, [check_text(parameter, "parameter", ParameterError)])
     label = _label(scheme)
-    budget = budget or DEFAULT_SWEEP_BUDGET
+    budget = check_budget(budget, DEFAULT_SWEEP_BUDGET)
     run = _with_workers(run, workers)
-    exact = [_exact_number(v) for v in values]
+    exact = [_exact_number(v) for v in _values(values, "values")]
     store = run.store(_sweep_header(mask, label, (parameter,), budget))
     out = _alpha_points(mask, (parameter,), [(v,) for v in exact], budget, run, store)
     return RegularitySweep(label, parameter, tuple(exact), *_columns(out, (len(out),)))
 
 
 def _label(scheme: Any) -> str:
-    return scheme.label if isinstance(scheme, Scheme) else str(scheme) if isinstance(
-        scheme, str) else "custom"
+    return label_of(scheme)
+
+
+def _values(values: Any, name: str) -> list[Any]:
+    """A sequence of 1 to 100000 parameter values (text, int, Fraction, float, sympy)."""
+    if isinstance(values, str) or not isinstance(values, Sequence | np.ndarray):
+        raise ParameterError(f"{name} must be a sequence of parameter values, got {values!r}")
+    out = list(values)
+    if not 1 <= len(out) <= 100_000:
+        raise ParameterError(f"{name} must hold 1 to 100000 values, got {len(out)}")
+    return out
 
 
 def _with_workers(run: SweepRun | None, workers: int | None) -> SweepRun:
+    if workers is not None:
+        check_int(workers, "workers", lo=1, hi=1024, error=ParameterError)
+    if run is not None and not isinstance(run, SweepRun):
+        raise ParameterError(f"run must be a SweepRun, got {type(run).__name__}")
     run = run or SweepRun()
     return dataclasses.replace(run, workers=workers) if workers is not None else run
 
@@ -646,11 +732,15 @@ def regularity_grid(scheme: Scheme | Mask | str, parameters: tuple[str, str],
     [2.0, 8.0]
     """
     mask = as_mask(scheme, bound=False)
+    parameters = check_names(parameters, "parameters", 2, ParameterError)  # type: ignore
     _check_parameter(mask, parameters)
     label = _label(scheme)
-    budget = budget or DEFAULT_SWEEP_BUDGET
+    budget = check_budget(budget, DEFAULT_SWEEP_BUDGET)
     run = _with_workers(run, workers)
-    eu, ev = [_exact_number(u) for u in us], [_exact_number(v) for v in vs]
+    eu = [_exact_number(u) for u in _values(us, "us")]
+    ev = [_exact_number(v) for v in _values(vs, "vs")]
+    if len(eu) * len(ev) > 100_000:
+        raise ParameterError(f"a grid of {len(eu)} x {len(ev)} points is more than 100000")
     p, q = parameters
     order = [(i, j if i % 2 == 0 else len(ev) - 1 - j) for i in range(len(eu))
              for j in range(len(ev))]
@@ -684,6 +774,7 @@ def load_results(path: str | os.PathLike[str]) -> RegularitySweep | RegularityGr
 
     from subdiv.analysis.sweep import ResultsFileError
 
+    path = check_path(path, "the results file", ResultsFileError)
     try:
         with open(path, encoding="utf-8") as fh:
             lines = fh.read().splitlines()
@@ -914,22 +1005,31 @@ def regularity_ranges(scheme: Scheme | Mask | str, parameter: str | None = None,
     '(0.000000, 0.125]'
     """
     mask = as_mask(scheme, bound=False)
+    if parameter is not None:
+        check_text(parameter, "parameter", ParameterError)
     if parameter is None:
         if len(mask.parameters) != 1:
             raise ParameterError(f"give the parameter; the scheme has "
                                  f"{list(mask.parameters) or 'none'}")
         parameter = mask.parameters[0]
     _check_parameter(mask, [parameter])
+    if isinstance(window, str) or not isinstance(window, Sequence) or len(window) != 2:
+        raise ParameterError(f"window must be a pair (low, high), got {window!r}")
     lo, hi = (_exact_number(w) for w in window)
+    if not (lo.is_real and hi.is_real):
+        raise ParameterError(f"the window ends must be real numbers, got {window!r}")
     if not lo < hi:
         raise ParameterError(f"the window [{to_text(lo)}, {to_text(hi)}] is empty or "
                              "reversed; give low < high")
-    if points < 2:
-        raise ParameterError("a sweep needs at least 2 points")
-    if tol <= 0:
-        raise ParameterError("the bracket tolerance must be positive")
+    points = check_int(points, "points", lo=2, hi=100_000, error=ParameterError)
+    tol = check_real(tol, "the bracket tolerance tol", positive=True, error=ParameterError)
+    if isinstance(orders, str) or not isinstance(orders, Sequence) or not orders:
+        raise ParameterError(f"orders must be a non-empty sequence of integers, got {orders!r}")
+    orders = tuple(check_int(k, "an order k", lo=0, hi=64, error=ParameterError)
+                   for k in orders)
+    compare = check_bool(compare, "compare", ParameterError)
     label = _label(scheme)
-    budget = budget or DEFAULT_SWEEP_BUDGET
+    budget = check_budget(budget, DEFAULT_SWEEP_BUDGET)
     run = _with_workers(run, workers)
     grid = exact_grid(lo, hi, points)
     store = run.store(_sweep_header(mask, label, (parameter,), budget))

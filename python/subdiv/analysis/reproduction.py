@@ -40,7 +40,9 @@ from typing import Any
 
 import sympy
 
-from subdiv.core.convert import as_mask
+from subdiv.analysis.errors import AnalysisError
+from subdiv.core._checks import check_int
+from subdiv.core.convert import SchemeLike, as_mask
 from subdiv.core.display import Display, Table
 from subdiv.core.mask import Mask, Z
 from subdiv.core.parse import to_text
@@ -92,7 +94,7 @@ def _reproduction_conditions(mask: Mask, degree: int) -> list[sympy.Expr]:
     return conds
 
 
-def reproduction_conditions(mask: Mask, degree: int) -> list[sympy.Expr]:
+def reproduction_conditions(mask: SchemeLike, degree: int) -> list[sympy.Expr]:
     """All polynomial conditions (== 0) for reproducing polynomials of this degree.
 
     Examples
@@ -100,6 +102,8 @@ def reproduction_conditions(mask: Mask, degree: int) -> list[sympy.Expr]:
     >>> reproduction_conditions(Mask.from_text("[1, 4, 6, 4, 1]/8"), 1)
     []
     """
+    mask = as_mask(mask, bound=False)
+    degree = check_int(degree, "degree", lo=0, hi=MAX_DEGREE, error=AnalysisError)
     return _generation_conditions(mask, degree) + _reproduction_conditions(mask, degree)
 
 

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import warnings
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
@@ -40,9 +41,10 @@ from typing import Any
 import numpy as np
 import sympy
 
-from subdiv.core.convert import as_mask
+from subdiv.core._checks import check_bool, check_choice, check_int, check_real
+from subdiv.core.convert import SchemeLike, as_mask
 from subdiv.core.display import Display, Table
-from subdiv.core.errors import ShapeDataError
+from subdiv.core.errors import MemoryBudgetError, ShapeDataError, SubdivError, SubdivWarning
 from subdiv.core.mask import Mask
 from subdiv.core.parse import to_text
 from subdiv.core.scheme import Scheme
@@ -287,7 +289,16 @@ def _is_paper_four_point(mask: Mask) -> bool:
 
 # the induction argument, for any scheme --------------------------------------------
 
-def difference_mask(mask: Mask, order: int) -> Mask:
+def _order(order: Any) -> int:
+    """1 (monotonicity) or 2 (convexity); the names "monotone" and "convex" are accepted."""
+    if isinstance(order, str):
+        order = {"monotone": 1, "convex": 2}.get(order, order)
+    if isinstance(order, str):
+        raise ShapeDataError(f"order must be 1 (monotone) or 2 (convex), got {order!r}")
+    return check_int(order, "order (1: monotone, 2: convex)", lo=1, hi=2, error=ShapeDataError)
+
+
+def difference_mask(mask: SchemeLike, order: int) -> Mask:
     """Mask of the scheme on k-th differences: ``D^{k+1} = S_b D^k`` with
     ``b(z) = z^order a(z) / (1 + z + ... + z^{m-1})^order`` (undivided differences
     ``D_i = p_{i+1} - p_i``; for arity m the factor is the m-term sum).
@@ -298,6 +309,8 @@ def difference_mask(mask: Mask, order: int) -> Mask:
     >>> difference_mask(scheme("chaikin").mask, 1).coefficients
     (1/4, 1/2, 1/4)
     """
+    mask = as_mask(mask)
+    order = check_int(order, "order", lo=0, hi=64, error=ShapeDataError)
     b = mask
     for _ in range(order):
         b = b.divide_by_sum_factor()
@@ -402,6 +415,8 @@ def induction_bound(scheme: Scheme | Mask | str, order: int = 1,
     2*sqrt(646)/15 + 53/15
     """
     mask = as_mask(scheme)
+    order = _order(order)
+    search_max = check_real(search_max, "search_max", lo=1.0, hi=1e12, error=ShapeDataError)
     b = difference_mask(mask, order)
     constraints, qs = _invariance_constraints(b)
     if _violations(constraints, qs, 1.0):
@@ -456,7 +471,12 @@ def _solve_exactly(constraints, qs, name, vertex, hi, lo) -> sympy.Expr:
 
 @dataclass(frozen=True, repr=False)
 class Verification(Display):
-    """Shape preserved at every level of a refinement, or the first violation."""
+    """Shape preserved at every level of a refinement, or the first violation.
+
+    ``checked_range`` is the x interval spanned by the points checked at the last level and
+    ``data_range`` that of the data; :attr:`coverage` is the fraction of the data range the
+    last level checked (a window that shrinks with the levels shows up here).
+    """
 
     property: str
     levels: int
@@ -464,6 +484,37 @@ class Verification(Display):
     preserved: bool
     first_violation: tuple[int, int, float] | None  # (level, index, value)
     points_per_level: tuple[int, ...]
+    boundary: str = "linear"
+    checked_range: tuple[float, float] | None = None
+    data_range: tuple[float, float] | None = None
+
+    @property
+    def coverage(self) -> float | None:
+        """Fraction of the data's x range covered by the points checked at the last level."""
+        if self.checked_range is None or self.data_range is None:
+            return None
+        lo, hi = sorted(self.data_range)
+        a, b = sorted(self.checked_range)
+        width = hi - lo
+        return max(0.0, min(b, hi) - max(a, lo)) / width if width > 0 else None
+
+    def extent(self) -> str:
+        """``checked x in [a, b] = P% of the data range, N points at level K``."""
+        if self.checked_range is None or self.coverage is None:
+            return f"{self.points_per_level[-1]} points at level {self.levels}"
+        a, b = sorted(self.checked_range)
+        return (f"checked x in [{a:.6g}, {b:.6g}] = {100 * self.coverage:.3g}% of the data "
+                f"range, {self.points_per_level[-1]} points at level {self.levels}")
+
+    def __str__(self) -> str:
+        if self.preserved:
+            outcome = "preserved at every level"
+        else:
+            level, index, value = self.first_violation  # type: ignore[misc]
+            outcome = f"violated first at level {level}, index {index} (value {value:.6g})"
+        mode = "exact" if self.exact else "float"
+        return (f"{self.property} {outcome} ({self.levels} levels, {mode}, {self.boundary} "
+                f"ends; {self.extent()})")
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form."""
@@ -472,7 +523,12 @@ class Verification(Display):
                 "first_violation": None if self.first_violation is None else {
                     "level": self.first_violation[0], "index": self.first_violation[1],
                     "value": self.first_violation[2]},
-                "points_per_level": list(self.points_per_level)}
+                "points_per_level": list(self.points_per_level),
+                "boundary": self.boundary,
+                "checked_range": None if self.checked_range is None
+                else list(self.checked_range),
+                "data_range": None if self.data_range is None else list(self.data_range),
+                "coverage": self.coverage}
 
     def _display_summary(self) -> str:
         what = "preserved" if self.preserved else f"violated at {self.first_violation}"
@@ -538,17 +594,26 @@ def _float_levels(mask: Mask, points: np.ndarray, levels: int,
                        for k in range(1, levels + 1)]
 
 
-def verify(scheme: Scheme | Mask | str, x: Any, f: Any, levels: int = 6,
+VERIFY_MAX_POINTS = 10**7
+"""Most points :func:`verify` computes at the last level (10^5 with ``exact=True``)."""
+
+
+def verify(scheme: SchemeLike, x: Any, f: Any, levels: int = 6,
            prop: str = "monotone", exact: bool = False,
-           boundary: str = "interior") -> Verification:
+           boundary: str = "linear") -> Verification:
     """Refine the curve (x_i, f_i) and check the shape at every level.
 
-    ``boundary`` is the open-polygon mode of :mod:`subdiv.plan`: ``"interior"`` (default)
-    checks only the points the data determine, a window that narrows at each level;
-    ``"reflect"`` or ``"linear"`` check the whole extent of the data, including the
-    effect of the ghost points. ``prop`` is
-    ``"monotone"`` (x and f strictly monotone, the direction of the data) or ``"convex"``
-    (slopes strictly increasing: the piecewise-linear interpolant is strictly convex).
+    ``boundary`` is the open-polygon mode of :mod:`subdiv.refinement.plan`. The default,
+    ``"linear"``, checks the whole extent of the data: ghost points continue the end
+    segments, so they add no shape of their own (their first differences repeat the end
+    difference, their second differences are 0) and whatever violation is found comes from
+    the scheme. ``"reflect"`` also covers the whole extent, but its point-reflected ghosts
+    turn convex data concave beyond the ends, which can show a violation the data do not
+    cause. ``"interior"`` checks only the points the data determine, a window that narrows
+    at each level: the report's :meth:`Verification.extent` says how much was checked.
+    ``prop`` is ``"monotone"`` (x and f strictly monotone, the direction of the data) or
+    ``"convex"`` (slopes strictly increasing: the piecewise-linear interpolant is strictly
+    convex).
 
     Examples
     --------
@@ -556,11 +621,23 @@ def verify(scheme: Scheme | Mask | str, x: Any, f: Any, levels: int = 6,
     ...            levels=3, prop="convex", exact=True)
     >>> v.preserved, v.first_violation
     (True, None)
+    >>> v.extent()
+    'checked x in [0.0625, 4.9375] = 97.5% of the data range, 40 points at level 3'
     """
-    if prop not in ("monotone", "convex"):
-        raise ShapeDataError(f"prop must be 'monotone' or 'convex', got {prop!r}")
+    from subdiv.refinement.plan import BOUNDARY_MODES
+
+    prop = check_choice(prop, "prop", ("monotone", "convex"), ShapeDataError)
+    boundary = check_choice(boundary, "boundary", BOUNDARY_MODES, ShapeDataError)
+    exact = check_bool(exact, "exact", ShapeDataError)
+    levels = check_int(levels, "levels", lo=0, hi=40, error=ShapeDataError)
     mask = as_mask(scheme)
     xs, fs = _as_data(x, f, minimum=3)
+    cap = 10**5 if exact else VERIFY_MAX_POINTS
+    if xs.size * mask.arity ** levels > cap:  # the plan's sizes are cheap to compute
+        size = make_plan(mask, xs.size, levels, closed=False, boundary=boundary).sizes[-1]
+        if size > cap:
+            raise MemoryBudgetError(f"{levels} level(s) would check about {size:,} points, "
+                                    f"more than {cap:,}; use fewer levels")
     if exact:
         pts = [[Fraction(a), Fraction(b)] for a, b in zip(xs.tolist(), fs.tolist(),
                                                           strict=True)]
@@ -570,6 +647,11 @@ def verify(scheme: Scheme | Mask | str, x: Any, f: Any, levels: int = 6,
         rows = _float_levels(mask, np.column_stack([xs, fs]), levels, boundary)
     direction = 1 if fs[-1] > fs[0] else -1
     xdir = 1 if xs[-1] > xs[0] else -1
+    counts = tuple(len(r) for r in rows)
+    last = rows[-1][:, 0]
+    extent = {"boundary": boundary,
+              "checked_range": (float(min(last)), float(max(last))) if len(last) else None,
+              "data_range": (float(xs.min()), float(xs.max()))}
     for k, level in enumerate(rows):
         dx = np.diff(level[:, 0]) * xdir
         df = np.diff(level[:, 1]) * direction
@@ -579,8 +661,8 @@ def verify(scheme: Scheme | Mask | str, x: Any, f: Any, levels: int = 6,
             if bad.size:
                 i = int(bad[0]) % len(dx)
                 value = float(df[i] if df[i] <= 0 else dx[i])
-                return Verification(prop, levels, exact, False, (k, i, value),
-                                    tuple(len(r) for r in rows))
+                return Verification(prop, levels, exact, False, (k, i, value), counts,
+                                    **extent)
         else:
             slopes = np.diff(level[:, 1]) / np.diff(level[:, 0])
             ds = np.diff(slopes) * xdir
@@ -588,8 +670,8 @@ def verify(scheme: Scheme | Mask | str, x: Any, f: Any, levels: int = 6,
             if bad.size:
                 i = int(bad[0])
                 return Verification(prop, levels, exact, False, (k, i + 1, float(ds[i])),
-                                    tuple(len(r) for r in rows))
-    return Verification(prop, levels, exact, True, None, tuple(len(r) for r in rows))
+                                    counts, **extent)
+    return Verification(prop, levels, exact, True, None, counts, **extent)
 
 
 @dataclass(frozen=True, repr=False)
@@ -657,8 +739,10 @@ def _pattern_survives(b: Mask, ratios: np.ndarray, levels: int) -> bool:
     logs = np.concatenate([[0.0], np.cumsum(np.log(np.tile(ratios, reps)))[:-1]])
     D = np.exp(logs - logs.mean())[:, None]
     try:
-        out = refine(b, D, levels, closed=False, boundary="interior")
-    except Exception:  # too short for that many levels: treat as inconclusive
+        with warnings.catch_warnings():  # b is a difference scheme: not normalised, by design
+            warnings.simplefilter("ignore", SubdivWarning)
+            out = refine(b, D, levels, closed=False, boundary="interior")
+    except SubdivError:  # too short for that many levels: treat as inconclusive
         return True
     return bool(np.all(out > 0))
 
@@ -682,6 +766,10 @@ def preservation_bound(scheme: Scheme | Mask | str, order: int = 1, levels: int 
     True
     """
     mask = as_mask(scheme)
+    order = _order(order)
+    levels = check_int(levels, "levels", lo=1, hi=12, error=ShapeDataError)
+    max_period = check_int(max_period, "max_period", lo=1, hi=12, error=ShapeDataError)
+    search_max = check_real(search_max, "search_max", lo=1.0, hi=1e12, error=ShapeDataError)
     b = difference_mask(mask, order)
 
     def survives(u: float) -> tuple[bool, np.ndarray | None]:

@@ -31,12 +31,20 @@ from __future__ import annotations
 import json
 import os
 import time
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from pathlib import Path
 from typing import Any
 
 from subdiv.analysis.errors import AnalysisError
+from subdiv.core._checks import (
+    check_bool,
+    check_callable,
+    check_int,
+    check_path,
+    check_real,
+    check_sequence,
+)
 
 __all__ = [
     "DEFAULT_TIME_LIMIT",
@@ -75,7 +83,9 @@ def chunked(items: Sequence[Any], workers: int) -> list[list[Any]]:
     >>> chunked(list(range(10)), 1)
     [[0, 1, 2], [3, 4, 5], [6, 7, 8], [9]]
     """
-    if not items:
+    items = check_sequence(items, "items", AnalysisError)
+    workers = check_int(workers, "workers", lo=1, hi=1_000_000, error=AnalysisError)
+    if not len(items):
         return []
     size = max(1, min(MAX_CHUNK, -(-len(items) // (4 * max(1, workers)))))
     return [list(items[i:i + size]) for i in range(0, len(items), size)]
@@ -106,7 +116,10 @@ class SweepStore:
 
     def __init__(self, path: str | os.PathLike[str], header: dict[str, Any],
                  resume: bool) -> None:
-        self.path = Path(path)
+        self.path = Path(check_path(path, "the results file", ResultsFileError))
+        if not isinstance(header, Mapping):
+            raise ResultsFileError(f"header must be a dict, got {type(header).__name__}")
+        resume = check_bool(resume, "resume", ResultsFileError)
         self.header = {"subdiv_sweep": 1, **header}
         self.done: dict[str, Any] = {}
         if self.path.exists():
@@ -238,16 +251,21 @@ def run_chunks(func: Callable[[list[Any]], list[Any]], items: Sequence[Any],
     list
         One result per item, ``None`` where the time limit stopped the run first.
     """
-    limit = DEFAULT_TIME_LIMIT if time_limit is None else float(time_limit)
-    if not limit > 0:
-        raise AnalysisError(f"the time limit must be a positive number of seconds, got "
-                            f"{time_limit!r}")
+    check_callable(func, "func", optional=False, error=AnalysisError)
+    items = check_sequence(items, "items", AnalysisError)
+    check_callable(progress, "progress", error=AnalysisError)
+    check_callable(on_result, "on_result", error=AnalysisError)
+    limit = DEFAULT_TIME_LIMIT if time_limit is None else check_real(
+        time_limit, "the time limit (seconds)", positive=True, error=AnalysisError)
     deadline = time.monotonic() + limit
     cores = os.cpu_count() or 1
-    nworkers = cores if workers is None else int(workers)
-    if nworkers < 1:
-        raise AnalysisError(f"workers must be >= 1, got {workers}")
+    nworkers = cores if workers is None else check_int(workers, "workers", lo=1,
+                                                       hi=1_000_000, error=AnalysisError)
     scheduler = scheduler_from_env(scheduler)
+    if scheduler is not None and not isinstance(scheduler, str) and not hasattr(
+            scheduler, "submit"):
+        raise AnalysisError(f"scheduler must be an address such as 'tcp://host:8786' or a "
+                            f"distributed.Client, got {type(scheduler).__name__}")
     chunks = chunked(items, nworkers if scheduler is None else 4 * nworkers)
     results: list[Any] = [None] * len(items)
     starts = [0]

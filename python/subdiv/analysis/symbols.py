@@ -35,7 +35,9 @@ from typing import Any
 
 import sympy
 
-from subdiv.analysis.errors import NotConvergentError
+from subdiv.analysis.errors import AnalysisError, NotConvergentError
+from subdiv.core._checks import check_int
+from subdiv.core.convert import SchemeLike, as_mask
 from subdiv.core.display import Display, Table, latex_math
 from subdiv.core.mask import Mask, Z, exact_value
 from subdiv.core.parse import to_text
@@ -71,15 +73,15 @@ def _canon(expr: sympy.Expr) -> sympy.Expr:
     return sympy.expand(expr)
 
 
-def difference_mask(mask: Mask, n: int) -> Mask:
+def difference_mask(mask: SchemeLike, n: int) -> Mask:
     """The mask of the n-th divided-difference scheme ``S_n``.
 
     ``a^{(n)}(z) = (m z^{m-1} / (1 + z + ... + z^{m-1}))^n a(z)``, exact in the parameters.
 
     Parameters
     ----------
-    mask : Mask
-        The scheme's mask (arity m).
+    mask : Scheme, Mask or str
+        The scheme (anything :func:`subdiv.core.convert.as_mask` accepts; arity m).
     n : int
         Order, ``n >= 0``; ``n = 0`` returns the mask itself.
 
@@ -93,8 +95,8 @@ def difference_mask(mask: Mask, n: int) -> Mask:
     >>> difference_mask(Mask.from_text("[1, 4, 6, 4, 1]/8"), 2).coefficients
     (1/2, 1, 1/2)
     """
-    if n < 0:
-        raise NotConvergentError(f"difference order must be >= 0, got {n}")
+    mask = as_mask(mask, bound=False)
+    n = check_int(n, "the difference order n", lo=0, error=AnalysisError)
     m = mask.arity
     if not mask.parameters and not mask.is_exact:
         return _float_difference_mask(mask, n)
@@ -138,7 +140,7 @@ def _float_difference_mask(mask: Mask, n: int) -> Mask:
     return Mask([sympy.Float(c, 17) for c in coeffs], start, m)
 
 
-def divisibility_conditions(mask: Mask) -> list[sympy.Expr]:
+def divisibility_conditions(mask: SchemeLike) -> list[sympy.Expr]:
     """Expressions that must all vanish for ``1 + ... + z^{m-1}`` to divide ``a(z)``.
 
     Examples
@@ -147,7 +149,7 @@ def divisibility_conditions(mask: Mask) -> list[sympy.Expr]:
     >>> divisibility_conditions(Mask([1, t, 1], params=["t"]))
     [t - 2]
     """
-    sums = mask.submask_sums()
+    sums = as_mask(mask, bound=False).submask_sums()
     out = []
     for s in sums[1:]:
         d = _canon(s - sums[0])
@@ -339,7 +341,7 @@ class SymbolAnalysis(Display):
         return Table(rows)
 
 
-def analyse_symbol(mask: Mask) -> SymbolAnalysis:
+def analyse_symbol(mask: SchemeLike) -> SymbolAnalysis:
     """Sum rules, multiplicity of ``1 + ... + z^{m-1}`` and difference masks of a mask.
 
     Examples
@@ -347,7 +349,10 @@ def analyse_symbol(mask: Mask) -> SymbolAnalysis:
     >>> a = analyse_symbol(Mask.from_text("[1, 3, 3, 1]/4"))
     >>> a.sum_rules_hold, a.multiplicity, a.difference_masks[0].coefficients
     (True, 3, (1/2, 1, 1/2))
+    >>> analyse_symbol("four-point").multiplicity
+    2
     """
+    mask = as_mask(mask, bound=False)
     m = mask.arity
     sums = mask.submask_sums()
     holds = mask.satisfies_sum_rules()

@@ -15,13 +15,14 @@ from __future__ import annotations
 import contextlib
 import functools
 import sys
+import warnings
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any, TypeVar
 
 import click
 
 from subdiv.core import catalog
-from subdiv.core.errors import ParameterError, SubdivError
+from subdiv.core.errors import ParameterError, SubdivError, SubdivWarning
 from subdiv.core.parse import parse_assignment
 from subdiv.core.scheme import Scheme
 from subdiv.refinement.plan import BOUNDARY_MODES
@@ -29,11 +30,18 @@ from subdiv.refinement.plan import BOUNDARY_MODES
 F = TypeVar("F", bound=Callable[..., Any])
 
 
+def _one_line_warning(message: Any, category: Any, *args: Any, **kwargs: Any) -> None:
+    click.echo(f"warning: {' '.join(str(message).split())}", err=True)
+
+
 def _one_line_errors(func: F) -> F:
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
         try:
-            return func(*args, **kwargs)
+            with warnings.catch_warnings():  # subdiv's warnings print as one line each
+                warnings.simplefilter("once", SubdivWarning)
+                warnings.showwarning = _one_line_warning
+                return func(*args, **kwargs)
         except SubdivError as err:
             message = " ".join(str(err).split())
             click.echo(f"error: {message}", err=True)

@@ -52,13 +52,18 @@ def register(main: click.Group) -> None:
                   help="Control polygon (not needed for --kind basis).")
     @click.option("-o", "--output", "output_path", required=True, metavar="FILE",
                   help="Image file: .png, .svg or .pdf.")
-    @click.option("-k", "--levels", type=int, default=6, show_default=True)
+    @click.option("-k", "--levels", type=int, default=6, show_default=True,
+                  help="Refinement levels drawn (--kind basis: phi at the points i/m^k).")
     @_polygon_end_options
     @click.option("--kind", type=click.Choice(KINDS), default="curve", show_default=True,
                   help="curve, curvature against the parameter, curvature comb, or the "
                        "basic limit function.")
     @click.option("--derivatives", type=click.IntRange(0, 4), default=0, show_default=True,
-                  help="--kind basis: also plot this many derivatives.")
+                  help="--kind basis: also plot this many derivatives (only those the "
+                       "certified Hoelder exponent proves exist, unless --force).")
+    @click.option("--force", is_flag=True,
+                  help="Draw derivatives, curvature or combs the scheme is not proven to "
+                       "have; the title then says 'unproven'.")
     @click.option("--family", default=None, metavar="NAME=V1,V2,...",
                   help="Draw one curve per value of a free parameter, e.g. t=0,1/2,1.")
     @click.option("--over", default=None, metavar="NAME[,NAME]",
@@ -71,8 +76,9 @@ def register(main: click.Group) -> None:
     def plot_command(name: str | None, mask_text: str | None, params: tuple[str, ...],
                      offset: int | None, arity: int, mask_params: str | None,
                      input_path: str | None, output_path: str, levels: int, is_open: bool,
-                     boundary: str, kind: str, derivatives: int, family: str | None,
-                     over: str | None, interval: str, points: int) -> None:
+                     boundary: str, kind: str, derivatives: int, force: bool,
+                     family: str | None, over: str | None, interval: str,
+                     points: int) -> None:
         """Plot a curve, its curvature, the basic limit function, alpha over a parameter
         (``--kind alpha --over t``) or a (u, v) smoothness map (``--kind region``)."""
         _matplotlib()
@@ -92,7 +98,8 @@ def register(main: click.Group) -> None:
         ax = fig.add_subplot()
         closed = not is_open
         if kind == "basis":
-            plot_basic_limit_function(scheme, levels=levels, derivatives=derivatives, ax=ax)
+            plot_basic_limit_function(scheme, levels=levels, derivatives=derivatives, ax=ax,
+                                      force=force)
             ax.legend()
         elif kind in ("alpha", "region"):
             _parameter_plot(scheme, kind, over, interval, points, ax, fig)
@@ -112,10 +119,13 @@ def register(main: click.Group) -> None:
                            ax=ax)
             else:
                 plot_curvature(scheme, points, levels=levels, closed=closed,
-                               boundary=boundary, ax=ax, comb=kind == "comb")
-        ax.set_title(scheme.label, fontsize=9)
+                               boundary=boundary, ax=ax, comb=kind == "comb", force=force)
+        note = ax.get_title()  # set by the plotting layer only for an unproven derivative
+        ax.set_title(f"{scheme.label}  [{note}]" if note else scheme.label, fontsize=9,
+                     color="tab:red" if note else "black")
         save_figure(fig, output_path)
-        click.echo(f"wrote {output_path}", err=True)
+        click.echo(f"wrote {output_path}" + (f" ({note}, drawn because of --force)"
+                                             if note else ""), err=True)
 
     @main.command("figures")
     @click.option("--out", "out_dir", default="figures", show_default=True, metavar="DIR",

@@ -232,6 +232,8 @@ def register(main: click.Group) -> None:
             raise BoundaryError(f"--open needs at least 2 control points, got "
                                 f"{points.shape[-2]}; refine refuses the same polygon")
         res = limit_points(scheme, points, closed=not is_open, boundary=boundary)
+        if res.note():  # NaN where the stencil cannot reach: say so, never copy points
+            click.echo(f"note: {res.note()}", err=True)
         if as_json:
             click.echo(json.dumps(res.to_dict(), indent=2))
             return

@@ -31,13 +31,15 @@ def register(main: click.Group) -> None:
     @click.option("-k", "--levels", type=click.IntRange(min=1), default=6, show_default=True,
                   help="Levels for the verification by refinement.")
     @click.option("--exact", is_flag=True, help="Verify in exact rational arithmetic.")
-    @click.option("--boundary", type=click.Choice(("interior", "reflect", "linear")),
-                  default="interior", show_default=True,
-                  help="Ends in the verification: interior checks only the points the data "
-                       "determine; reflect/linear check the whole extent.")
+    @click.option("--boundary", type=click.Choice(("linear", "reflect", "interior")),
+                  default="linear", show_default=True,
+                  help="Ends in the verification: linear (ghosts continue the end segments, "
+                       "adding no shape) and reflect check the whole extent; interior checks "
+                       "only the points the data determine, a window that narrows each "
+                       "level. The output says how much of the data range was checked.")
     @click.option("--bounds", "with_bounds", is_flag=True,
                   help="Also estimate the largest preserved ratio bounds (slower).")
-    @click.option("--json", "as_json", is_flag=True)
+    @click.option("--json", "as_json", is_flag=True, help="Print the results as JSON.")
     @_one_line_errors
     def shape_command(name: str | None, mask_text: str | None, params: tuple[str, ...],
                       offset: int | None, arity: int, mask_params: str | None,
@@ -69,8 +71,7 @@ def register(main: click.Group) -> None:
                        f"violated first at level {c.first_violation[0]}, index "
                        f"{c.first_violation[1]} (value {c.first_violation[2]:.6g})")
             mode = "exact" if c.exact else "float"
-            click.echo(f"  refinement ({c.levels} levels, {mode}, {boundary} ends, "
-                       f"{c.points_per_level[-1]} points at the last level): "
-                       f"{c.property} {outcome}")
+            click.echo(f"  refinement ({c.levels} levels, {mode}, {c.boundary} ends; "
+                       f"{c.extent()}): {c.property} {outcome}")
         for b in bounds:
             click.echo(f"  {b}")

@@ -27,7 +27,7 @@ from subdiv.core.errors import SchemeError
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
 
-__all__ = ["SchemeLike", "as_mask", "as_scheme"]
+__all__ = ["SchemeLike", "as_mask", "as_scheme", "label_of"]
 
 SchemeLike = Scheme | Mask | str
 
@@ -88,3 +88,19 @@ def as_mask(obj: Any, bound: bool = True) -> Mask:
     if bound:
         mask.require_bound()
     return mask
+
+
+def label_of(obj: Any, default: str = "custom") -> str:
+    """The name a result reports for what the user passed: a Scheme's label, a catalogue
+    name as given, ``default`` for a bare Mask or mask text.
+
+    Examples
+    --------
+    >>> label_of(as_scheme("four-point").bind(w="1/16")), label_of("[1, 2, 1]/2")
+    ('four-point(w=1/16)', 'custom')
+    """
+    if isinstance(obj, Scheme):
+        return obj.label
+    if isinstance(obj, str) and not _looks_like_mask_text(obj):
+        return obj
+    return default

@@ -150,4 +150,6 @@ class KernelError(SubdivError):
 
 
 class SubdivWarning(UserWarning):
-    """A request subdiv adjusted rather than refused (e.g. ``threads`` above the cores)."""
+    """A request subdiv adjusted rather than refused (e.g. ``threads`` above the cores), or a
+    computation that runs but is likely not what was meant (e.g. refining with a mask that
+    fails the sum rules, so the refinement has no limit)."""

@@ -14,11 +14,11 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from numbers import Integral
 from typing import Any
 
 import sympy
 
+from subdiv.core._checks import check_int, check_names, check_text
 from subdiv.core.display import Display, Table, latex_math
 from subdiv.core.errors import ParameterError, SchemeError
 from subdiv.core.mask import Mask, Value, bound_value
@@ -97,9 +97,14 @@ class Scheme(Display):
         >>> Scheme.from_mask("[-1, 0, 9, 16, 9, 0, -1]/16").mask.support
         (-3, 3)
         """
+        params = check_names(params, "params", error=SchemeError)
+        if not isinstance(text, str | Sequence):
+            raise SchemeError(f"a mask is text such as '[1, 2, 1]/2' or a sequence of "
+                              f"coefficients, got {type(text).__name__}")
         coeffs = parse_mask(text, params) if isinstance(text, str) else list(text)
         if offset is None:
             offset = -((len(coeffs) - 1) // 2)
+        offset = check_int(offset, "offset", lo=-10**6, hi=10**6, error=SchemeError)
         return cls(Mask(coeffs, start=offset, arity=arity, params=list(params)), **metadata)
 
     @classmethod
@@ -125,9 +130,9 @@ class Scheme(Display):
         >>> s.mask.support
         (-2, 1)
         """
-        if isinstance(offset, bool) or not isinstance(offset, Integral):
-            raise SchemeError(f"offset must be an integer, got {offset!r}")
-        arity, rules = parse_rules(text, params)
+        params = check_names(params, "params", error=SchemeError)
+        offset = check_int(offset, "offset", lo=-10**6, hi=10**6, error=SchemeError)
+        arity, rules = parse_rules(check_text(text, "rules text", SchemeError), params)
         shifted = {r: {k + offset: c for k, c in rule.items()} for r, rule in rules.items()}
         return cls(Mask.from_rules(shifted, arity, params=list(params)), **metadata)
 
@@ -191,6 +196,9 @@ class Scheme(Display):
         >>> s.bind(w="1/16").mask.coefficients[0]
         -1/16
         """
+        if values is not None and not isinstance(values, Mapping):
+            raise ParameterError(f"values must map parameter names to values, e.g. "
+                                 f"{{'w': '1/16'}}, got {values!r}")
         given = dict(values or {})
         given.update(kwargs)
         if not given:

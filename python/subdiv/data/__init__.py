@@ -27,6 +27,8 @@ def names() -> list[str]:
 
 def data_path(name: str) -> Path:
     """Path of a shipped polygon file, e.g. ``data_path("star.csv")``."""
+    if not isinstance(name, str):
+        raise PointsFileError(f"a shipped polygon is named by text, got {name!r}")
     path = _HERE / name
     if path.parent != _HERE or not path.is_file():
         raise PointsFileError(f"no shipped polygon {name!r}; available: {', '.join(names())}")

@@ -27,6 +27,7 @@ import io as _io
 import json
 import math
 import os
+import re
 import stat
 import sys
 import zipfile
@@ -36,10 +37,47 @@ from typing import IO, Any
 
 import numpy as np
 
+from subdiv.core._checks import check_bool, check_int
 from subdiv.core.atomic import open_output
 from subdiv.core.errors import InvalidPointsError, PointsFileError
 from subdiv.io.meshes import obj_chunks, ply_chunks, read_obj, read_ply
 from subdiv.io.text import CHUNK_BYTES, TableReader, check_precision, table_chunks
+
+_STROKE = re.compile(r"#?[A-Za-z0-9]{1,32}")
+
+
+def _path(path: Any) -> str:
+    """A file name (str or os.PathLike), or ``"-"``."""
+    if not isinstance(path, str | os.PathLike):
+        raise PointsFileError(f"a file name must be text or a path, got {type(path).__name__}")
+    return os.fspath(path)
+
+
+def _format(fmt: Any, name: str = "fmt") -> str | None:
+    if fmt is not None and not isinstance(fmt, str):
+        raise PointsFileError(f"{name} must be a format name such as 'csv', got {fmt!r}")
+    return fmt
+
+
+def _numeric(values: Any, name: str, ndims: tuple[int, ...] = (2, 3),
+             finite: bool = True) -> np.ndarray:
+    """A float array of one of the given dimensions (NaN allowed unless ``finite``)."""
+    try:
+        if isinstance(values, str) or np.iscomplexobj(values):
+            raise TypeError
+        arr = np.asarray(values, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidPointsError(f"{name} must be a numeric array, got {values!r:.80}"
+                                 ) from None
+    if arr.ndim not in ndims or arr.size == 0:
+        raise InvalidPointsError(f"{name} must be a non-empty array with "
+                                 f"{' or '.join(map(str, ndims))} dimensions, got shape "
+                                 f"{arr.shape}")
+    if finite and not np.all(np.isfinite(arr)):
+        raise InvalidPointsError(f"{name} contain NaN or infinite values")
+    if not finite and np.any(np.isinf(arr)):
+        raise InvalidPointsError(f"{name} contain infinite values")
+    return arr
 
 __all__ = ["FORMATS", "READ_FORMATS", "WRITE_OVERHEAD_BYTES", "detect_format", "read_points",
            "render_svg", "write_points"]
@@ -70,6 +108,11 @@ def detect_format(path: str | os.PathLike[str], given: str | None = None,
     >>> detect_format("curve.tsv"), detect_format("data.txt"), detect_format("x", "JSON")
     ('tsv', 'csv', 'json')
     """
+    path = _path(path)
+    given = _format(given, "given")
+    if isinstance(allowed, str) or not isinstance(allowed, tuple | list) or not all(
+            isinstance(a, str) for a in allowed):
+        raise PointsFileError(f"allowed must be a tuple of format names, got {allowed!r}")
     if given:
         fmt = given.lower().lstrip(".")
     else:
@@ -217,7 +260,10 @@ def read_points(path: str | os.PathLike[str], fmt: str | None = None,
     >>> read_points("-", stdin=io.StringIO("x,y\\n0,0\\n1,2\\n")).tolist()
     [[0.0, 0.0], [1.0, 2.0]]
     """
-    source = os.fspath(path)
+    source = _path(path)
+    fmt = _format(fmt)
+    if stdin is not None and not hasattr(stdin, "read"):
+        raise PointsFileError(f"stdin must be a readable stream, got {type(stdin).__name__}")
     if source == "-":
         return _check(_read_stdin(stdin if stdin is not None else sys.stdin, fmt, key),
                       "<stdin>")
@@ -455,6 +501,13 @@ def render_svg(curves: np.ndarray, control: np.ndarray | None = None, closed: bo
     >>> svg.count("<polygon"), svg.rstrip().endswith("</svg>")
     (1, True)
     """
+    curves = _numeric(curves, "curves")
+    control = None if control is None else _numeric(control, "control")
+    closed = check_bool(closed, "closed", InvalidPointsError)
+    size = check_int(size, "size", lo=16, hi=100_000, error=PointsFileError)
+    if not isinstance(stroke, str) or not _STROKE.fullmatch(stroke):
+        raise PointsFileError(f"stroke must be a colour such as '#1f4e9c' or 'black', got "
+                              f"{stroke!r}")
     batch = curves if curves.ndim == 3 else curves[None]
     ctrl = None if control is None else (control if control.ndim == 3 else control[None])
 
@@ -552,13 +605,29 @@ def write_points(
     >>> out.getvalue()
     'x,y\\n0.333,2e-09\\n'
     """
-    points = np.asarray(points)
-    if points.dtype.kind not in "iuf":
+    try:
+        raw = np.asarray(points)
+    except (TypeError, ValueError):
+        raw = None  # ragged: _numeric says so
+    if raw is not None and raw.dtype.kind not in "iuf":
         raise InvalidPointsError(f"points must be numbers (integers or floats), not "
-                                 f"{points.dtype}")
-    points = np.asarray(points, dtype=np.float64)
+                                 f"{raw.dtype}")
+    points = _numeric(points, "points", finite=False)  # NaN marks undetermined values
     precision = check_precision(precision)
-    target = os.fspath(path)
+    target = _path(path)
+    fmt = _format(fmt)
+    control = None if control is None else _numeric(control, "control")
+    closed = check_bool(closed, "closed", InvalidPointsError)
+    if parameters is not None:
+        parameters = _numeric(parameters, "parameters", ndims=(1,))
+        if parameters.shape[0] != points.shape[-2]:
+            raise InvalidPointsError(f"{parameters.shape[0]} parameters for "
+                                     f"{points.shape[-2]} points")
+    if columns is not None and (isinstance(columns, str) or not isinstance(columns, list | tuple)
+                                or not all(isinstance(c, str) for c in columns)):
+        raise PointsFileError(f"columns must be a list of names, got {columns!r}")
+    if stdout is not None and not hasattr(stdout, "write"):
+        raise PointsFileError(f"stdout must be a writable stream, got {type(stdout).__name__}")
     kind = detect_format(target, fmt) if target != "-" else \
         detect_format("-", fmt or "csv")
     if points.ndim not in (2, 3):

@@ -8,7 +8,6 @@ True
 """
 
 from subdiv.plotting.curves import (
-    basic_limit_function,
     curvature,
     plot_basic_limit_function,
     plot_curvature,
@@ -19,7 +18,6 @@ from subdiv.plotting.curves import (
 )
 
 __all__ = [
-    "basic_limit_function",
     "curvature",
     "plot_basic_limit_function",
     "plot_curvature",

@@ -257,7 +257,7 @@ def save_figure(fig: Any, path: str | os.PathLike[str], dpi: int = 130) -> Path:
     """
     target = Path(path)
     fmt = target.suffix.lstrip(".").lower()
-    if fmt not in FORMATS:
+    if not isinstance(fmt, str) or fmt not in FORMATS:
         raise PointsFileError(f"unknown figure format {fmt!r}; use {', '.join(FORMATS)}")
     if str(path) != "-" and not target.parent.is_dir():
         raise PointsFileError(f"output folder {str(target.parent)!r} does not exist")
@@ -281,11 +281,15 @@ def make_figures(out: str | os.PathLike[str], fmt: str = "png",
     >>> [p.suffix for p in make_figures(tempfile.mkdtemp(), "svg", only=["tws-fig4"])]
     ['.svg']
     """
+    if only is not None and (isinstance(only, str) or not hasattr(only, "__iter__")):
+        raise PointsFileError(f"only must be a list of figure names, got {only!r}")
     names = list(FIGURES) if only is None else list(only)
+    if not all(isinstance(n, str) for n in names):
+        raise PointsFileError(f"figure names must be text, got {names!r}")
     unknown = [n for n in names if n not in FIGURES]
     if unknown:
         raise PointsFileError(f"unknown figure(s) {unknown}; available: {', '.join(FIGURES)}")
-    if fmt not in FORMATS:
+    if not isinstance(fmt, str) or fmt not in FORMATS:
         raise PointsFileError(f"unknown figure format {fmt!r}; use {', '.join(FORMATS)}")
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)

@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from subdiv.core._checks import check_path, check_real
 from subdiv.surface.errors import NetError
 from subdiv.surface.refine import SchemeLike, pair, validate_net
 from subdiv.surface.refine import refine as refine_net
@@ -31,7 +32,7 @@ __all__ = ["WANG_LI_TORUS_T", "plot_net", "plot_surface", "set_equal_aspect", "t
 def _axes3d(ax: Any) -> Any:
     if ax is not None:
         if getattr(ax, "name", "") != "3d":
-            raise TypeError("ax must be a 3-D axes (fig.add_subplot(projection='3d'))")
+            raise NetError("ax must be a 3-D axes (fig.add_subplot(projection='3d'))")
         return ax
     import matplotlib.pyplot as plt
 
@@ -62,7 +63,17 @@ def set_equal_aspect(ax: Any, points: np.ndarray, zoom: float = 1.0) -> None:
     >>> [round(float(a / aspect[2]), 3) for a in aspect]
     [4.0, 2.0, 1.0]
     """
-    flat = np.asarray(points, dtype=float).reshape(-1, 3)
+    if getattr(ax, "name", "") != "3d":
+        raise NetError("ax must be a 3-D axes (fig.add_subplot(projection='3d'))")
+    zoom = check_real(zoom, "zoom", positive=True, hi=100.0, error=NetError)
+    try:
+        flat = np.asarray(points, dtype=float)
+    except (TypeError, ValueError):
+        raise NetError(f"points must be a numeric array of 3-D points, got {points!r:.60}"
+                       ) from None
+    if flat.ndim < 1 or flat.shape[-1] != 3 or flat.size == 0 or not np.all(np.isfinite(flat)):
+        raise NetError(f"points must be finite 3-D points (last axis 3), got shape {flat.shape}")
+    flat = flat.reshape(-1, 3)
     low, high = flat.min(axis=0), flat.max(axis=0)
     span = np.maximum(high - low, 1e-12 * max(1.0, float(np.abs(flat).max())))
     ax.set_xlim(low[0], low[0] + span[0])
@@ -175,6 +186,13 @@ def torus_figure(path: Any = None, t_values: tuple[str, ...] = WANG_LI_TORUS_T,
     from subdiv.surface.limit import surface_regularity
     from subdiv.surface.nets import torus_net
 
+    if path is not None:
+        path = check_path(path, "path", NetError)
+    if isinstance(t_values, str) or not isinstance(t_values, tuple | list) or not (
+            1 <= len(t_values) <= 16) or not all(isinstance(t, str) for t in t_values):
+        raise NetError(f"t_values must be 1 to 16 values of t as text, got {t_values!r}")
+    if not isinstance(net_shape, tuple | list) or len(net_shape) != 2:
+        raise NetError(f"net_shape must be a pair (m, n), got {net_shape!r}")
     net = torus_net(*net_shape, major=2.0, minor=0.9)
     cols = min(2, len(t_values))
     rows = -(-len(t_values) // cols)

@@ -25,7 +25,7 @@ from subdiv.core.errors import MemoryBudgetError
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
 from subdiv.refinement.plan import GHOST_MODE_CODES, LevelPlan, make_plan
-from subdiv.refinement.refine import DEFAULT_MEMORY_LIMIT
+from subdiv.refinement.refine import check_memory_limit
 
 __all__ = ["subdivision_matrix"]
 
@@ -131,7 +131,7 @@ def subdivision_matrix(
     # the k-level matrix has about N * (support of the k-step mask / m^k) non-zeros
     width = (mask.stop - mask.start) / (mask.arity - 1) + 2
     estimate = int(plan.output_size * width * 16)
-    budget = DEFAULT_MEMORY_LIMIT if memory_limit is None else memory_limit
+    budget = check_memory_limit(memory_limit)
     if estimate > budget:
         raise MemoryBudgetError(
             f"the {plan.output_size:,} x {n} subdivision matrix needs about "

@@ -13,17 +13,48 @@ Examples
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
-from subdiv.refinement.plan import RefinementPlan
+from subdiv.core._checks import check_int
+from subdiv.core.errors import InvalidArgumentError, InvalidPointsError
+from subdiv.refinement.plan import MAX_LEVELS, RefinementPlan
 
 __all__ = ["extend_with_ghosts", "refine_closed", "refine_open", "run_plan"]
+
+
+def _array(values: Any, name: str, ndim: int) -> np.ndarray:
+    """A finite float array of ``ndim`` dimensions (the backend's contract; O(1) checks
+    besides the finiteness scan that :func:`subdiv.refine` has already made)."""
+    try:
+        if isinstance(values, str) or np.iscomplexobj(values):
+            raise TypeError
+        arr = np.asarray(values, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidPointsError(f"{name} must be a real array, got {values!r:.60}") from None
+    if arr.ndim != ndim or arr.size == 0 or not np.all(np.isfinite(arr)):
+        raise InvalidPointsError(f"{name} must be a non-empty finite {ndim}-D array, got "
+                                 f"shape {arr.shape}")
+    return arr
+
+
+def _kernel_args(points: Any, coeffs: Any, start: Any, arity: Any
+                 ) -> tuple[np.ndarray, np.ndarray, int, int]:
+    return (_array(points, "points", 2), _array(coeffs, "coeffs", 1),
+            check_int(start, "start", lo=-10**9, hi=10**9),
+            check_int(arity, "arity", lo=2, hi=64))
 
 
 def refine_closed(
     points: np.ndarray, coeffs: np.ndarray, start: int, arity: int, levels: int
 ) -> np.ndarray:
     """Periodic refinement: ``out[i] = sum_j a_{i - m j} P[j mod n]``, ``levels`` times."""
+    points, coeffs, start, arity = _kernel_args(points, coeffs, start, arity)
+    levels = check_int(levels, "levels", lo=0, hi=MAX_LEVELS)
+    if points.shape[0] * points.shape[1] * arity ** levels > 2**31:
+        raise InvalidArgumentError(f"{levels} levels of {points.shape[0]} points is more than "
+                                   "the reference backend computes (use subdiv.refine)")
     current = np.array(points, dtype=np.float64, copy=True)
     for _ in range(levels):
         n = current.shape[0]
@@ -41,6 +72,15 @@ def refine_closed(
 
 def extend_with_ghosts(points: np.ndarray, left: int, right: int, mode: int) -> np.ndarray:
     """Add ghost points: mode 1 point reflection, mode 2 linear extrapolation."""
+    points = _array(points, "points", 2)
+    left = check_int(left, "left", lo=0, hi=10**6)
+    right = check_int(right, "right", lo=0, hi=10**6)
+    mode = check_int(mode, "mode", lo=0, hi=2)
+    if mode == 1 and max(left, right) > points.shape[0] - 1:
+        raise InvalidArgumentError(f"point reflection of {points.shape[0]} points gives at "
+                                   f"most {points.shape[0] - 1} ghosts per end")
+    if mode == 2 and points.shape[0] < 2 and (left or right):
+        raise InvalidArgumentError("linear ghosts need at least 2 points")
     if left == 0 and right == 0:
         return points
     first, last = points[0], points[-1]
@@ -53,7 +93,7 @@ def extend_with_ghosts(points: np.ndarray, left: int, right: int, mode: int) -> 
         ghosts_l = first - g_left * (points[1] - first)
         ghosts_r = last + g_right * (last - points[-2])
     else:
-        raise ValueError(f"ghost points requested with mode {mode}")
+        raise InvalidArgumentError(f"ghost points requested with mode {mode} (1 or 2 needed)")
     return np.concatenate([ghosts_l, points, ghosts_r], axis=0)
 
 
@@ -67,6 +107,12 @@ def refine_open(
 ) -> np.ndarray:
     """Open refinement following plan rows (ghost_left, ghost_right, in_first, out_first,
     out_count), the same contract as the Rust kernel."""
+    points, coeffs, start, arity = _kernel_args(points, coeffs, start, arity)
+    ghost_mode = check_int(ghost_mode, "ghost_mode", lo=0, hi=2)
+    if not isinstance(plan_rows, np.ndarray) or plan_rows.ndim != 2 or plan_rows.shape[1] != 5 \
+            or plan_rows.dtype.kind not in "iu":
+        raise InvalidArgumentError("plan_rows must be an integer array of shape (levels, 5) "
+                                   "(RefinementPlan.as_array())")
     current = np.array(points, dtype=np.float64, copy=True)
     for gl, gr, in_first, out_first, out_count in plan_rows.tolist():
         ext = extend_with_ghosts(current, gl, gr, ghost_mode)
@@ -85,7 +131,7 @@ def refine_open(
             j0 = q0 - s - ext_first
             j1 = q1 - s - ext_first
             if j0 < 0 or j1 >= ext.shape[0]:
-                raise ValueError("refinement plan reads outside the extended polygon")
+                raise InvalidArgumentError("refinement plan reads outside the extended polygon")
             i0 = arity * q0 + r - out_first
             out[i0 :: arity][: q1 - q0 + 1] += c * ext[j0 : j1 + 1]
         current = out
@@ -95,6 +141,8 @@ def refine_open(
 def run_plan(points: np.ndarray, coeffs: np.ndarray, start: int, plan: RefinementPlan,
              ghost_mode: int) -> np.ndarray:
     """Execute ``plan`` on a 2-D float64 array."""
+    if not isinstance(plan, RefinementPlan):
+        raise InvalidArgumentError(f"plan must be a RefinementPlan, got {type(plan).__name__}")
     levels = len(plan.sizes) - 1
     if plan.closed:
         return refine_closed(points, coeffs, start, plan.arity, levels)

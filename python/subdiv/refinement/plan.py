@@ -167,6 +167,9 @@ def make_plan(
     >>> make_plan(scheme("four-point", w="1/16").mask, 5, 2, closed=False).sizes
     (5, 9, 17)
     """
+    if not isinstance(mask, Mask):
+        raise InvalidArgumentError(f"make_plan takes a Mask, got {type(mask).__name__} (use "
+                                   "subdiv.core.convert.as_mask)")
     if isinstance(n, bool) or not isinstance(n, int | np.integer):
         raise InvalidArgumentError(f"n must be an integer point count, got {n!r}")
     if isinstance(levels, bool) or not isinstance(levels, int | np.integer) or levels < 0:

@@ -19,6 +19,7 @@ True
 
 from __future__ import annotations
 
+import functools
 import os
 import warnings
 from typing import Any, Literal
@@ -50,6 +51,7 @@ __all__ = [
     "MAX_TAPS",
     "InvalidArgumentError",
     "OutputBufferError",
+    "convergence_warning",
     "estimate_bytes",
     "refine",
     "rust_available",
@@ -252,6 +254,11 @@ def estimate_bytes(plan: RefinementPlan, columns: int, itemsize: int = 8,
     >>> estimate_bytes(plan, 2), estimate_bytes(plan, 2, fused=True)
     (384, 256)
     """
+    if not isinstance(plan, RefinementPlan):
+        raise InvalidArgumentError(f"plan must be a RefinementPlan, got {type(plan).__name__}")
+    for name, value in (("columns", columns), ("itemsize", itemsize)):
+        if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
+            raise InvalidArgumentError(f"{name} must be a positive integer, got {value!r}")
     last = plan.sizes[-1]
     if fused:
         return itemsize * columns * last
@@ -271,6 +278,37 @@ def extra_bytes(plan: RefinementPlan, return_parameters: bool) -> int:
     128
     """
     return 8 * plan.sizes[-1] if return_parameters else 0
+
+
+@functools.lru_cache(maxsize=512)
+def _convergence_warning(mask: Mask) -> str | None:
+    sums = mask.submask_sums()
+    values = [float(s) for s in sums]
+    if all(abs(v - 1.0) <= 1e-12 for v in values):
+        return None
+    text = ", ".join(str(s) if s.is_Rational else f"{float(s):.6g}" for s in sums)
+    if all(abs(v - values[0]) <= 1e-12 * max(1.0, abs(values[0])) for v in values) \
+            and values[0] != 0:
+        total = str(sums[0]) if sums[0].is_Rational else f"{values[0]:.6g}"
+        return (f"the mask is not normalised: its sub-mask sums are {text}, not 1 (divide the "
+                f"mask by {total}); refining with it does not converge")
+    return (f"the mask fails the sum rules: its sub-mask sums {text} are not all 1, so "
+            "refining with it does not converge to a continuous limit")
+
+
+def convergence_warning(scheme: Scheme | Mask | str) -> str | None:
+    """Why refining with this bound scheme cannot converge (the sub-mask sums are not all 1),
+    or None. Cached per mask; :func:`refine` issues it as a :class:`SubdivWarning`.
+
+    Examples
+    --------
+    >>> convergence_warning("[1, 4, 6, 4, 1]")
+    'the mask is not normalised: its sub-mask sums are 8, 8, not 1 (divide the mask by 8); \
+refining with it does not converge'
+    >>> convergence_warning("chaikin") is None
+    True
+    """
+    return _convergence_warning(as_mask(scheme))
 
 
 def check_memory_limit(limit: Any) -> int:
@@ -370,6 +408,12 @@ def refine(
         A coefficient beyond the dtype's range, or finite points whose refinement overflows
         the dtype (never returned as inf or NaN; ``out`` then holds unspecified values).
 
+    Warns
+    -----
+    SubdivWarning
+        The mask fails the sum rules or is not normalised (:func:`convergence_warning`):
+        the points are refined as asked, but the refinement has no limit.
+
     All checks happen before any work is done, except the overflow check, which happens
     after it (only where a bound on the mask's growth cannot exclude overflow).
 
@@ -393,6 +437,9 @@ def refine(
     check_memory_limit(memory_limit)
     mask = as_mask(scheme)
     check_kernel_caps(mask)
+    note = _convergence_warning(mask)
+    if note:
+        warnings.warn(note, SubdivWarning, stacklevel=2)
     arr = validate_points(points, kind)
     batched = arr.ndim == 3
     n = arr.shape[-2]

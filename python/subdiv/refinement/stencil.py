@@ -72,9 +72,23 @@ class StencilTable:
     """
 
     def __init__(self, indptr: Any, indices: Any, weights: Any, n: int) -> None:
-        self.indptr = np.ascontiguousarray(indptr, dtype=np.int64)
-        self.indices = np.ascontiguousarray(indices, dtype=np.int64)
-        self.weights = np.ascontiguousarray(weights, dtype=np.float64)
+        if isinstance(n, bool) or not isinstance(n, int | np.integer):
+            raise InvalidPointsError(f"n must be an integer column count, got {n!r}")
+        arrays = []
+        for name, values, kind in (("indptr", indptr, np.int64), ("indices", indices, np.int64),
+                                   ("weights", weights, np.float64)):
+            try:
+                if isinstance(values, str) or np.iscomplexobj(values):
+                    raise TypeError
+                raw = np.asarray(values)
+                if kind is np.int64 and raw.size and raw.dtype.kind not in "iu":
+                    raise TypeError
+                arrays.append(np.ascontiguousarray(raw, dtype=kind))
+            except (TypeError, ValueError, OverflowError):
+                raise InvalidPointsError(f"{name} must be an array of "
+                                         f"{'integers' if kind is np.int64 else 'numbers'}, "
+                                         f"got {values!r:.60}") from None
+        self.indptr, self.indices, self.weights = arrays
         self.n = int(n)
         ip, ix, w = self.indptr, self.indices, self.weights
         if self.n < 1:

@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from subdiv.core._checks import check_int, check_path
 from subdiv.surface.errors import MeshDependencyError, MeshError, NetError
 from subdiv.surface.nets import atomic_path
 from subdiv.surface.refine import pair, validate_net
@@ -81,7 +82,10 @@ def mesh_format(path: str | os.PathLike[str], given: str | None = None) -> str:
     >>> mesh_format("a.OBJ"), mesh_format("x", "stl"), mesh_format("t.gltf")
     ('obj', 'stl', 'glb')
     """
-    fmt = (given or Path(os.fspath(path)).suffix).lower().lstrip(".")
+    path = check_path(path, "path", MeshError)
+    if given is not None and not isinstance(given, str):
+        raise MeshError(f"the mesh format must be a name such as 'obj', got {given!r}")
+    fmt = (given or Path(path).suffix).lower().lstrip(".")
     fmt = "glb" if fmt == "gltf" else fmt
     if fmt not in MESH_FORMATS:
         raise MeshError(f"unknown mesh format {fmt or '(no suffix)'!r} for "
@@ -105,7 +109,9 @@ def grid_faces(shape: tuple[int, int], closed: Any = (False, False),
     """
     if kind not in FACE_KINDS:
         raise MeshError(f"unknown face kind {kind!r}; choose one of {', '.join(FACE_KINDS)}")
-    big_m, big_n = shape
+    if isinstance(shape, str) or not isinstance(shape, tuple | list) or len(shape) != 2:
+        raise NetError(f"shape must be a pair (M, N), got {shape!r}")
+    big_m, big_n = (check_int(k, "a grid size", lo=1, hi=10**8, error=NetError) for k in shape)
     cu, cv = pair(closed, "closed", (bool, np.bool_))
     rows = np.arange(big_m if cu and big_m > 2 else big_m - 1)
     cols = np.arange(big_n if cv and big_n > 2 else big_n - 1)
@@ -133,6 +139,10 @@ def vertex_normals(points: np.ndarray, closed: Any = (False, False)) -> np.ndarr
     >>> vertex_normals(plane)[4].tolist()
     [0.0, 0.0, 1.0]
     """
+    points = validate_net(points)
+    if points.ndim != 3 or points.shape[-1] != 3:
+        raise NetError(f"vertex normals need a grid of 3-D points (M, N, 3), got shape "
+                       f"{points.shape}")
     big_m, big_n, _ = points.shape
     flat = points.reshape(-1, 3)
     quads = grid_faces((big_m, big_n), closed, "quad")
@@ -204,6 +214,7 @@ def write_mesh(path: str | os.PathLike[str], points: Any, closed: Any = (False, 
     if grid.shape[-1] == 2:
         grid = np.concatenate([grid, np.zeros((*grid.shape[:2], 1))], axis=-1)
     big_m, big_n, _ = grid.shape
+    max_vertices = check_int(max_vertices, "max_vertices", lo=1, error=MeshError)
     if big_m * big_n > max_vertices:
         raise MeshError(f"a {big_m} x {big_n} grid has {big_m * big_n:,} vertices, more than "
                         f"the {max_vertices:,} allowed in one mesh file; use fewer levels")
@@ -211,7 +222,10 @@ def write_mesh(path: str | os.PathLike[str], points: Any, closed: Any = (False, 
     if normals is None:
         vn = vertex_normals(grid, closed)
     else:
-        vn = np.asarray(normals, dtype=np.float64)
+        try:
+            vn = np.asarray(normals, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise NetError(f"normals must be a numeric array, got {normals!r:.60}") from None
         if vn.shape != (big_m, big_n, 3) or not np.all(np.isfinite(vn)):
             raise NetError(f"normals must be a finite array of shape {(big_m, big_n, 3)}, got "
                            f"shape {vn.shape}")

@@ -31,6 +31,7 @@ from typing import Any
 
 import numpy as np
 
+from subdiv.core._checks import check_path, check_real
 from subdiv.core.atomic import open_output
 from subdiv.surface.errors import MeshError, NetError
 from subdiv.surface.refine import validate_net
@@ -51,7 +52,10 @@ def net_format(path: str | os.PathLike[str], given: str | None = None) -> str:
     >>> net_format("net.NPY"), net_format("grid.txt"), net_format("x", "csv")
     ('npy', 'csv', 'csv')
     """
-    fmt = (given or Path(os.fspath(path)).suffix).lower().lstrip(".")
+    path = check_path(path, "path", MeshError)
+    if given is not None and not isinstance(given, str):
+        raise MeshError(f"the net format must be a name such as 'npy', got {given!r}")
+    fmt = (given or Path(path).suffix).lower().lstrip(".")
     if fmt in ("txt", "tsv"):
         fmt = "csv"
     if fmt not in NET_FORMATS:
@@ -79,7 +83,7 @@ def read_net(path: str | os.PathLike[str], format: str | None = None) -> np.ndar
     [1.0, 1.0, 1.0]
     """
     fmt = net_format(path, format)
-    name = os.fspath(path)
+    name = check_path(path, "path", MeshError)
     try:
         size = os.path.getsize(name)
     except OSError as err:
@@ -172,7 +176,7 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[str]:
     >>> Path(target).read_text()
     'done'
     """
-    target = Path(os.fspath(path))
+    target = Path(check_path(path, "path", MeshError))
     if target.is_dir():
         raise MeshError(f"{os.fspath(path)!r} is a folder; give a file name")
     with tempfile.TemporaryDirectory(prefix="subdiv-") as scratch:
@@ -231,6 +235,10 @@ def torus_net(m: int = 8, n: int = 6, major: float = 2.0, minor: float = 0.8) ->
     if isinstance(m, bool) or isinstance(n, bool) or not (
             isinstance(m, int | np.integer) and isinstance(n, int | np.integer)) or min(m, n) < 3:
         raise NetError(f"a torus net needs integer m, n >= 3, got m={m!r}, n={n!r}")
+    if m * n > 10**7:
+        raise NetError(f"a {m} x {n} torus net has more than 10^7 points")
+    major = check_real(major, "major", positive=True, error=NetError)
+    minor = check_real(minor, "minor", positive=True, error=NetError)
     if not (np.isfinite(major) and np.isfinite(minor) and major > 0 and minor > 0):
         raise NetError(f"torus radii must be positive, got major={major!r}, minor={minor!r}")
     u = 2 * np.pi * np.arange(m) / m

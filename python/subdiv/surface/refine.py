@@ -57,6 +57,8 @@ def pair(value: Any, name: str, single: tuple[type, ...]) -> tuple[Any, Any]:
     >>> pair(True, "closed", (bool,)), pair((True, False), "closed", (bool,))
     ((True, True), (True, False))
     """
+    if not isinstance(single, tuple) or not all(isinstance(t, type) for t in single):
+        raise InvalidArgumentError(f"single must be a tuple of types, got {single!r}")
     if isinstance(value, single):
         return value, value
     if isinstance(value, Sequence) and not isinstance(value, str) and len(value) == 2:
@@ -166,11 +168,13 @@ def net_plans(masks: tuple[Mask, Mask], shape: tuple[int, int], levels: Any = 1,
     >>> pu.output_size, pv.output_size
     (17, 16)
     """
+    mu, mv = pair(masks, "masks", (Mask,))
+    su, sv = pair(shape, "shape", ())
     cu, cv = _check_closed(closed)
     lu, lv = _check_levels(levels)
     bu, bv = pair(boundary, "boundary", (str,))
-    return (make_plan(masks[0], shape[0], lu, closed=cu, boundary=bu),
-            make_plan(masks[1], shape[1], lv, closed=cv, boundary=bv))
+    return (make_plan(mu, su, lu, closed=cu, boundary=bu),
+            make_plan(mv, sv, lv, closed=cv, boundary=bv))
 
 
 def _check_out(out: Any, shape: tuple[int, ...], kind: np.dtype, net: np.ndarray) -> None:
