@@ -108,9 +108,15 @@ def test_limit_open_needs_two_points(tmp_path: Path) -> None:
 def test_derivatives_at_the_cap_draw(tmp_path: Path) -> None:
     pytest.importorskip("matplotlib")
     out = tmp_path / "pb.png"
-    result = run("plot", "chaikin", "--kind", "basis", "--derivatives", "4", "-o", str(out))
+    # chaikin is C^1 only (alpha = 2): without --force its higher derivatives are refused
+    # (issue 10); with it they are drawn, titled unproven
+    refused = run("plot", "chaikin", "--kind", "basis", "--derivatives", "4", "-o", str(out))
+    assert refused.exit_code == 2 and not out.exists()
+    result = run("plot", "chaikin", "--kind", "basis", "--derivatives", "4", "--force", "-o",
+                 str(out))
     # the cap is about a readable figure (one axes, five curves), not about smoothness
     assert result.exit_code == 0, result.output
+    assert "unproven" in result.output
     assert out.stat().st_size > 1000
 
 

@@ -226,7 +226,6 @@ def fractal_report(scheme: Scheme | Mask | str, points: Any, levels: int = 8,
     """
     mask = as_mask(scheme)
     label = label_of(scheme)
-    levels = check_int(levels, "levels", lo=1, hi=24, error=InvalidPointsError)
     closed = check_bool(closed, "closed", InvalidPointsError)
     P = validate_points(points)
     if P.ndim != 2:

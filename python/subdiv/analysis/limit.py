@@ -407,7 +407,9 @@ polygon there (boundary "interior"); use --boundary reflect or linear for values
         n, d = self.points.shape
         have = [k for k, a in (("tangents", self.tangents), ("curvature", self.curvature))
                 if a is not None]
-        return f"{n} limit points in {d}-D" + "".join(f", {k}" for k in have)
+        gaps = "".join(f"; {k} NaN (undetermined) at {list(v)}"
+                       for k, v in self.undetermined.items())
+        return f"{n} limit points in {d}-D" + "".join(f", {k}" for k in have) + gaps
 
     def _display_title(self) -> str:
         return "limit points" + ("" if self.tangents is None else ", tangents") + (

@@ -104,7 +104,7 @@ class Scheme(Display):
         coeffs = parse_mask(text, params) if isinstance(text, str) else list(text)
         if offset is None:
             offset = -((len(coeffs) - 1) // 2)
-        offset = check_int(offset, "offset", lo=-10**6, hi=10**6, error=SchemeError)
+        offset = check_int(offset, "offset", error=SchemeError)
         return cls(Mask(coeffs, start=offset, arity=arity, params=list(params)), **metadata)
 
     @classmethod
@@ -131,7 +131,7 @@ class Scheme(Display):
         (-2, 1)
         """
         params = check_names(params, "params", error=SchemeError)
-        offset = check_int(offset, "offset", lo=-10**6, hi=10**6, error=SchemeError)
+        offset = check_int(offset, "offset", error=SchemeError)
         arity, rules = parse_rules(check_text(text, "rules text", SchemeError), params)
         shifted = {r: {k + offset: c for k, c in rule.items()} for r, rule in rules.items()}
         return cls(Mask.from_rules(shifted, arity, params=list(params)), **metadata)

@@ -280,16 +280,22 @@ def extra_bytes(plan: RefinementPlan, return_parameters: bool) -> int:
     return 8 * plan.sizes[-1] if return_parameters else 0
 
 
+def _short(value: Any) -> str:
+    """A sub-mask sum as a person would read it: exact when short, else 6 digits."""
+    text = str(value) if value.is_Rational else f"{float(value):.6g}"
+    return text if len(text) <= 24 else f"{float(value):.6g}"
+
+
 @functools.lru_cache(maxsize=512)
 def _convergence_warning(mask: Mask) -> str | None:
     sums = mask.submask_sums()
     values = [float(s) for s in sums]
     if all(abs(v - 1.0) <= 1e-12 for v in values):
         return None
-    text = ", ".join(str(s) if s.is_Rational else f"{float(s):.6g}" for s in sums)
+    text = ", ".join(_short(s) for s in sums)
     if all(abs(v - values[0]) <= 1e-12 * max(1.0, abs(values[0])) for v in values) \
             and values[0] != 0:
-        total = str(sums[0]) if sums[0].is_Rational else f"{values[0]:.6g}"
+        total = _short(sums[0])
         return (f"the mask is not normalised: its sub-mask sums are {text}, not 1 (divide the "
                 f"mask by {total}); refining with it does not converge")
     return (f"the mask fails the sum rules: its sub-mask sums {text} are not all 1, so "
@@ -437,9 +443,6 @@ def refine(
     check_memory_limit(memory_limit)
     mask = as_mask(scheme)
     check_kernel_caps(mask)
-    note = _convergence_warning(mask)
-    if note:
-        warnings.warn(note, SubdivWarning, stacklevel=2)
     arr = validate_points(points, kind)
     batched = arr.ndim == 3
     n = arr.shape[-2]
@@ -449,6 +452,10 @@ def refine(
     shape = (b, plan.output_size, d) if batched else (plan.output_size, d)
     if out is not None:
         _check_out(out, shape, kind, arr)
+    mask.to_numpy()  # refuses coefficients beyond the float range (cached by the mask)
+    note = _convergence_warning(mask)  # after every check: a refused call only errors
+    if note:
+        warnings.warn(note, SubdivWarning, stacklevel=2)
     use_rust = backend == "rust" or (backend == "auto" and _kernel is not None)
     if use_rust and _kernel is None:
         raise SchemeError("the Rust kernel is not built; install subdiv with maturin")
