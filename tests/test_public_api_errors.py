@@ -52,6 +52,12 @@ def _square() -> np.ndarray:
     return np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.5, 1.5], [-0.5, 1.0]])
 
 
+def _table() -> Any:
+    from subdiv.core.display import Table
+
+    return Table([[1, 2]], ["a", "b"])
+
+
 def _identity(chunk: list[Any]) -> list[Any]:
     return chunk
 
@@ -184,6 +190,11 @@ def _overrides(tmp: Any) -> dict[str, dict[str, Any]]:
         "Mask.shift": {"k": 1},
         "Mask.sum_factor_multiplicity": {"limit": 4},
         "Scheme.bind": {"values": {}},
+        "subdiv.core.display.html_table": {"table": _table()},
+        "subdiv.core.display.text_table": {"table": _table()},
+        "subdiv.core.display.Table": {"rows": [[1, 2]], "header": ["a", "b"], "note": ""},
+        "subdiv.core.display.one_line": {"limit": 200},
+        "subdiv.analysis.report.analyze": {"lmax": 1},
         "subdiv.analysis.sweep.SweepStore": {"path": str(tmp / "sweep.jsonl"),
                                              "header": {"scheme": "chaikin"},
                                              "resume": False},

@@ -44,6 +44,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from subdiv.core.errors import InvalidArgumentError
+
 __all__ = ["DISPLAY_ROWS", "REPR_LIMIT", "Display", "Table", "cell_text", "html_table",
            "latex_math", "one_line", "pre_block", "text_table"]
 
@@ -109,6 +111,16 @@ def latex_math(expr: Any) -> str:
     return f"${expr}$"
 
 
+def _text(value: Any, name: str) -> None:
+    if not isinstance(value, str):
+        raise InvalidArgumentError(f"{name} must be text, got {type(value).__name__}")
+
+
+def _table(value: Any) -> None:
+    if not isinstance(value, Table):
+        raise InvalidArgumentError(f"expected a display Table, got {type(value).__name__}")
+
+
 def pre_block(text: str) -> str:
     """Escaped text in a styled ``<pre>`` block.
 
@@ -117,6 +129,7 @@ def pre_block(text: str) -> str:
     >>> pre_block("a < b")[-15:]
     '>a &lt; b</pre>'
     """
+    _text(text, "text")
     return f'<pre style="{_PRE}">{html.escape(text)}</pre>'
 
 
@@ -128,6 +141,7 @@ def html_table(table: Table) -> str:
     >>> "<th" in html_table(Table(rows=[(1, 2)], header=("x", "y")))
     True
     """
+    _table(table)
     out = [f'<table style="{_TABLE}">']
     if table.header:
         out.append("<thead><tr>" + "".join(
@@ -154,6 +168,7 @@ def text_table(table: Table) -> str:
     x  y
     1  2.5
     """
+    _table(table)
     rows = [list(table.header)] if table.header else []
     rows += [[cell_text(c) for c in row] for row in table.rows]
     widths = [max(len(r[i]) for r in rows if i < len(r)) for i in range(max(map(len, rows)))]
@@ -172,6 +187,9 @@ def one_line(text: str, limit: int = REPR_LIMIT) -> str:
     >>> one_line("a\\n  b", 10), one_line("x" * 12, 8)
     ('a b', 'xxxxx...')
     """
+    _text(text, "text")
+    if isinstance(limit, bool) or not isinstance(limit, int) or limit < 1:
+        raise InvalidArgumentError(f"limit must be a positive integer, got {limit!r}")
     flat = " ".join(text.split())
     return flat if len(flat) <= limit else flat[: limit - 3] + "..."
 
