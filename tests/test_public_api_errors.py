@@ -58,6 +58,25 @@ def _table() -> Any:
     return Table([[1, 2]], ["a", "b"])
 
 
+def _request() -> Any:
+    from subdiv.web.service import DesignRequest
+
+    return DesignRequest(scheme="chaikin", points=((0.0, 0.0), (1.0, 0.0), (1.0, 1.0),
+                                                   (0.0, 1.0)), levels=1, lmax=1)
+
+
+def _fit_basis() -> Any:
+    from subdiv.fit import limit_basis
+
+    return limit_basis("b-spline")
+
+
+def _decomposition() -> Any:
+    from subdiv.fit import decompose
+
+    return decompose("chaikin", subdiv.refine("chaikin", _square(), 1), 1)
+
+
 def _identity(chunk: list[Any]) -> list[Any]:
     return chunk
 
@@ -103,6 +122,10 @@ def _good_values(tmp: Any) -> dict[str, Any]:
         "allowed": ("csv",), "only": ["tws-uv-map"], "z": None, "factor": "1/2", "k": 1,
         "limit": 4, "other": Mask.from_text("[1, 1]"), "offset": None, "fused": False,
         "itemsize": 8, "plan": None, "net": _net(), "format": None, "faces": "triangle",
+        "data": _square(), "fine": _square(), "decomposition": None, "n_control": 4,
+        "smoothing": 0.0, "parameterization": "uniform",
+        "candidates": None, "method": "solve", "max_condition": 1e10, "request": _request(),
+        "body": '{"scheme": "chaikin"}', "bind": True,
         "normals": None, "max_vertices": 10_000, "kind": "quad", "scheduler": None,
         "progress": None, "on_result": None, "time_limit": None, "show_net": True,
         "title": None, "zoom": 1.0, "m": 4, "major": 2.0, "minor": 0.8, "ghost_mode": 0,
@@ -190,6 +213,21 @@ def _overrides(tmp: Any) -> dict[str, dict[str, Any]]:
         "Mask.shift": {"k": 1},
         "Mask.sum_factor_multiplicity": {"limit": 4},
         "Scheme.bind": {"values": {}},
+        "subdiv.fit.basis.design_matrix": {"basis": _fit_basis(), "n": 6,
+                                          "parameters": np.linspace(0.0, 5.0, 11)},
+        "subdiv.fit.least_squares.difference_matrix": {"n": 6, "order": 2},
+        "subdiv.fit.least_squares.parameters_for": {"data": _square(), "n_control": 4,
+                                                    "parameterization": "uniform"},
+        "subdiv.fit.interpolate.symbol_minimum": {"offsets": [-1, 0, 1],
+                                                  "weights": [1 / 6, 2 / 3, 1 / 6]},
+        "subdiv.fit.decompose.reconstruct": {"decomposition": _decomposition()},
+        "subdiv.fit.subdivide.reconstruct": {"decomposition": _decomposition()},
+        "subdiv.fit.least_squares.evaluate": {"control": _square(),
+                                         "parameters": np.linspace(0.0, 5.0, 11)},
+        "subdiv.web.service.sweep_point": {"line": subdiv.scheme("four-point"),
+                                           "name": "w", "value": "1/16"},
+        "subdiv.web.service.parse_request": {"body": '{"scheme": "chaikin"}'},
+        "subdiv.web.service.comb_permission": {"alpha_lower": 2.5},
         "subdiv.core.display.html_table": {"table": _table()},
         "subdiv.core.display.text_table": {"table": _table()},
         "subdiv.core.display.Table": {"rows": [[1, 2]], "header": ["a", "b"], "note": ""},
@@ -234,7 +272,7 @@ def _public_callables() -> list[tuple[str, Any]]:
     modules = ["subdiv", *sorted(
         m.name for m in walked
         if not any(part.startswith("_") for part in m.name.split("."))
-        and not m.name.startswith("subdiv.cli"))]
+        and not m.name.startswith(("subdiv.cli", "subdiv.web.app")))]
     found: dict[int, tuple[str, Any]] = {}
     for name in modules:
         module = importlib.import_module(name)

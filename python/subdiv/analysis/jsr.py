@@ -510,7 +510,11 @@ def joint_spectral_radius(matrices: Any, budget: JSRBudget | None = None,
         hint = tuple(check_int(e, "a hint index", error=JSRError) for e in hint)
         if not hint or len(hint) > 64 or min(hint) < 0 or max(hint) >= mats.shape[0]:
             hint = None  # a hint from another family: ignore rather than fail
-    return _jsr(mats, budget, start, deadline, hint)
+    try:
+        return _jsr(mats, budget, start, deadline, hint)
+    except np.linalg.LinAlgError as err:  # entries so large that LAPACK gives up
+        raise JSRError(f"the matrices cannot be analysed in floating point ({err}); "
+                       "their entries are too large or too small") from None
 
 
 def _jsr(mats: np.ndarray, budget: JSRBudget, start: float, deadline: float,

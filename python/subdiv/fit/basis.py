@@ -174,6 +174,22 @@ def design_matrix(basis: LimitBasis, parameters: np.ndarray, n: int, closed: boo
     >>> design_matrix(basis, np.array([0.0, 2.5]), 5, True, None).toarray().round(4).tolist()
     [[0.6667, 0.1667, 0.0, 0.0, 0.1667], [0.0, 0.0208, 0.4792, 0.4792, 0.0208]]
     """
+    from subdiv.core._checks import check_bool, check_int
+
+    from .errors import FitError
+
+    if not isinstance(basis, LimitBasis):
+        raise FitError(f"basis must be a LimitBasis (limit_basis(scheme)), got "
+                       f"{type(basis).__name__}")
+    n = check_int(n, "n", lo=1, hi=10**8, error=FitError)
+    closed = check_bool(closed, "closed", FitError)
+    try:
+        parameters = np.asarray(parameters, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise FitError(f"parameters must be real numbers, got {parameters!r:.60}") from None
+    if parameters.ndim != 1 or not np.all(np.isfinite(parameters)):
+        raise FitError(f"parameters must be a 1-D array of finite numbers, got shape "
+                       f"{parameters.shape}")
     t = np.asarray(parameters, dtype=np.float64)
     lo, hi = basis.support
     width = math.ceil(hi - lo) + 1

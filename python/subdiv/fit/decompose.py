@@ -266,6 +266,8 @@ def decompose(
     mode = check_boundary(closed, boundary)
     if isinstance(levels, bool) or not isinstance(levels, int | np.integer) or levels < 1:
         raise FitError(f"levels must be an integer >= 1, got {levels!r}")
+    if levels > 64:
+        raise FitError(f"levels must be at most 64, got {levels}")
     want_exact = is_exact_input(fine) if exact is None else bool(exact)
     label = scheme_label(scheme)
     current: Any = exact_data(fine, "fine") if want_exact else float_data(fine, "fine")

@@ -194,8 +194,20 @@ def symbol_minimum(offsets: Any, weights: Any, n: int | None = None) -> float:
     >>> round(symbol_minimum([-1, 0, 1], [1 / 6, 2 / 3, 1 / 6]), 12)  # B-spline: 1/3 at -1
     0.333333333333
     """
-    return _symbol_minimum(tuple(int(o) for o in offsets), tuple(float(x) for x in weights),
-                           n)
+    from subdiv.core._checks import check_int, check_real
+
+    if isinstance(offsets, str) or isinstance(weights, str) or not (
+            hasattr(offsets, "__iter__") and hasattr(weights, "__iter__")):
+        raise FitError("offsets and weights must be sequences of numbers")
+    offs = tuple(check_int(o, "an offset", lo=-10**6, hi=10**6, error=FitError)
+                 for o in offsets)
+    ws = tuple(check_real(x, "a weight", error=FitError) for x in weights)
+    if not offs or len(offs) != len(ws):
+        raise FitError(f"offsets and weights must be equally long and not empty, got "
+                       f"{len(offs)} and {len(ws)}")
+    if n is not None:
+        n = check_int(n, "n", lo=1, hi=10**8, error=FitError)
+    return _symbol_minimum(offs, ws, n)
 
 
 @functools.lru_cache(maxsize=256)

@@ -201,6 +201,11 @@ def parameters_for(data: np.ndarray, n_control: int, parameterization: Any,
     >>> parameters_for(pts, 3, "chord", closed=False)[0].tolist()
     [0.0, 0.6666666666666666, 2.0]
     """
+    from subdiv.core._checks import check_bool, check_int
+
+    data = float_data(data, "data")
+    n_control = check_int(n_control, "n_control", lo=1, hi=10**8, error=FitError)
+    closed = check_bool(closed, "closed", FitError)
     n = data.shape[0]
     span = float(n_control) if closed else float(n_control - 1)
     if isinstance(parameterization, str):
@@ -247,6 +252,11 @@ def difference_matrix(n: int, order: int, closed: bool) -> sp.csr_matrix:
     >>> difference_matrix(4, 2, closed=False).toarray().tolist()
     [[1.0, -2.0, 1.0, 0.0], [0.0, 1.0, -2.0, 1.0]]
     """
+    from subdiv.core._checks import check_bool, check_int
+
+    n = check_int(n, "n", lo=1, hi=10**8, error=FitError)
+    order = check_int(order, "order", lo=0, hi=n, error=FitError)
+    closed = check_bool(closed, "closed", FitError)
     coeffs = [(-1) ** (order - r) * math.comb(order, r) for r in range(order + 1)]
     rows_n = n if closed else n - order
     r = np.repeat(np.arange(rows_n), order + 1)
@@ -392,6 +402,9 @@ def least_squares(
     """
     smooth = _check_smoothing(smoothing)
     prob, _, k = _problem(scheme, data, n_control, order, parameterization, closed, boundary)
+    from subdiv.core._checks import check_real
+
+    max_condition = check_real(max_condition, "max_condition", lo=1.0, error=FitError)
     control, cond, _, _ = _solve(prob, smooth, max_condition)
     return _result(prob, control, smooth, k, cond, bool(closed),
                    None if closed else str(boundary), scheme_label(scheme))
@@ -409,7 +422,10 @@ def evaluate(scheme: Scheme | Mask | str, control: Any, parameters: Any, closed:
     """
     mode = check_boundary(closed, boundary)
     arr = float_data(control, "control")
-    t = np.atleast_1d(np.asarray(parameters, dtype=np.float64))
+    try:
+        t = np.atleast_1d(np.asarray(parameters, dtype=np.float64))
+    except (TypeError, ValueError):
+        raise FitDataError("parameters must be a 1-D array of finite numbers") from None
     if t.ndim != 1 or not np.all(np.isfinite(t)):
         raise FitDataError("parameters must be a 1-D array of finite numbers")
     n = arr.shape[0]
@@ -460,7 +476,13 @@ def gcv_smoothing(
         scale = float(prob.gram.diagonal().sum() / max(prob.penalty.diagonal().sum(), 1e-300))
         grid = scale * np.logspace(-8, 4, 25)
     else:
-        grid = np.array(candidates, dtype=np.float64).ravel()
+        try:
+            if isinstance(candidates, str) or np.iscomplexobj(candidates):
+                raise TypeError
+            grid = np.array(candidates, dtype=np.float64).ravel()
+        except (TypeError, ValueError):
+            raise FitError(f"candidates must be smoothing values >= 0, got "
+                           f"{candidates!r:.60}") from None
         if grid.size < 1 or not np.all(np.isfinite(grid)) or np.any(grid < 0):
             raise FitError("candidates must be finite smoothing values >= 0")
     label = scheme_label(scheme)

@@ -358,6 +358,12 @@ def _value_float(value: Any) -> float:
     return float(exact_value(value))
 
 
+def _check_request(request: Any) -> None:
+    if not isinstance(request, DesignRequest):
+        raise RequestError(f"expected a DesignRequest (parse_request(body)), got "
+                           f"{type(request).__name__}")
+
+
 def resolve(request: DesignRequest, bind: bool = True) -> tuple[Scheme, Scheme]:
     """``(family, scheme)``: the named or typed scheme, free and with ``params`` bound.
 
@@ -371,6 +377,7 @@ def resolve(request: DesignRequest, bind: bool = True) -> tuple[Scheme, Scheme]:
     >>> family.parameters, bound.label
     (('w',), 'four-point(w=1/16)')
     """
+    _check_request(request)
     if (request.scheme is None) == (request.mask is None):
         raise RequestError('give "scheme" (a catalogue name) or "mask" (text such as '
                            '"[1, 3, 3, 1]/4"), exactly one')
@@ -467,6 +474,7 @@ def stencil(request: DesignRequest) -> dict[str, Any]:
     >>> s["coefficients"], s["start"], s["arity"]
     (['1/4', '3/4', '3/4', '1/4'], -2, 2)
     """
+    _check_request(request)
     family, _ = resolve(request, bind=False)
     win = windows(family)
     given = dict(request.params)
@@ -544,6 +552,7 @@ def import_points(request: DesignRequest) -> dict[str, Any]:
     >>> import_points(parse_request({"text": "x,y\\n0,0\\n1,2\\n", "format": "csv"}))
     {'points': [[0.0, 0.0], [1.0, 2.0]]}
     """
+    _check_request(request)
     if request.text is None:
         raise RequestError('give the file text as "text" and its "format" (csv or json)')
     if request.format not in ("csv", "json"):
@@ -601,6 +610,9 @@ def comb_permission(alpha_lower: float | None) -> dict[str, Any]:
     >>> comb_permission(2.0)["allowed"], comb_permission(2.76)["allowed"]
     (False, True)
     """
+    if alpha_lower is not None and (isinstance(alpha_lower, bool)
+                                    or not isinstance(alpha_lower, int | float)):
+        raise RequestError(f"alpha_lower must be a number or None, got {alpha_lower!r}")
     if alpha_lower is not None and alpha_lower > 2:
         return {"allowed": True, "message": f"alpha >= {alpha_lower:.4g} > 2: the curvature "
                                             "is continuous"}
@@ -642,6 +654,7 @@ def analyze(request: DesignRequest) -> dict[str, Any]:
     ``"regularity": false`` leaves out the alpha part (the slower joint spectral radius),
     for a fast first answer; :func:`regularity` gives it.
     """
+    _check_request(request)
     _, scheme = resolve(request)
     lmax = check_lmax(request.lmax, scheme.arity)
     report = dict(_certified(scheme, lmax))
@@ -654,6 +667,7 @@ def analyze(request: DesignRequest) -> dict[str, Any]:
 
 def regularity(request: DesignRequest) -> dict[str, Any]:
     """alpha with bounds and the reproduction facts, as ``subdiv regularity --json``."""
+    _check_request(request)
     _, scheme = resolve(request)
     return _regularity(scheme)
 
@@ -688,15 +702,24 @@ def _sweep_family(request: DesignRequest) -> tuple[Scheme, str, tuple[float, flo
 
 def sweep_header(request: DesignRequest) -> tuple[dict[str, Any], Scheme, list[Any]]:
     """The first NDJSON line of an alpha(t) sweep, the family and the exact grid."""
+    _check_request(request)
     line, name, (lo, hi) = _sweep_family(request)
     grid = exact_grid(_window_text(lo), _window_text(hi), request.count)
     return ({"parameter": name, "window": [lo, hi], "count": request.count,
              "scheme": line.label}, line, grid)
 
 
-@functools.lru_cache(maxsize=4096)
 def sweep_point(line: Scheme, name: str, value: Any) -> dict[str, Any]:
     """One point of ``RegularitySweep.to_dict()["points"]`` (cached per exact value)."""
+    if not isinstance(line, Scheme) or not isinstance(name, str):
+        raise RequestError("sweep_point takes a Scheme and a parameter name")
+    if isinstance(value, list | dict | set | tuple | complex):
+        raise RequestError(f"a parameter value is one number or text, got {value!r}")
+    return _sweep_point(line, name, value)
+
+
+@functools.lru_cache(maxsize=4096)
+def _sweep_point(line: Scheme, name: str, value: Any) -> dict[str, Any]:
     res = regularity_sweep(line, name, [value], SWEEP_JSR_BUDGET, workers=1)
     return res.to_dict()["points"][0]
 
@@ -710,6 +733,7 @@ def _uv_map(line: Scheme, names: tuple[str, str], lmax: int, grid: tuple[int, in
 
 def uv_map(request: DesignRequest) -> dict[str, Any]:
     """The (u, v) C^k map of ``subdiv ranges --over u,v --json`` on the sweep window."""
+    _check_request(request)
     family, _ = resolve(request, bind=False)
     if len(request.over) != 2 or tuple(request.over) != tuple(family.parameters):
         raise ParameterError(f'a map needs "over" = {list(family.parameters)}, the two free '
