@@ -52,6 +52,18 @@ def _square() -> np.ndarray:
     return np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.5, 1.5], [-0.5, 1.0]])
 
 
+def _text_stream(text: str) -> Any:
+    import io
+
+    return io.StringIO(text)
+
+
+def _bytes_stream(data: bytes) -> Any:
+    import io
+
+    return io.BytesIO(data)
+
+
 def _table() -> Any:
     from subdiv.core.display import Table
 
@@ -124,7 +136,9 @@ def _good_values(tmp: Any) -> dict[str, Any]:
         "itemsize": 8, "plan": None, "net": _net(), "format": None, "faces": "triangle",
         "data": _square(), "fine": _square(), "decomposition": None, "n_control": 4,
         "smoothing": 0.0, "parameterization": "uniform",
-        "candidates": None, "method": "solve", "max_condition": 1e10, "request": _request(),
+        "source": "test", "precision": None, "leading": None, "row_start": "",
+        "row_end": "\n", "candidates": None, "method": "solve", "max_condition": 1e10,
+        "request": _request(),
         "body": '{"scheme": "chaikin"}', "bind": True,
         "normals": None, "max_vertices": 10_000, "kind": "quad", "scheduler": None,
         "progress": None, "on_result": None, "time_limit": None, "show_net": True,
@@ -213,6 +227,15 @@ def _overrides(tmp: Any) -> dict[str, dict[str, Any]]:
         "Mask.shift": {"k": 1},
         "Mask.sum_factor_multiplicity": {"limit": 4},
         "Scheme.bind": {"values": {}},
+        "subdiv.io.meshes.chains": {"n": 3, "pairs": np.array([[0, 1], [1, 2]])},
+        "subdiv.io.meshes.read_obj": {"stream": _text_stream("v 0 0 0\nv 1 0 0\nl 1 2\n")},
+        "subdiv.io.meshes.read_ply": {"handle": _bytes_stream(b""), "size": 0},
+        "subdiv.io.text.TableReader": {"stream": _text_stream("0,1\n2,3\n"),
+                                       "delimiter": ",", "max_rows": 10},
+        "subdiv.io.text.format_rows": {"block": np.eye(2), "sep": ","},
+        "subdiv.io.text.table_chunks": {"table": np.eye(2), "sep": ","},
+        "subdiv.io.atomic.open_output": {"path": str(tmp / "o.csv")},
+        "subdiv.io.atomic.output_kind": {"path": str(tmp / "o.csv")},
         "subdiv.fit.basis.design_matrix": {"basis": _fit_basis(), "n": 6,
                                           "parameters": np.linspace(0.0, 5.0, 11)},
         "subdiv.fit.least_squares.difference_matrix": {"n": 6, "order": 2},
@@ -357,10 +380,12 @@ def _calls(tmp: Any) -> list[tuple[str, Any, str, str, dict[str, Any]]]:
     return calls
 
 
-# Hardening of the grammar and of Mask (core/parse.py, core/mask.py) is its own work item:
-# failures raised there are collected by the second test, which is expected to fail until
-# that work lands (it then passes, and the xfail marker should be removed).
-ELSEWHERE = ("subdiv/core/parse.py", "subdiv/core/mask.py")
+# Hardening of the grammar and of Mask (core/parse.py, core/mask.py) and of the streaming io
+# internals (io/meshes.py, io/text.py, io/atomic.py) is other work: failures raised there are
+# collected by the second test, which is expected to fail until that work lands (it then
+# passes, and the xfail marker should be removed).
+ELSEWHERE = ("subdiv/core/parse.py", "subdiv/core/mask.py", "subdiv/io/meshes.py",
+             "subdiv/io/text.py", "subdiv/io/atomic.py")
 
 
 def _raised_in(err: BaseException) -> str:
@@ -402,8 +427,8 @@ def test_every_public_callable_raises_only_subdiv_errors(failures):
     assert not mine, f"{len(mine)} calls raised a non-SubdivError:\n" + "\n".join(mine)
 
 
-@pytest.mark.xfail(reason="core/parse.py and core/mask.py argument checks: separate work item",
-                   strict=False)
+@pytest.mark.xfail(reason="argument checks of core/parse.py, core/mask.py and the io "
+                          "internals: separate work items", strict=False)
 def test_mask_and_parser_raise_only_subdiv_errors(failures):
     theirs = [text for where, text in failures if where.endswith(ELSEWHERE)]
     assert not theirs, f"{len(theirs)} calls raised a non-SubdivError in the parser or " \

@@ -241,7 +241,7 @@ def register(main: click.Group) -> None:
         d = res.points.shape[1]
         axes = ["x", "y", "z"][:d] if d <= 3 else [f"x{i}" for i in range(d)]
         names = axes + ([f"d{a}" for a in axes] if res.tangents is not None else [])
-        write_points(output_path, table, columns=names)
+        write_points(output_path, table, columns=names, allow_nan=True)  # NaN: undetermined
         if output_path != "-":
             what = "points" if res.tangents is None else "points and tangents"
             click.echo(f"wrote {table.shape[0]} limit {what} ({scheme.label}) to "

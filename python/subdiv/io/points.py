@@ -563,6 +563,7 @@ def write_points(
     stdout: IO[Any] | None = None,
     precision: int | None = None,
     progress: Callable[[int, int], None] | None = None,
+    allow_nan: bool = False,
 ) -> None:
     """Write points in the format of the suffix (or ``fmt``); ``"-"`` is stdout.
 
@@ -584,6 +585,9 @@ def write_points(
     parameters : ndarray, optional
         CSV/TSV/JSON/.npz: the parameter of each point, written as an extra first
         column/key.
+    allow_nan : bool
+        Write NaN (as ``nan``) for values that are undetermined, e.g. limit tangents the
+        stencil cannot reach; infinities are refused either way.
     columns : list of str, optional
         CSV/TSV header names (default x, y, z or x0, x1, ...).
     precision : int, optional
@@ -643,7 +647,8 @@ def write_points(
         if parameters.shape[0] != points.shape[-2]:
             raise PointsFileError(f"{parameters.shape[0]} parameters for "
                                   f"{points.shape[-2]} points")
-    if not _all_finite(points) or (parameters is not None and not _all_finite(parameters)):
+    finite = _all_finite(points) or (allow_nan and not np.any(np.isinf(points)))
+    if not finite or (parameters is not None and not _all_finite(parameters)):
         raise InvalidPointsError(f"refusing to write NaN or infinite values to {target!r}; "
                                  "the result overflowed or the input was not finite")
     if kind in ("npy", "npz"):
