@@ -75,8 +75,6 @@ def _numeric(values: Any, name: str, ndims: tuple[int, ...] = (2, 3),
                                  f"{arr.shape}")
     if finite and not np.all(np.isfinite(arr)):
         raise InvalidPointsError(f"{name} contain NaN or infinite values")
-    if not finite and np.any(np.isinf(arr)):
-        raise InvalidPointsError(f"{name} contain infinite values")
     return arr
 
 __all__ = ["FORMATS", "READ_FORMATS", "WRITE_OVERHEAD_BYTES", "detect_format", "read_points",
