@@ -236,6 +236,8 @@ def _overrides(tmp: Any) -> dict[str, dict[str, Any]]:
         "subdiv.io.text.table_chunks": {"table": np.eye(2), "sep": ","},
         "subdiv.io.atomic.open_output": {"path": str(tmp / "o.csv")},
         "subdiv.io.atomic.output_kind": {"path": str(tmp / "o.csv")},
+        "subdiv.core.atomic.open_output": {"path": str(tmp / "o.csv")},
+        "subdiv.core.atomic.output_kind": {"path": str(tmp / "o.csv")},
         "subdiv.fit.basis.design_matrix": {"basis": _fit_basis(), "n": 6,
                                           "parameters": np.linspace(0.0, 5.0, 11)},
         "subdiv.fit.least_squares.difference_matrix": {"n": 6, "order": 2},
@@ -385,7 +387,7 @@ def _calls(tmp: Any) -> list[tuple[str, Any, str, str, dict[str, Any]]]:
 # collected by the second test, which is expected to fail until that work lands (it then
 # passes, and the xfail marker should be removed).
 ELSEWHERE = ("subdiv/core/parse.py", "subdiv/core/mask.py", "subdiv/io/meshes.py",
-             "subdiv/io/text.py", "subdiv/io/atomic.py")
+             "subdiv/io/text.py", "subdiv/io/atomic.py", "subdiv/core/atomic.py")
 
 
 def _raised_in(err: BaseException) -> str:

@@ -82,6 +82,8 @@ def output_kind(path: str | os.PathLike[str]) -> str:
     >>> output_kind("-"), output_kind("/dev/null"), output_kind("new-file.csv")
     ('stdout', 'direct', 'replace')
     """
+    if not isinstance(path, str | os.PathLike):
+        raise PointsFileError(f"an output is named by a file name, got {type(path).__name__}")
     target = os.fspath(path)
     if target == "-":
         return "stdout"
