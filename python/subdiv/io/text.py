@@ -75,8 +75,9 @@ def format_rows(block: np.ndarray, sep: str, row_start: str = "", row_end: str =
     b'[1.0, 0.5]'
     """
     block = np.ascontiguousarray(block, dtype=np.float64)
-    if _kernel_format_table is not None:
+    if _kernel_format_table is not None and not np.isnan(block).any():
         return _kernel_format_table(block, sep, row_start, row_end, precision)
+    # NaN (an undetermined value the caller chose to write, as "nan"): the kernel refuses it
     return _python_format_rows(block, sep, row_start, row_end, precision)
 
 

@@ -25,16 +25,16 @@ __all__ = ["extend_with_ghosts", "refine_closed", "refine_open", "run_plan"]
 
 
 def _array(values: Any, name: str, ndim: int) -> np.ndarray:
-    """A finite float array of ``ndim`` dimensions (the backend's contract; O(1) checks
-    besides the finiteness scan that :func:`subdiv.refine` has already made)."""
+    """A float array of ``ndim`` dimensions (the backend's contract; O(1) checks; finiteness
+    is :func:`subdiv.refine`'s, before and after the work)."""
     try:
         if isinstance(values, str) or np.iscomplexobj(values):
             raise TypeError
         arr = np.asarray(values, dtype=np.float64)
     except (TypeError, ValueError):
         raise InvalidPointsError(f"{name} must be a real array, got {values!r:.60}") from None
-    if arr.ndim != ndim or arr.size == 0 or not np.all(np.isfinite(arr)):
-        raise InvalidPointsError(f"{name} must be a non-empty finite {ndim}-D array, got "
+    if arr.ndim != ndim or arr.size == 0:  # finiteness: refine() checks it, and after
+        raise InvalidPointsError(f"{name} must be a non-empty {ndim}-D array, got "  # overflow
                                  f"shape {arr.shape}")
     return arr
 
