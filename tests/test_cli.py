@@ -23,8 +23,8 @@ def run(*args: str, input: str | None = None):
 def test_schemes_table_and_json() -> None:
     result = run("schemes")
     assert result.exit_code == 0
-    assert result.output.splitlines()[0].split()[:4] == ["name", "arity", "parameters",
-                                                         "citation"]
+    assert result.output.splitlines()[0].split()[:5] == ["name", "arity", "parameters",
+                                                         "default", "citation"]
     assert "wang-li-2018" in result.output
     rows = json.loads(run("schemes", "--json").output)
     assert {r["name"] for r in rows} >= {"wang-li-2018", "chaikin", "ternary-four-point"}
@@ -68,9 +68,14 @@ def test_refine_open_with_mask_and_stdout() -> None:
 
 
 def test_refine_from_stdin() -> None:
-    result = run("refine", "chaikin", "-i", "-", "-k", "1", input="0,0\n1,0\n1,1\n0,1\n")
+    # the square repeats its first point, so it is closed: 4 corners -> 8 points
+    result = run("refine", "chaikin", "-i", "-", "-k", "1",
+                 input="0,0\n1,0\n1,1\n0,1\n0,0\n")
     assert result.exit_code == 0
     assert len(result.output.strip().splitlines()) == 9
+    closed = run("refine", "chaikin", "-i", "-", "-k", "1", "--closed",
+                 input="0,0\n1,0\n1,1\n0,1\n")
+    assert closed.output == result.output
 
 
 def one_line_error(result) -> str:
@@ -88,7 +93,8 @@ def test_errors_are_one_line_and_write_nothing(tmp_path: Path) -> None:
     short.write_text("0,0\n1,1\n")
     cases = [
         (["refine", "wang-lee", "-i", str(EXAMPLES / "star.csv")], "did you mean"),
-        (["refine", "wang-li-2018", "-i", str(EXAMPLES / "star.csv")], "not bound"),
+        (["refine", "--mask", "[-w, 0, 1/2+w, 1, 1/2+w, 0, -w]", "--mask-params", "w",
+          "-i", str(EXAMPLES / "star.csv")], "not bound; give values with -p w="),
         (["refine", "wang-li-2018", "-p", "x=1", "-i", str(EXAMPLES / "star.csv")],
          "no parameter"),
         (["refine", "chaikin", "-i", str(nan)], "NaN"),
@@ -96,7 +102,8 @@ def test_errors_are_one_line_and_write_nothing(tmp_path: Path) -> None:
           "--boundary", "interior"], "too short"),
         (["refine", "chaikin", "-i", str(EXAMPLES / "star.csv"), "-k", "40"],
          "memory budget"),
-        (["refine", "--mask", "[1, x]", "-i", str(EXAMPLES / "star.csv")], "unknown name"),
+        (["refine", "--mask", "[1, x]", "-i", str(EXAMPLES / "star.csv")],
+         "add --mask-params x"),
         (["refine", "chaikin", "-i", str(tmp_path / "missing.csv")], "cannot read"),
         (["show", "wang-li-2018", "-p", "t=1/0"], "division by zero"),
         (["show", "wang-li-2018", "-p", "t=1/2", "-p", "t=1"], "given twice"),

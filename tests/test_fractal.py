@@ -12,7 +12,7 @@ import subdiv
 from subdiv.analysis.fractal import box_counting_dimension, fractal_report
 from subdiv.core.errors import InvalidPointsError
 
-STAR = np.loadtxt(subdiv.data_path("star.csv"), delimiter=",", skiprows=1)
+STAR = subdiv.data.load("star")[0]
 
 
 def koch(level: int) -> np.ndarray:

@@ -890,7 +890,7 @@ def _norm_ranges(mask: Mask, name: str, orders: Sequence[int], label: str) -> An
 
 
 def regularity_ranges(scheme: Scheme | Mask | str, parameter: str | None = None,
-                      window: tuple[Any, Any] = ("-1", "2.5"), points: int = 351,
+                      window: tuple[Any, Any] | None = None, points: int = 351,
                       orders: Sequence[int] = (0, 1, 2, 3), tol: float = BRACKET_TOL,
                       budget: JSRBudget | None = None, workers: int | None = None,
                       compare: bool = True, run: SweepRun | None = None
@@ -920,6 +920,10 @@ def regularity_ranges(scheme: Scheme | Mask | str, parameter: str | None = None,
                                  f"{list(mask.parameters) or 'none'}")
         parameter = mask.parameters[0]
     _check_parameter(mask, [parameter])
+    if window is None:  # the scheme's own window (catalogue entry or exact C^0 range)
+        from subdiv.analysis.windows import sweep_window
+
+        window = sweep_window(scheme, parameter)
     lo, hi = (_exact_number(w) for w in window)
     if not lo < hi:
         raise ParameterError(f"the window [{to_text(lo)}, {to_text(hi)}] is empty or "

@@ -24,13 +24,19 @@ from subdiv.analysis import ranges as _analysis_ranges
 from subdiv.analysis import symbols as _analysis_symbols
 from subdiv.analysis.limit import project_to_limit
 from subdiv.cli.options import (
+    DEFAULT_LEVELS,
+    LEVELS_HELP,
     _one_line_errors,
     _OneLineErrors,
     _polygon_end_options,
     _polygon_input_option,
     _scheme_options,
+    ends_word,
+    polygon_ends,
     progress_reporter,
+    resolve_member,
     resolve_scheme,
+    with_note,
 )
 from subdiv.core import catalog
 from subdiv.core.parse import to_text
@@ -63,13 +69,17 @@ def main() -> None:
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of a table.")
 @_one_line_errors
 def schemes_command(as_json: bool) -> None:
-    """List the catalogue: name, arity, parameters, citation."""
+    """List the catalogue: name, arity, parameters, default member, citation.
+
+    refine, plot and limit use the default member when no -p is given.
+    """
     rows = []
     for e in catalog.entries():
         built = e.make()
         params = [p for p, _ in e.parameters] or list(built.parameters)
         options = [f"{o.name}={o.default}" for o in e.options]
         rows.append({
+            "default": e.default_values(),
             "name": e.name,
             "arity": "any" if any(o.name == "arity" for o in e.options) else built.arity,
             "parameters": params + options,
@@ -80,8 +90,9 @@ def schemes_command(as_json: bool) -> None:
     if as_json:
         click.echo(json.dumps(rows, indent=2))
         return
-    header = ("name", "arity", "parameters", "citation")
+    header = ("name", "arity", "parameters", "default", "citation")
     table = [(r["name"], str(r["arity"]), ", ".join(r["parameters"]) or "-",
+              ", ".join(f"{k}={v}" for k, v in r["default"].items()) or "-",
               _short_citation(r["citation"])) for r in rows]
     widths = [max(len(h), *(len(t[i]) for t in table)) for i, h in enumerate(header)]
     click.echo("  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True)).rstrip())
@@ -155,8 +166,7 @@ def show_command(name: str | None, mask_text: str | None, params: tuple[str, ...
               metavar="FILE",
               help="Result file (.csv, .tsv, .json, .npy, .npz, .obj, .ply, .svg) or - "
                    "(stdout).")
-@click.option("-k", "--levels", type=int, default=5, show_default=True,
-              help="Refinement steps.")
+@click.option("-k", "--levels", type=int, default=DEFAULT_LEVELS, help=LEVELS_HELP)
 @_polygon_end_options
 @click.option("--format", "fmt", type=click.Choice(FORMATS), default=None,
               help="Output format (default: from the suffix; csv for stdout).")
@@ -166,39 +176,45 @@ def show_command(name: str | None, mask_text: str | None, params: tuple[str, ...
               help="Also write each point's parameter value (csv, tsv, json, npz).")
 @click.option("--precision", type=int, default=None, metavar="N",
               help="Significant digits in text output, as %.Ng (default: shortest exact).")
-@click.option("--memory-limit", type=float, default=None, metavar="MIB",
-              help="Refuse results larger than this many MiB (default 2048).")
+@click.option("--memory-limit", type=click.FloatRange(min=0, min_open=True), default=None,
+              metavar="MIB", help="Refuse results larger than this many MiB (default 2048).")
 @click.option("--backend", type=click.Choice(("auto", "numpy", "rust")), default="auto",
-              show_default=True)
+              show_default=True,
+              help="Refinement kernel: rust (compiled), numpy, or auto (rust when built).")
 @click.option("--to-limit", is_flag=True,
               help="Move the refined points onto the limit curve (limit stencils).")
 @_one_line_errors
 def refine_command(name: str | None, mask_text: str | None, params: tuple[str, ...],
                    offset: int | None, arity: int, mask_params: str | None,
-                   input_path: str, output_path: str, levels: int, is_open: bool,
+                   input_path: str, output_path: str, levels: int, is_open: bool | None,
                    boundary: str, fmt: str | None, input_format: str | None,
                    with_parameters: bool, precision: int | None, memory_limit: float | None,
                    backend: str, to_limit: bool) -> None:
-    """Refine a control polygon with a scheme and write the result."""
-    scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
-    points = read_points(input_path, input_format)
-    limit = None if memory_limit is None else int(memory_limit * 2**20)
+    """Refine a control polygon with a scheme and write the result.
+
+    Without -p a catalogue family uses its default member (say `subdiv schemes`).
+    """
+    scheme, note = resolve_member(name, mask_text, params, offset, arity, mask_params)
+    points, closed = polygon_ends(read_points(input_path, input_format), is_open)
+    limit = None if memory_limit is None else max(1, int(memory_limit * 2**20))
     limit = check_memory_limit(limit)
     if limit > WRITE_OVERHEAD_BYTES:
         limit -= WRITE_OVERHEAD_BYTES  # the budget covers the streamed write too
-    result = refine_points(scheme, points, levels=levels, closed=not is_open,
+    result = refine_points(scheme, points, levels=levels, closed=closed,
                            boundary=boundary, backend=backend,  # type: ignore[arg-type]
                            return_parameters=True, memory_limit=limit)
     refined, parameters = result
     if to_limit:
-        refined = project_to_limit(scheme, refined, levels, not is_open, boundary)
+        refined = project_to_limit(scheme, refined, levels, closed, boundary)
     with progress_reporter(f"writing {output_path}") as progress:
-        write_points(output_path, refined, fmt, control=points, closed=not is_open,
+        write_points(output_path, refined, fmt, control=points, closed=closed,
                      parameters=parameters if with_parameters else None, precision=precision,
                      progress=progress)
     if output_path != "-":
-        click.echo(f"wrote {refined.shape[-2]} points ({scheme.label}, {levels} levels) "
-                   f"to {output_path}", err=True)
+        click.echo(with_note(f"wrote {refined.shape[-2]} points ({scheme.label}, {levels} "
+                             f"levels, {ends_word(closed)}) to {output_path}", note), err=True)
+    elif note:
+        click.echo(f"note: {note}", err=True)
 
 
 
@@ -332,6 +348,7 @@ def ranges_command(name: str | None, mask_text: str | None, params: tuple[str, .
 
 # Commands defined in their own modules; they reuse the helpers above, so they are
 # registered after them.
+from subdiv.cli.data import register as _register_data  # noqa: E402
 from subdiv.cli.fit import register as _register_fit  # noqa: E402
 from subdiv.cli.plot import register as _register_plot  # noqa: E402
 from subdiv.cli.regularity import register as _register_regularity  # noqa: E402
@@ -345,6 +362,7 @@ _register_regularity(main)
 _register_surface(main)
 _register_fit(main)
 _register_serve(main)
+_register_data(main)
 
 if __name__ == "__main__":  # pragma: no cover
     main()

@@ -1,32 +1,131 @@
 """Options and error handling shared by every ``subdiv`` command.
 
-One place for the scheme options (NAME or ``--mask``), the polygon options, and the rule
-that every failure prints one line and exits 2, so each command module imports from here
-and none imports another.
+One place for the scheme options (NAME or ``--mask``), the polygon options, the catalogue's
+default members, the default sweep windows, and the rule that every failure prints one line
+and exits 2. Library errors are worded for Python callers (``scheme.bind(w=...)``,
+``memory_limit=``); :func:`cli_wording` is the one place that rewrites them into the flags
+that fix them (``-p w=...``, ``--memory-limit``, ``--mask-params w``, ``--over w``).
 
 Examples
 --------
 >>> resolve_scheme("four-point", None, ["w=1/16"], None, 2, None).label
 'four-point(w=1/16)'
+>>> scheme, note = resolve_member("four-point", None, [], None, 2, None)
+>>> scheme.label, note
+('four-point(w=1/16)', 'using the default w=1/16; -p w=... to change')
 """
 
 from __future__ import annotations
 
+import ast
 import contextlib
 import functools
+import os
+import re
 import sys
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from typing import Any, TypeVar
 
 import click
+import numpy as np
 
 from subdiv.core import catalog
-from subdiv.core.errors import ParameterError, SubdivError
-from subdiv.core.parse import parse_assignment
+from subdiv.core.errors import (
+    InvalidArgumentError,
+    MemoryBudgetError,
+    ParameterError,
+    ParseError,
+    PointsFileError,
+    SubdivError,
+    UnknownSchemeError,
+)
+from subdiv.core.parse import parse_assignment, to_text
 from subdiv.core.scheme import Scheme
+from subdiv.data import data_path, split_closing_point
 from subdiv.refinement.plan import BOUNDARY_MODES
 
 F = TypeVar("F", bound=Callable[..., Any])
+
+DEFAULT_LEVELS = 5
+"""Refinement steps of ``refine`` when ``-k`` is not given (Python's ``refine()``: 1)."""
+
+LEVELS_HELP = (f"Refinement steps [default: {DEFAULT_LEVELS}; the Python function "
+               "subdiv.refine() defaults to 1 step].")
+
+CLOSING_RULE = ("A polygon is closed when its last point repeats its first (the repeat is "
+                "dropped), otherwise open; --open/--closed override.")
+
+
+# error wording --------------------------------------------------------------------------
+
+def _flag_list(names: Iterable[str]) -> str:
+    return " ".join(f"-p {n}=..." for n in names)
+
+
+def _not_bound(match: re.Match[str], command: str) -> str:
+    try:
+        names = [str(n) for n in ast.literal_eval(match.group(1))]
+    except (ValueError, SyntaxError):
+        names = [n.strip(" '\"") for n in match.group(1).strip("[]").split(",")]
+    text = f"parameter(s) {', '.join(names)} not bound; give values with {_flag_list(names)}"
+    if command in ("regularity", "ranges"):
+        text += f", or sweep with --over {','.join(names)}"
+    elif command == "plot":
+        text += f", or draw a family with --family {names[0]}=V1,V2,..."
+    return text
+
+
+def _unknown_name(err: SubdivError, command: str, ctx_params: dict[str, Any]) -> str | None:
+    match = re.match(r"unknown name '([A-Za-z_][A-Za-z_0-9]*)'", str(err))
+    mask_text = ctx_params.get("mask_text") or ""
+    if match is None or match.group(1) not in mask_text:
+        return None
+    name = match.group(1)
+    declared = [p for p in (ctx_params.get("mask_params") or "").split(",") if p.strip()]
+    flag = ",".join([*declared, name])
+    return (f"--mask uses the name {name!r}, which is not declared: add --mask-params "
+            f"{flag} (column {getattr(err, 'column', 0)} of the mask text)")
+
+
+def cli_wording(err: SubdivError, command: str = "",
+                ctx_params: dict[str, Any] | None = None) -> str:
+    """The one-line message the command line prints for a library error.
+
+    Library messages that name a Python call or keyword are rewritten to the flag that
+    fixes them; every other message is printed as the library wrote it.
+
+    Examples
+    --------
+    >>> from subdiv.core.errors import ParameterError
+    >>> cli_wording(ParameterError("parameter(s) ['w'] are not bound; give values, e.g. "
+    ...                            "scheme.bind(w='1/2')"), "regularity")
+    'parameter(s) w not bound; give values with -p w=..., or sweep with --over w'
+    """
+    message = " ".join(str(err).split())
+    params = ctx_params or {}
+    bound = re.search(r"parameter\(s\) (\[[^\]]*\]) are not bound", message)
+    if isinstance(err, ParameterError) and bound:
+        return _not_bound(bound, command)
+    if isinstance(err, ParseError):
+        rewritten = _unknown_name(err, command, params)
+        if rewritten:
+            return rewritten
+    if isinstance(err, MemoryBudgetError):
+        message = message.replace("use fewer levels or raise memory_limit",
+                                  "use fewer levels (-k) or raise --memory-limit MIB")
+        message = message.replace("over the budget of", "over the --memory-limit of")
+    if isinstance(err, InvalidArgumentError) and message.startswith("memory_limit "):
+        message = "--memory-limit must be a positive number of MiB"
+    if isinstance(err, ParameterError) and message.startswith("give the parameter;"):
+        message = message.replace("give the parameter;", "give the parameter with --over NAME;")
+    if "give the window explicitly" in message:
+        message = message.replace("give the window explicitly",
+                                  "give the window with --grid LO:HI:N (regularity) or "
+                                  "--interval LO,HI (plot, ranges)")
+    if "pass force=True" in message or "force=True" in message:
+        message = message.replace("pass force=True", "pass --force").replace(
+            "force=True", "--force")
+    return message
 
 
 def _one_line_errors(func: F) -> F:
@@ -35,7 +134,9 @@ def _one_line_errors(func: F) -> F:
         try:
             return func(*args, **kwargs)
         except SubdivError as err:
-            message = " ".join(str(err).split())
+            ctx = click.get_current_context(silent=True)
+            command = ctx.info_name if ctx is not None and ctx.info_name else ""
+            message = cli_wording(err, command, kwargs)
             click.echo(f"error: {message}", err=True)
             sys.exit(2)
         except OSError as err:
@@ -44,6 +145,8 @@ def _one_line_errors(func: F) -> F:
 
     return wrapper  # type: ignore[return-value]
 
+
+# schemes --------------------------------------------------------------------------------
 
 def _parameter_values(pairs: Sequence[str]) -> dict[str, str]:
     values: dict[str, str] = {}
@@ -57,7 +160,10 @@ def _parameter_values(pairs: Sequence[str]) -> dict[str, str]:
 
 def resolve_scheme(name: str | None, mask_text: str | None, params: Sequence[str],
                    offset: int | None, arity: int, mask_params: str | None) -> Scheme:
-    """The scheme named on the command line (catalogue name or ``--mask``), bound."""
+    """The scheme named on the command line (catalogue name or ``--mask``), bound by ``-p``.
+
+    Parameters not given with ``-p`` stay symbolic (the analysis commands).
+    """
     values = _parameter_values(params)
     if (name is None) == (mask_text is None):
         raise click.UsageError("give a scheme NAME or --mask TEXT (exactly one)")
@@ -69,6 +175,66 @@ def resolve_scheme(name: str | None, mask_text: str | None, params: Sequence[str
         return scheme.bind(values) if values else scheme
     assert name is not None
     return catalog.scheme(name, **values)
+
+
+def resolve_member(name: str | None, mask_text: str | None, params: Sequence[str],
+                   offset: int | None, arity: int, mask_params: str | None,
+                   keep_free: Iterable[str] = ()) -> tuple[Scheme, str]:
+    """Like :func:`resolve_scheme`, then the catalogue's default member for what ``-p``
+    left free (``refine``, ``plot``, ``limit``).
+
+    Returns the scheme and a note for the command's output line, ``""`` when no default
+    was used. Parameters in ``keep_free`` (``plot --family t=...``, ``--over``) stay free;
+    a ``--mask`` scheme has no defaults.
+    """
+    scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
+    if name is None or not scheme.parameters:
+        return scheme, ""
+    try:
+        defaults = catalog.entry(name).default_values()
+    except UnknownSchemeError:  # pragma: no cover - resolve_scheme found it
+        return scheme, ""
+    keep = set(keep_free)
+    chosen = {k: v for k, v in defaults.items() if k in scheme.parameters and k not in keep}
+    if not chosen:
+        return scheme, ""
+    bound = scheme.bind(chosen)
+    given = ", ".join(f"{k}={v}" for k, v in chosen.items())
+    change = " ".join(f"-p {k}=..." for k in chosen)
+    return bound, f"using the default {given}; {change} to change"
+
+
+def with_note(line: str, note: str) -> str:
+    """An output line with the default-member note appended (``line; note``).
+
+    Examples
+    --------
+    >>> with_note("wrote a.png", "using the default w=1/16; -p w=... to change")
+    'wrote a.png (using the default w=1/16; -p w=... to change)'
+    """
+    return f"{line} ({note})" if note else line
+
+
+def sweep_grid_default(scheme: Scheme, parameter: str, points: int) -> str:
+    """``LO:HI:N`` for ``regularity --over`` from the scheme's window (exact text).
+
+    Examples
+    --------
+    >>> sweep_grid_default(catalog.scheme("four-point"), "w", 101)
+    '-1/4:1/4:101'
+    """
+    from subdiv.analysis.windows import sweep_window
+
+    lo, hi = sweep_window(scheme, parameter)
+    return f"{to_text(lo)}:{to_text(hi)}:{points}"
+
+
+def sweep_interval_default(scheme: Scheme, names: Sequence[str]) -> str:
+    """``LO,HI`` for ``plot --kind alpha/region``: the hull of the parameters' windows."""
+    from subdiv.analysis.windows import sweep_window
+
+    ends = [sweep_window(scheme, n) for n in names]
+    return f"{to_text(min(e[0] for e in ends))},{to_text(max(e[1] for e in ends))}"
 
 
 class _OneLineErrors(click.Group):
@@ -91,36 +257,101 @@ class _OneLineErrors(click.Group):
 
 
 def _scheme_options(func: F) -> F:
-    func = click.option("--mask-params", default=None,
-                        help="Comma-separated parameter names used in --mask text.")(func)
+    func = click.option("--mask-params", default=None, metavar="NAMES",
+                        help="Comma-separated parameter names used in --mask text, "
+                             "e.g. --mask-params w.")(func)
     func = click.option("--arity", type=int, default=2, show_default=True,
                         help="Arity of a --mask scheme.")(func)
     func = click.option("--offset", type=int, default=None,
                         help="Exponent of the first --mask coefficient (default: centred).")(
         func)
     func = click.option("-p", "--param", "params", multiple=True, metavar="NAME=VALUE",
-                        help="Bind a parameter, e.g. -p t=1/2 (exact) or -p w=0.05.")(func)
+                        help="Bind a parameter, e.g. -p t=1/2 (exact) or -p w=0.05. "
+                             "refine, plot and limit use the catalogue's default member "
+                             "for parameters not given (see `subdiv schemes`); the "
+                             "analysis commands keep them symbolic.")(func)
     func = click.option("--mask", "mask_text", default=None, metavar="TEXT",
                         help="A mask such as '[-1, 0, 9, 16, 9, 0, -1]/16'.")(func)
     return click.argument("name", required=False)(func)
 
 
+# polygons -------------------------------------------------------------------------------
+
+def shipped_or_path(ctx: click.Context | None, param: click.Parameter | None,
+                    value: str | None) -> str | None:
+    """Resolve ``-i``: an existing file, ``-``, or the name of a shipped polygon.
+
+    A file of that name wins; otherwise a bare name such as ``star`` or ``star.csv``
+    names the polygon shipped with subdiv (``subdiv data`` lists them).
+
+    Examples
+    --------
+    >>> shipped_or_path(None, None, "star").endswith("star.csv")
+    True
+    """
+    if value is None or value == "-" or os.path.exists(value):
+        return value
+    if any(c in value for c in (os.sep, "/", ":")):  # a path, or file.npz:NAME
+        return value
+    try:
+        return str(data_path(value))
+    except PointsFileError:
+        pass
+    raise click.BadParameter(
+        f"no file {value!r} and no shipped polygon of that name (`subdiv data` lists "
+        "them: " + ", ".join(p.rsplit(".", 1)[0] for p in _shipped()) + ")",
+        ctx=ctx, param=param)
+
+
+def _shipped() -> list[str]:
+    from subdiv.data import names
+
+    return names()
+
+
+INPUT_HELP = ("Control polygon: a .csv, .tsv, .json, .npy, .npz[:NAME], .obj or .ply file, - "
+              "for stdin, or the name of a shipped polygon such as star (`subdiv data` "
+              "lists them).")
+
+
 def _polygon_input_option(func: F) -> F:
     """``-i/--input``, the control polygon file, shared by ``refine`` and ``limit``."""
     return click.option("-i", "--input", "input_path", required=True, metavar="FILE",
-                        help="Control polygon (.csv, .tsv, .json, .npy, .npz[:NAME], .obj, .ply, "
-                             "or - for stdin).")(func)
+                        callback=shipped_or_path, help=INPUT_HELP)(func)
 
 
 def _polygon_end_options(func: F) -> F:
-    """``--open/--closed`` and ``--boundary``, shared by every command that refines."""
+    """``--open/--closed`` and ``--boundary``, shared by every command that reads a polygon."""
     func = click.option("--boundary", type=click.Choice(BOUNDARY_MODES), default="reflect",
                         show_default=True, help="End treatment of open polygons.")(func)
-    return click.option("--open/--closed", "is_open", default=False,
-                        help="Open or closed (periodic) polygon.  [default: closed]")(func)
+    return click.option("--open/--closed", "is_open", default=None,
+                        help="Open or closed (periodic) polygon. [default: from the data: "
+                             + CLOSING_RULE[0].lower() + CLOSING_RULE[1:] + "]")(func)
 
 
+def polygon_ends(points: np.ndarray, is_open: bool | None) -> tuple[np.ndarray, bool]:
+    """Apply the closing rule: ``(points, closed)`` for ``--open``/``--closed``/neither.
 
+    Without a flag the data decide (closed when the last point repeats the first, the
+    repeat dropped); ``--closed`` also drops such a repeat; ``--open`` keeps every point.
+
+    Examples
+    --------
+    >>> square = np.array([[0.0, 0], [1, 0], [1, 1], [0, 1], [0, 0]])
+    >>> [(len(p), c) for p, c in (polygon_ends(square, None), polygon_ends(square, True))]
+    [(4, True), (5, False)]
+    """
+    if is_open:
+        return points, False
+    trimmed, repeats = split_closing_point(points)
+    if is_open is None:
+        return trimmed, repeats
+    return trimmed, True
+
+
+def ends_word(closed: bool) -> str:
+    """``"closed"`` or ``"open"`` for output lines."""
+    return "closed" if closed else "open"
 
 @contextlib.contextmanager
 def progress_reporter(what: str, quiet: bool = False

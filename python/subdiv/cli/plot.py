@@ -43,16 +43,22 @@ def register(main: click.Group) -> None:
         _one_line_errors,
         _polygon_end_options,
         _scheme_options,
-        resolve_scheme,
+        polygon_ends,
+        resolve_member,
+        shipped_or_path,
+        with_note,
     )
 
     @main.command("plot")
     @_scheme_options
     @click.option("-i", "--input", "input_path", default=None, metavar="FILE",
-                  help="Control polygon (not needed for --kind basis).")
+                  callback=shipped_or_path,
+                  help="Control polygon file or shipped name such as star (not needed for "
+                       "--kind basis).")
     @click.option("-o", "--output", "output_path", required=True, metavar="FILE",
                   help="Image file: .png, .svg or .pdf.")
-    @click.option("-k", "--levels", type=int, default=6, show_default=True)
+    @click.option("-k", "--levels", type=int, default=6, show_default=True,
+                  help="Refinement steps for the drawn curve or basis function.")
     @_polygon_end_options
     @click.option("--kind", type=click.Choice(KINDS), default="curve", show_default=True,
                   help="curve, curvature against the parameter, curvature comb, or the "
@@ -63,16 +69,17 @@ def register(main: click.Group) -> None:
                   help="Draw one curve per value of a free parameter, e.g. t=0,1/2,1.")
     @click.option("--over", default=None, metavar="NAME[,NAME]",
                   help="--kind alpha: the parameter; --kind region: the two parameters.")
-    @click.option("--interval", default="-1,2.5", show_default=True, metavar="LO,HI",
-                  help="--kind alpha: parameter range; --kind region: the range of both.")
+    @click.option("--interval", default=None, metavar="LO,HI",
+                  help="--kind alpha: parameter range; --kind region: the range of both "
+                       "[default: the scheme's window, see `subdiv regularity --help`].")
     @click.option("--points", type=int, default=41, show_default=True,
                   help="--kind alpha / region: grid points per parameter.")
     @_one_line_errors
     def plot_command(name: str | None, mask_text: str | None, params: tuple[str, ...],
                      offset: int | None, arity: int, mask_params: str | None,
-                     input_path: str | None, output_path: str, levels: int, is_open: bool,
+                     input_path: str | None, output_path: str, levels: int, is_open: bool | None,
                      boundary: str, kind: str, derivatives: int, family: str | None,
-                     over: str | None, interval: str, points: int) -> None:
+                     over: str | None, interval: str | None, points: int) -> None:
         """Plot a curve, its curvature, the basic limit function, alpha over a parameter
         (``--kind alpha --over t``) or a (u, v) smoothness map (``--kind region``)."""
         _matplotlib()
@@ -87,10 +94,10 @@ def register(main: click.Group) -> None:
         )
         from subdiv.plotting.figures import save_figure
 
-        scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
+        free = [n.strip() for n in (over or "").split(",")] + [(family or "").split("=")[0]]
+        scheme, note = resolve_member(name, mask_text, params, offset, arity, mask_params, free)
         fig = Figure(figsize=(6, 5), layout="constrained")
         ax = fig.add_subplot()
-        closed = not is_open
         if kind == "basis":
             plot_basic_limit_function(scheme, levels=levels, derivatives=derivatives, ax=ax)
             ax.legend()
@@ -99,7 +106,7 @@ def register(main: click.Group) -> None:
         else:
             if input_path is None:
                 raise click.UsageError("give the control polygon with -i FILE")
-            points = read_points(input_path)
+            points, closed = polygon_ends(read_points(input_path), is_open)
             if family is not None:
                 pname, _, values = family.partition("=")
                 if not values:
@@ -115,13 +122,13 @@ def register(main: click.Group) -> None:
                                boundary=boundary, ax=ax, comb=kind == "comb")
         ax.set_title(scheme.label, fontsize=9)
         save_figure(fig, output_path)
-        click.echo(f"wrote {output_path}", err=True)
+        click.echo(with_note(f"wrote {output_path}", note), err=True)
 
     @main.command("figures")
     @click.option("--out", "out_dir", default="figures", show_default=True, metavar="DIR",
                   help="Folder for the images (created if missing).")
     @click.option("--format", "fmt", type=click.Choice(("png", "svg", "pdf")), default="png",
-                  show_default=True)
+                  show_default=True, help="Image format of the written files.")
     @click.option("--only", multiple=True, metavar="NAME", help="Just these figures.")
     @click.option("--list", "list_only", is_flag=True, help="List the figure names.")
     @_one_line_errors
@@ -140,8 +147,8 @@ def register(main: click.Group) -> None:
             click.echo(str(path))
 
 
-def _parameter_plot(scheme: Any, kind: str, over: str | None, interval: str, points: int,
-                    ax: Any, fig: Any) -> None:
+def _parameter_plot(scheme: Any, kind: str, over: str | None, interval: str | None,
+                    points: int, ax: Any, fig: Any) -> None:
     """alpha over one parameter, or the certified-order map over two."""
     import numpy as np
 
@@ -155,6 +162,9 @@ def _parameter_plot(scheme: Any, kind: str, over: str | None, interval: str, poi
         raise RangeError(f"--kind {kind} needs --over with {need} parameter name(s)")
     if not 3 <= points <= 2001:
         raise RangeError(f"--points must be between 3 and 2001, got {points}")
+    from subdiv.cli.options import sweep_interval_default
+
+    interval = interval or sweep_interval_default(scheme, names)
     ends = [p.strip() for p in interval.split(",")]
     if len(ends) != 2:
         raise RangeError(f"--interval must look like -1,2.5, got {interval!r}")

@@ -45,8 +45,7 @@ MAX_ORDER = 64
 """Largest k accepted by ``--orders`` (the k of C^k)."""
 
 
-def parse_grid(text: str | None, count: int = 1, default: str = "-1:2.5:351"
-               ) -> list[tuple[str, str, int]]:
+def parse_grid(text: str, count: int = 1) -> list[tuple[str, str, int]]:
     """Parse ``"lo:hi:n"`` (comma-separated, one per parameter).
 
     Examples
@@ -54,7 +53,7 @@ def parse_grid(text: str | None, count: int = 1, default: str = "-1:2.5:351"
     >>> parse_grid("-1:2.5:351")
     [('-1', '2.5', 351)]
     """
-    parts = [p.strip() for p in (text or ",".join([default] * count)).split(",")]
+    parts = [p.strip() for p in text.split(",")]
     if len(parts) != count:
         raise ParameterError(f"--grid needs {count} range(s) 'lo:hi:n', got {text!r}")
     out = []
@@ -113,10 +112,15 @@ def register(main: click.Group) -> None:
         _polygon_end_options,
         _polygon_input_option,
         _scheme_options,
+        ends_word,
+        polygon_ends,
         progress_reporter,
         quiet_option,
+        resolve_member,
         resolve_scheme,
+        sweep_grid_default,
         sweep_options,
+        with_note,
     )
     from subdiv.io.points import read_points, write_points
 
@@ -125,9 +129,12 @@ def register(main: click.Group) -> None:
     @click.option("--over", default=None, metavar="NAME[,NAME]",
                   help="Sweep one parameter (true C^k intervals) or two (alpha grid).")
     @click.option("--grid", default=None, metavar="LO:HI:N[,LO:HI:N]",
-                  help="Grid per swept parameter [default: -1:2.5:351; 2D: 0:1:11].")
+                  help="Grid per swept parameter, exact ends [default: the scheme's "
+                       "window with 351 points; two parameters: 11 each]. The window is "
+                       "the catalogue entry's (`subdiv schemes --json`), or for --mask "
+                       "the exact L=1 C^0 range.")
     @click.option("--orders", default="0,1,2,3", show_default=True,
-                  help="The k of the C^k intervals.")
+                  help="Comma-separated k of the C^k intervals.")
     @click.option("--workers", type=click.IntRange(1, 1024), default=None,
                   help="Processes for the sweep [default: all cores].")
     @click.option("--max-time", type=float, default=None, metavar="SECONDS",
@@ -182,7 +189,7 @@ def register(main: click.Group) -> None:
             if not all(0 <= k <= MAX_ORDER for k in ks):
                 raise ParameterError(f"--orders must be integers 0..{MAX_ORDER} (the k of "
                                      f"C^k), got {orders!r}")
-            (lo, hi, n), = parse_grid(grid, 1)
+            (lo, hi, n), = parse_grid(grid or sweep_grid_default(scheme, names[0], 351), 1)
             with progress_reporter(f"alpha over {names[0]}", quiet) as progress:
                 res = regularity_ranges(scheme, names[0], (lo, hi), n, ks, budget=budget,
                                         run=sweep_run(progress))
@@ -190,7 +197,8 @@ def register(main: click.Group) -> None:
             return
         if len(names) != 2:
             raise ParameterError(f"--over takes one or two parameter names, got {over!r}")
-        spec = parse_grid(grid, 2, default="0:1:11")
+        spec = parse_grid(grid or ",".join(sweep_grid_default(scheme, n, 11) for n in names),
+                          2)
         us, vs = (_grid_values(*s) for s in spec)
         with progress_reporter(f"alpha over {names[0]}, {names[1]}", quiet) as progress:
             res2 = regularity_grid(scheme, (names[0], names[1]), us, vs, budget,
@@ -221,17 +229,20 @@ def register(main: click.Group) -> None:
     @_one_line_errors
     def limit_command(name: str | None, mask_text: str | None, params: tuple[str, ...],
                       offset: int | None, arity: int, mask_params: str | None,
-                      input_path: str, output_path: str, is_open: bool, boundary: str,
-                      as_json: bool) -> None:
-        """Limit points and tangents at the control points (exact limit stencils)."""
+                      input_path: str, output_path: str, is_open: bool | None,
+                      boundary: str, as_json: bool) -> None:
+        """Limit points and tangents at the control points (exact limit stencils).
+
+        Without -p a catalogue family uses its default member (see `subdiv schemes`).
+        """
         from subdiv.analysis.limit import limit_points
 
-        scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
-        points = read_points(input_path)
-        if is_open and points.shape[-2] < 2:
-            raise BoundaryError(f"--open needs at least 2 control points, got "
+        scheme, note = resolve_member(name, mask_text, params, offset, arity, mask_params)
+        points, closed = polygon_ends(read_points(input_path), is_open)
+        if not closed and points.shape[-2] < 2:
+            raise BoundaryError(f"an open polygon needs at least 2 control points, got "
                                 f"{points.shape[-2]}; refine refuses the same polygon")
-        res = limit_points(scheme, points, closed=not is_open, boundary=boundary)
+        res = limit_points(scheme, points, closed=closed, boundary=boundary)
         if as_json:
             click.echo(json.dumps(res.to_dict(), indent=2))
             return
@@ -242,5 +253,7 @@ def register(main: click.Group) -> None:
         write_points(output_path, table, columns=names)
         if output_path != "-":
             what = "points" if res.tangents is None else "points and tangents"
-            click.echo(f"wrote {table.shape[0]} limit {what} ({scheme.label}) to "
-                       f"{output_path}", err=True)
+            click.echo(with_note(f"wrote {table.shape[0]} limit {what} ({scheme.label}, "
+                                 f"{ends_word(closed)}) to {output_path}", note), err=True)
+        elif note:
+            click.echo(f"note: {note}", err=True)

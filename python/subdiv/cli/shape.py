@@ -22,12 +22,18 @@ __all__ = ["register"]
 
 def register(main: click.Group) -> None:
     """Add ``subdiv shape`` to the command group."""
-    from subdiv.cli.options import _one_line_errors, _scheme_options, resolve_scheme
+    from subdiv.cli.options import (
+        _one_line_errors,
+        _scheme_options,
+        resolve_scheme,
+        shipped_or_path,
+    )
 
     @main.command("shape")
     @_scheme_options
     @click.option("-i", "--input", "input_path", required=True, metavar="FILE",
-                  help="Functional data: two columns x, f.")
+                  callback=shipped_or_path,
+                  help="Functional data: two columns x, f (a file or a shipped name).")
     @click.option("-k", "--levels", type=click.IntRange(min=1), default=6, show_default=True,
                   help="Levels for the verification by refinement.")
     @click.option("--exact", is_flag=True, help="Verify in exact rational arithmetic.")
@@ -37,7 +43,7 @@ def register(main: click.Group) -> None:
                        "determine; reflect/linear check the whole extent.")
     @click.option("--bounds", "with_bounds", is_flag=True,
                   help="Also estimate the largest preserved ratio bounds (slower).")
-    @click.option("--json", "as_json", is_flag=True)
+    @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
     @_one_line_errors
     def shape_command(name: str | None, mask_text: str | None, params: tuple[str, ...],
                       offset: int | None, arity: int, mask_params: str | None,

@@ -105,6 +105,37 @@ class CatalogueEntry:
     """Provenance caveats (e.g. rules reconstructed rather than read from the source)."""
     claims: tuple[tuple[str, int, str], ...] = field(default=())
     """Smoothness ranges the source states: (parameter, k, statement of the C^k range)."""
+    defaults: tuple[tuple[str, str], ...] = field(default=())
+    """The family's default member: an exact value for every parameter (docs/catalogue.md
+    says why each was chosen). ``refine``, ``plot`` and ``limit`` use it when no ``-p``
+    is given; the analysis commands keep the parameters symbolic."""
+    windows: tuple[tuple[str, str, str], ...] = field(default=())
+    """Sweep window (parameter, low, high), exact text: where ``regularity --over`` and
+    ``plot --kind alpha/region`` look when no ``--grid``/``--interval`` is given. It
+    contains the exact L=1 C^0 set (tests/test_catalog.py checks)."""
+
+    def default_values(self) -> dict[str, str]:
+        """The default member's parameter values, e.g. ``{"w": "1/16"}``.
+
+        Examples
+        --------
+        >>> entry("four-point").default_values()
+        {'w': '1/16'}
+        """
+        return dict(self.defaults)
+
+    def window(self, parameter: str) -> tuple[str, str] | None:
+        """The sweep window of one parameter as exact text, or None when none is stored.
+
+        Examples
+        --------
+        >>> entry("wang-li-2018").window("t")
+        ('-1', '5/2')
+        """
+        for name, lo, hi in self.windows:
+            if name == parameter:
+                return lo, hi
+        return None
 
     def make(self, **options: int) -> Scheme:
         """Build with integer options validated against their ranges."""
@@ -293,12 +324,16 @@ _ENTRIES: list[CatalogueEntry] = [
                 ("t", 1, "0 <= t < (3 + sqrt(89))/10"),
                 ("t", 2, "0 < t < (-1 + sqrt(33))/4"),
                 ("t", 3, "t = 1/2 and t = 1 only")),
+        defaults=(("t", "1/2"),),
+        windows=(("t", "-1", "5/2"),),
     ),
     CatalogueEntry(
         "tan-wang-shi-2017", lambda: _tan_wang_shi(), TAN_WANG_SHI_2017,
         "Five-point binary approximating scheme with two parameters u, v (rules (4))",
         aliases=("tan-wang-shi", "tws2017"),
         parameters=(("u", "first shape parameter"), ("v", "second shape parameter")),
+        defaults=(("u", "1"), ("v", "0")),
+        windows=(("u", "-11/5", "7/2"), ("v", "-11/10", "29/10")),
     ),
     CatalogueEntry(
         "tan-wang-shi-2017-four-point", lambda: _tan_wang_shi_four_point(), TAN_WANG_SHI_2017,
@@ -311,6 +346,8 @@ _ENTRIES: list[CatalogueEntry] = [
         aliases=("dlg", "dyn-levin-gregory", "4-point"),
         parameters=(("w", "tension; w=1/16 gives the Dubuc (cubic Lagrange) scheme"),),
         claims=(("w", 1, "0 < w < (sqrt(5) - 1)/8"),),
+        defaults=(("w", "1/16"),),
+        windows=(("w", "-1/4", "1/4"),),
     ),
     CatalogueEntry(
         "dubuc-deslauriers", _dubuc_deslauriers, DUBUC_1986,
@@ -346,6 +383,8 @@ _ENTRIES: list[CatalogueEntry] = [
         aliases=("weissman", "6-point"),
         parameters=(("w", "tension; w=3/256 gives the Deslauriers-Dubuc six-point scheme, "
                            "w=0 the Dubuc four-point scheme"),),
+        defaults=(("w", "3/256"),),
+        windows=(("w", "-5/48", "1/16"),),
     ),
     CatalogueEntry(
         "cao-tan-2013", lambda: _cao_tan(), CAO_TAN_2013,
@@ -357,6 +396,8 @@ _ENTRIES: list[CatalogueEntry] = [
         note="Cao & Tan's printed rules were not available; this is the one-parameter "
              "family u = 0 of Tan-Wang-Shi 2017 (4), which that paper states contains the "
              "Cao-Tan scheme as its case (u, v) = (0, 1). Only that special case is verified.",
+        defaults=(("v", "1"),),
+        windows=(("v", "-8/9", "8/3"),),
     ),
     CatalogueEntry(
         "ternary-four-point", lambda: _hids_ternary(), HIDS_2002,
@@ -364,6 +405,8 @@ _ENTRIES: list[CatalogueEntry] = [
         aliases=("hids", "ternary-4-point", "hassan-ivrissimitzis-dodgson-sabin"),
         parameters=(("mu", "tension; mu=1/27 gives the ternary Deslauriers-Dubuc scheme"),),
         claims=(("mu", 2, "1/15 < mu < 1/9"),),
+        defaults=(("mu", "1/11"),),
+        windows=(("mu", "-1", "1/2"),),
     ),
 ]
 

@@ -41,7 +41,7 @@ import sympy
 from subdiv.core.atomic import open_output
 from subdiv.core.catalog import scheme
 from subdiv.core.errors import PointsFileError
-from subdiv.data import data_path
+from subdiv.data import load
 from subdiv.plotting.curves import plot_curve, plot_family, plot_region, plot_regularity
 
 __all__ = ["FIGURES", "make_figures"]
@@ -50,7 +50,7 @@ FORMATS = ("png", "svg", "pdf")
 
 
 def _load(name: str) -> np.ndarray:
-    return np.loadtxt(data_path(name), delimiter=",", skiprows=1)
+    return load(name)[0]  # the closing repeat of a closed polygon removed
 
 
 def _figure(ncols: int = 1, nrows: int = 1, size: tuple[float, float] | None = None) -> Any:
