@@ -38,7 +38,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from fractions import Fraction
 from typing import Any
 
@@ -279,6 +279,28 @@ class BracketedInterval:
     levels: int
     checked_exactly: bool
     name: str = "t"
+    lo_exact: sympy.Expr | None = None
+    """A known exact value (an L = 1 end or a special value) inside the lower bracket."""
+    hi_exact: sympy.Expr | None = None
+    """A known exact value inside the upper bracket."""
+
+    def snapped(self, known: Sequence[sympy.Expr]) -> BracketedInterval:
+        """This interval with each end snapped to the one known exact value in its bracket.
+
+        Examples
+        --------
+        >>> b = BracketedInterval(-0.0937499994, -0.0937500004, 0.2, 0.2000000005, 2, False)
+        >>> str(b.snapped([sympy.Rational(-3, 32)])).split(" (")[0]
+        '-3/32 < t < 0.2000000000'
+        """
+        def inside(a: float, b: float) -> sympy.Expr | None:
+            lo, hi = min(a, b) - BRACKET, max(a, b) + BRACKET
+            hits = {k for k in known if lo <= float(k) <= hi}
+            return hits.pop() if len(hits) == 1 else None
+
+        edge_lo, edge_hi = self.lower_at_window_edge, self.upper_at_window_edge
+        return replace(self, lo_exact=None if edge_lo else inside(self.lo_inner, self.lo_outer),
+                       hi_exact=None if edge_hi else inside(self.hi_inner, self.hi_outer))
 
     @property
     def lower_at_window_edge(self) -> bool:
@@ -296,15 +318,21 @@ class BracketedInterval:
                 "upper_inner": self.hi_inner, "upper_outer": self.hi_outer,
                 "lower_at_window_edge": self.lower_at_window_edge,
                 "upper_at_window_edge": self.upper_at_window_edge,
-                "checked_exactly": self.checked_exactly}
+                "checked_exactly": self.checked_exactly,
+                "lower_exact": None if self.lo_exact is None else exact_text(self.lo_exact),
+                "upper_exact": None if self.hi_exact is None else exact_text(self.hi_exact)}
 
     def __str__(self) -> str:
         lo_mark = "*" if self.lower_at_window_edge else ""
         hi_mark = "*" if self.upper_at_window_edge else ""
         edge = ("; * = window edge, the set may continue beyond"
                 if lo_mark or hi_mark else "")
-        return (f"{self.lo_inner:.10f}{lo_mark} < {self.name} < {self.hi_inner:.10f}{hi_mark} "
-                f"(ends within {BRACKET:g}; L={self.levels}{edge})")
+        lo = f"{self.lo_inner:.10f}" if self.lo_exact is None else exact_text(self.lo_exact)
+        hi = f"{self.hi_inner:.10f}" if self.hi_exact is None else exact_text(self.hi_exact)
+        snap = ("; an exact end is a known value inside its bracket"
+                if self.lo_exact is not None or self.hi_exact is not None else "")
+        return (f"{lo}{lo_mark} < {self.name} < {hi}{hi_mark} "
+                f"(ends within {BRACKET:g}; L={self.levels}{edge}{snap})")
 
 
 def _batch_lstep_norms(base: np.ndarray, start: int, m: int, levels: int) -> np.ndarray:
@@ -455,6 +483,8 @@ class OrderRange:
             text = "; ".join(str(b).rsplit(" (", 1)[0] for b in ivs) or "empty in window"
             if any(b.lower_at_window_edge or b.upper_at_window_edge for b in ivs):
                 text += "  (* = scan window edge: the set may continue beyond)"
+            if any(b.lo_exact is not None or b.hi_exact is not None for b in ivs):
+                text += "  (exact ends: known exact values inside the sampled brackets)"
             lines.append(f"  L={lv} (sampled, ends within {BRACKET:g}): {text}")
         return "\n".join(lines)
 
@@ -596,6 +626,9 @@ def one_parameter_ranges(mask: Mask, parameter: str | None = None, lmax: int = D
         if n + 1 <= info.multiplicity:
             diff = difference_mask(mask, n + 1)
             exact_sets[n] = exact_l1_set(_pieces(diff, [sym]), m, name)
+    known = [e for sets in exact_sets.values() for i in sets for e in (i.lo, i.hi)
+             if e.is_finite] + [v for s in info.higher for k, v in s.values
+                                if k == name and v.is_number]
     if win is None:
         base = exact_sets.get(0, ())
         finite = [x for i in base for x in (_float(i.lo), _float(i.hi)) if math.isfinite(x)]
@@ -609,7 +642,8 @@ def one_parameter_ranges(mask: Mask, parameter: str | None = None, lmax: int = D
         if n in exact_sets:
             diff = difference_mask(mask, n + 1)
             f = _FloatNorm(diff, name, m)
-            levels = tuple((lv, _scan(f, lv, win, grid, name)) for lv in range(2, lmax + 1))
+            levels = tuple((lv, tuple(b.snapped(known) for b in _scan(f, lv, win, grid, name)))
+                           for lv in range(2, lmax + 1))
             orders.append(OrderRange(n, True, exact_sets[n], (), levels, name))
             continue
         points = []

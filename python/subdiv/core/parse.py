@@ -34,6 +34,7 @@ w + 1/2
 from __future__ import annotations
 
 import difflib
+import math
 import re
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
@@ -766,5 +767,16 @@ def to_text(expr: sympy.Expr) -> str:
     --------
     >>> to_text(sympy.Rational(9, 16) + 2 * sympy.Symbol("w"))
     '2*w + 9/16'
+    >>> to_text(sympy.Float(0.5, 17) * sympy.Symbol("t"))  # floats as Python prints them
+    '0.5*t'
     """
-    return sympy.sstr(expr).replace("**", "^")
+    return _TextPrinter().doprint(expr).replace("**", "^")
+
+
+class _TextPrinter(sympy.printing.str.StrPrinter):
+    """sympy's printer, with floats in Python's shortest form (``0.5``, not
+    ``0.50000000000000000``); a float is never exact, so nothing is claimed lost."""
+
+    def _print_Float(self, expr: sympy.Float) -> str:
+        value = float(expr)
+        return repr(value) if math.isfinite(value) else super()._print_Float(expr)

@@ -225,6 +225,9 @@ class Scheme(Display):
         >>> print(Scheme.from_mask("[1, 2, 1]/2").rules_text())
         P_{2i} = P_{i}
         P_{2i+1} = 1/2 P_{i} + 1/2 P_{i+1}
+        >>> print(Scheme.from_mask("[-w, 0, 1/2 + w, 1, 1/2 + w, 0, -w]",
+        ...                        params=["w"]).rules_text().splitlines()[1])
+        P_{2i+1} = -w P_{i-1} + (w + 1/2) P_{i} + (w + 1/2) P_{i+1} - w P_{i+2}
         """
         m = self.arity
         lines = []
@@ -239,13 +242,17 @@ class Scheme(Display):
                 elif coeff == -1:
                     terms.append(f"- {point}")
                 else:
-                    text = to_text(coeff)
-                    if coeff.is_number and coeff.is_negative:
-                        terms.append(f"- {to_text(-coeff)} {point}")
-                    elif isinstance(coeff, sympy.Add):
-                        terms.append(f"+ ({text}) {point}")
+                    # a leading minus becomes the term's sign: "- w P", never "+ -w P"
+                    # (a sum only when every term is negative: "- (3*w + 1/16) P")
+                    if isinstance(coeff, sympy.Add):
+                        negative = all(t.could_extract_minus_sign() for t in coeff.args)
                     else:
-                        terms.append(f"+ {text} {point}")
+                        negative = bool(coeff.could_extract_minus_sign())
+                    sign, size = ("-", -coeff) if negative else ("+", coeff)
+                    text = to_text(size)
+                    if isinstance(size, sympy.Add):
+                        text = f"({text})"
+                    terms.append(f"{sign} {text} {point}")
             rhs = " ".join(terms) if terms else "0"
             if rhs.startswith("+ "):
                 rhs = rhs[2:]
