@@ -122,3 +122,22 @@ def test_window_text_is_parsed_not_evaluated(capfd) -> None:
     assert ok.orders[0].exact[0].contains("1/2")
     with pytest.raises(SubdivError):
         ok.orders[0].exact[0].contains("exec('1')")
+
+
+def test_sampled_ends_snap_to_known_exact_values() -> None:
+    # issue 10 item 5: "-0.0937499994 < w" beside the exact L=1 end -3/32
+    from subdiv.core.scheme import Scheme
+
+    mine = Scheme.from_mask("[1/32 + w, 6/32 + 2*w, 15/32 - w, 20/32 - 4*w, 15/32 - w, "
+                            "6/32 + 2*w, 1/32 + w]", params=["w"])
+    r = one_parameter_ranges(mine.mask, "w", lmax=2, nmax=3)
+    (c2,) = r.orders[2].by_levels[0][1]
+    assert c2.lo_exact == sympy.Rational(-3, 32) and c2.hi_exact == sympy.Rational(5, 32)
+    assert c2.lo_outer <= -3 / 32 <= c2.lo_inner + 1e-9  # the exact end lies in the bracket
+    assert "-3/32 < w < 5/32" in str(r) and "0.09374999" not in str(r)
+    (c3,) = r.orders[3].by_levels[0][1]
+    assert c3.lo_exact == sympy.Rational(-1, 32) and c3.hi_exact is None  # 0.0699: no value
+    assert c3.to_dict()["lower_exact"] == "-1/32" and c3.to_dict()["upper_exact"] is None
+    wl = one_parameter_ranges(scheme("wang-li-2018").mask, "t", lmax=2, nmax=2)
+    (c2,) = wl.orders[2].by_levels[0][1]
+    assert c2.lo_exact == 0 and "0.0000000006" not in str(wl)

@@ -210,3 +210,16 @@ def test_fuzzed_text_raises_only_parse_errors(text: str) -> None:
 def test_arbitrary_unicode_raises_only_parse_errors(text: str) -> None:
     with contextlib.suppress(ParseError):
         parse_expression(text, ["w"])
+
+
+def test_to_text_prints_floats_shortest_and_round_trips() -> None:
+    import sympy
+
+    from subdiv.core.mask import exact_value
+    from subdiv.core.parse import parse_expression, to_text
+
+    for value in (0.5, 0.1, -0.015625, 1e-20, 123456789.123, 2.0**-60):
+        text = to_text(exact_value(value))
+        assert text == repr(value)
+        assert float(parse_expression(text)) == value
+    assert to_text(sympy.Float(0.1, 17) + sympy.Symbol("w")) == "w + 0.1"

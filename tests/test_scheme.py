@@ -51,3 +51,32 @@ def test_errors() -> None:
         Scheme(mask="[1, 1]")  # type: ignore[arg-type]
     with pytest.raises(ParseError):
         Scheme.from_mask("[1, x]")
+
+
+def test_rules_text_never_prints_plus_minus() -> None:
+    # issue 10 item 5: "+ -w P_{i+2}" became "- w P_{i+2}"
+    from subdiv.core.catalog import entries
+
+    for e in entries():
+        text = e.make().rules_text()
+        assert "+ -" not in text, e.name
+    four = Scheme.from_rules(
+        "P_{2i} = P_i, P_{2i+1} = -w P_{i-1} + (1/2 + w) P_i + (1/2 + w) P_{i+1} - w P_{i+2}",
+        params=["w"])
+    assert four.rules_text().splitlines()[1] == (
+        "P_{2i+1} = -w P_{i-1} + (w + 1/2) P_{i} + (w + 1/2) P_{i+1} - w P_{i+2}")
+    six = Scheme.from_mask("[w, 0, -1/16 - 3*w, 0, 9/16 + 2*w, 1, 9/16 + 2*w, 0, "
+                           "-1/16 - 3*w, 0, w]", params=["w"])
+    assert "- (3*w + 1/16) P_{i-1}" in six.rules_text()
+    # the printed rules parse back to the same scheme
+    assert Scheme.from_rules(four.rules_text().replace("\n", ", "), params=["w"]).mask == \
+        four.mask
+
+
+def test_float_parameters_print_as_python_prints_them() -> None:
+    from subdiv.core.catalog import scheme
+
+    bound = scheme("wang-li-2018").bind(t=0.5)
+    assert bound.label == "wang-li-2018(t=0.5)"
+    assert "-0.015625 P_{i-2}" in bound.rules_text()
+    assert "0000" not in str(bound)

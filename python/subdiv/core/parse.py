@@ -777,6 +777,6 @@ class _TextPrinter(sympy.printing.str.StrPrinter):
     """sympy's printer, with floats in Python's shortest form (``0.5``, not
     ``0.50000000000000000``); a float is never exact, so nothing is claimed lost."""
 
-    def _print_Float(self, expr: sympy.Float) -> str:
+    def _print_Float(self, expr: sympy.Float) -> str:  # noqa: N802 (sympy hook name)
         value = float(expr)
         return repr(value) if math.isfinite(value) else super()._print_Float(expr)
