@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Iterable
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -89,7 +90,7 @@ def wang_li_fig3() -> Any:
     for ax, t, tag in zip(axes[0], ("-1", "2.35"), "ab", strict=True):
         s = scheme("wang-li-2018", t=t)
         plot_curve(s, star, levels=6, ax=ax, linewidth=0.7)
-        report = fractal_report(s, star, levels=9)  # fine enough to count boxes
+        report = fractal_report(s, star)  # default 8 levels, as docs/papers.md quotes
         dim = f", box dim. {report.box.dimension:.2f}" if report.box else ""
         ax.set_title(f"({tag}) t = {t}: {report.verdict}{dim}", fontsize=8)
     return fig
@@ -150,14 +151,16 @@ def tws_fig4() -> Any:
 
 def wang_li_smoothness() -> Any:
     from subdiv.analysis.norms import certify
-    from subdiv.analysis.regularity import regularity_sweep
+    from subdiv.analysis.regularity import DEFAULT_SWEEP_BUDGET, regularity_sweep
 
     fig, axes = _figure(size=(7.5, 4.4))
     ax = axes[0, 0]
     family = scheme("wang-li-2018")
     ts = np.linspace(-1.0, 2.5, 71)
     values = [f"{t:.3f}" for t in ts]  # exact decimals: floats would break the sum rules
-    sweep = regularity_sweep(family, "t", values)
+    # no time limit: the caps on products and vertices decide, so the figure does not
+    # depend on how busy the machine is (tests/test_docs_figures.py compares renders)
+    sweep = regularity_sweep(family, "t", values, replace(DEFAULT_SWEEP_BUDGET, max_time=1e9))
     orders = []
     for value in values:
         cert = certify(family.bind(t=value).mask)
