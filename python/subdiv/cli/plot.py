@@ -58,7 +58,8 @@ def register(main: click.Group) -> None:
     @click.option("-o", "--output", "output_path", required=True, metavar="FILE",
                   help="Image file: .png, .svg or .pdf.")
     @click.option("-k", "--levels", type=int, default=6, show_default=True,
-                  help="Refinement steps for the drawn curve or basis function.")
+                  help="Refinement steps for the drawn curve or basis function (the "
+                       "Python plotting functions have their own defaults).")
     @_polygon_end_options
     @click.option("--kind", type=click.Choice(KINDS), default="curve", show_default=True,
                   help="curve, curvature against the parameter, curvature comb, or the "
