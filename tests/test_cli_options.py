@@ -274,3 +274,10 @@ def test_every_command_and_option_has_help() -> None:
 def test_version() -> None:
     assert run("--version").output == f"subdiv {subdiv.__version__}\n"
     assert subdiv.__version__ == "0.1.0"
+
+
+def test_plot_without_p_uses_the_default_and_says_so(tmp_path: Path) -> None:
+    pytest.importorskip("matplotlib")
+    result = run("plot", "four-point", "-i", "star", "-k", "3", "-o", str(tmp_path / "s.png"))
+    assert result.exit_code == 0, result.output
+    assert "using the default w=1/16; -p w=... to change" in result.output
