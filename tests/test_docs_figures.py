@@ -29,6 +29,17 @@ DOCS = Path(__file__).resolve().parents[1] / "docs"
 STALE_PIXELS = 5e-5
 
 
+def _surface_torus(path: Path) -> object:
+    from subdiv.plotting.surface import torus_figure
+
+    return torus_figure(path)  # saves at the dpi docs/make_surface_figures.py uses
+
+
+OTHER_FIGURES = {"surface-torus": _surface_torus}
+"""Committed figures made by ``python docs/make_surface_figures.py`` (the same function)."""
+ALL_FIGURES = {**FIGURES, **OTHER_FIGURES}
+
+
 @pytest.fixture(scope="module")
 def rendered(tmp_path_factory: pytest.TempPathFactory) -> dict[str, tuple[Path, list[str]]]:
     """Every figure drawn afresh (the code of ``subdiv figures``), with its axes' titles."""
@@ -38,23 +49,28 @@ def rendered(tmp_path_factory: pytest.TempPathFactory) -> dict[str, tuple[Path, 
         fig = draw()
         titles = [ax.get_title() for ax in fig.axes]
         out[name] = (save_figure(fig, folder / f"{name}.png"), titles)
+    for name, draw_into in OTHER_FIGURES.items():
+        fig = draw_into(folder / f"{name}.png")
+        out[name] = (folder / f"{name}.png", [ax.get_title() for ax in fig.axes])
     return out
 
 
 def test_every_figure_is_committed_and_nothing_else() -> None:
     committed = {p.stem for p in (DOCS / "figures").glob("*.png")}
-    assert committed == set(FIGURES)
+    assert committed == set(ALL_FIGURES)
 
 
-@pytest.mark.parametrize("name", list(FIGURES))
+@pytest.mark.parametrize("name", list(ALL_FIGURES))
 def test_committed_figure_is_not_stale(rendered: dict, name: str) -> None:
     fresh = matplotlib.image.imread(rendered[name][0])
     committed = matplotlib.image.imread(DOCS / "figures" / f"{name}.png")
-    assert fresh.shape == committed.shape, f"{name}: run `subdiv figures --out docs/figures`"
+    how = ("python docs/make_surface_figures.py" if name in OTHER_FIGURES
+           else "subdiv figures --out docs/figures")
+    assert fresh.shape == committed.shape, f"{name}: run `{how}`"
     differing = float((np.abs(fresh - committed).max(axis=-1) > 0.1).mean())
     assert differing <= STALE_PIXELS, (
         f"docs/figures/{name}.png is stale ({differing:.2e} of its pixels differ): "
-        "run `subdiv figures --out docs/figures`")
+        f"run `{how}`")
 
 
 def test_fig3_titles_show_the_numbers_docs_quote(rendered: dict) -> None:
