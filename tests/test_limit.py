@@ -106,7 +106,7 @@ def test_cli_limit_command(tmp_path) -> None:
     from subdiv.cli.main import main
 
     src = tmp_path / "square.csv"
-    src.write_text("0,0\n1,0\n1,1\n0,1\n")
+    src.write_text("0,0\n1,0\n1,1\n0,1\n0,0\n")  # closed: the last point repeats the first
     res = CliRunner().invoke(main, ["limit", "b-spline", "-i", str(src), "--json"])
     assert res.exit_code == 0, res.output
     import json
