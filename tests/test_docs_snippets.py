@@ -1,8 +1,9 @@
 """Every ```bash, ```sh and ```python block of README.md and docs/*.md runs as written.
 
-Shell blocks run with ``bash -e`` in an empty temporary folder (so they may only name data
-that ship with subdiv) with the test interpreter's ``bin`` folder first on the PATH, the
-way a reader runs them after installing. Only the setup commands in :data:`SETUP` are left
+Shell blocks run with ``bash -e`` in a temporary folder that holds only a link to the
+repository's ``benchmarks/`` scripts (so they may only name data that ship with subdiv),
+with the test interpreter's ``bin`` folder first on the PATH, the way a reader runs them
+from the root of a clone after installing. Only the setup commands in :data:`SETUP` are left
 out: installing is the test environment's job. A ``.venv/bin/`` prefix is dropped, since
 that folder is the one on the PATH. The Python blocks of one document run in order in one
 namespace (a reader's session), also in an empty temporary folder.
@@ -36,6 +37,7 @@ SETUP = (
 ALLOWED_SKIPS = {
     ("README.md", "the full benchmark runs"),
     ("guide.md", "renders all ten figures"),
+    ("sweeps.md", "the full benchmark run"),
 }
 """(document, start of the reason) of every skipped block."""
 
@@ -130,6 +132,7 @@ def test_shell_snippet_runs(snippet: Snippet, tmp_path: Path) -> None:
     if not (BIN / "subdiv").exists():
         pytest.skip("the subdiv command is not installed in this environment")
     script = shell_script(snippet.code)
+    (tmp_path / "benchmarks").symlink_to(ROOT / "benchmarks", target_is_directory=True)
     result = subprocess.run(["bash", "-e", "-o", "pipefail", "-c", script], cwd=tmp_path,
                             env=environment(), capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, f"{snippet.name}\n{script}\n{result.stderr[-2000:]}"

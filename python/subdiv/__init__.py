@@ -27,6 +27,7 @@ _PUBLIC: dict[str, tuple[str, str | None]] = {
     "fractal": ("subdiv.analysis.fractal", None),
     "shape": ("subdiv.analysis.shape", None),
     "surface": ("subdiv.surface", None),
+    "data": ("subdiv.data", None),
     "catalogue_entries": ("subdiv.core.catalog", "entries"),
     "scheme_names": ("subdiv.core.catalog", "names"),
     "scheme": ("subdiv.core.catalog", "scheme"),
@@ -79,7 +80,7 @@ def __dir__() -> list[str]:
 
 if TYPE_CHECKING:  # static checkers see the names the lazy loader gives
 
-    from subdiv import plotting
+    from subdiv import data, plotting
     from subdiv.analysis import fractal, shape
     from subdiv.analysis.jsr import JSRBudget, JSRResult, joint_spectral_radius
     from subdiv.analysis.limit import (
