@@ -240,7 +240,8 @@ def register(main: click.Group) -> None:
         scheme, note = resolve_member(name, mask_text, params, offset, arity, mask_params)
         points, closed = polygon_ends(read_points(input_path), is_open)
         if not closed and points.shape[-2] < 2:
-            raise BoundaryError(f"an open polygon needs at least 2 control points, got "
+            raise BoundaryError(f"an open polygon (--open, or a file whose last point does "
+                                f"not repeat its first) needs at least 2 control points, got "
                                 f"{points.shape[-2]}; refine refuses the same polygon")
         res = limit_points(scheme, points, closed=closed, boundary=boundary)
         if as_json:
