@@ -38,6 +38,7 @@ ALLOWED_SKIPS = {
     ("README.md", "the full benchmark runs"),
     ("guide.md", "renders all ten figures"),
     ("sweeps.md", "the full benchmark run"),
+    ("reliability-files.md", "fuzzing runs for 20 s to an hour"),
 }
 """(document, start of the reason) of every skipped block."""
 

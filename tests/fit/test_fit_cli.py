@@ -17,7 +17,10 @@ from subdiv.io.points import read_points
 
 
 def run(*args: str):
-    return CliRunner().invoke(main, list(args))
+    # these tests were written for closed data; the data files do not repeat their first
+    # point, so the closing rule would read them as open: say --closed unless --open
+    ends = [] if "--open" in args or "--closed" in args else ["--closed"]
+    return CliRunner().invoke(main, [*args, *ends])
 
 
 @pytest.fixture

@@ -44,15 +44,18 @@ def register(main: click.Group) -> None:
         _one_line_errors,
         _polygon_end_options,
         _scheme_options,
+        polygon_ends,
         resolve_scheme,
+        shipped_or_path,
     )
     from subdiv.io.points import FORMATS
 
     @main.command("fit")
     @_scheme_options
     @click.option("-i", "--input", "input_path", required=True, metavar="FILE",
-                  help="Data points (.csv, .tsv, .json, .npy, or - for stdin), read as by "
-                       "refine.")
+                  callback=shipped_or_path,
+                  help="Data points (.csv, .tsv, .json, .npy, - for stdin, or a shipped "
+                       "name such as star), read as by refine.")
     @click.option("-o", "--output", "output_path", required=True, metavar="FILE",
                   help="Control points to write (.csv, .tsv, .json, .npy, .svg, or -).")
     @click.option("--interpolate", "interpolate_flag", is_flag=True,
@@ -86,7 +89,7 @@ def register(main: click.Group) -> None:
                     offset: int | None, arity: int, mask_params: str | None,
                     input_path: str, output_path: str, interpolate_flag: bool,
                     n_control: int | None, smoothing: str, order: int,
-                    parameterization: str, lstsq: bool, exact: bool, is_open: bool,
+                    parameterization: str, lstsq: bool, exact: bool, is_open: bool | None,
                     boundary: str, fmt: str | None, input_format: str | None,
                     as_json: bool) -> None:
         """Fit control points to data: the limit curve through (or near) the points."""
@@ -109,12 +112,11 @@ def register(main: click.Group) -> None:
             raise click.UsageError("--lstsq and --exact apply to interpolation, not to "
                                    "--control N")
         scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
-        data = read_points(input_path, input_format)
+        data, closed = polygon_ends(read_points(input_path, input_format), is_open)
         if data.ndim != 2:
             from subdiv.fit.errors import FitDataError
 
             raise FitDataError(f"fit takes one curve of points (n, d), got shape {data.shape}")
-        closed = not is_open
         report: dict
         if n_control is None:
             result = interpolate(scheme, data, closed=closed, boundary=boundary,
