@@ -39,6 +39,7 @@ ALLOWED_SKIPS = {
     ("guide.md", "renders all ten figures"),
     ("sweeps.md", "the full benchmark run"),
     ("reliability-files.md", "fuzzing runs for 20 s to an hour"),
+    ("README.md", "starts a web server"),
 }
 """(document, start of the reason) of every skipped block."""
 

@@ -177,7 +177,7 @@ def test_d1_output_equal_to_input_replaced_only_after_success(tmp_path: Path) ->
     assert data.read_text() == before
     ok = _cli("refine", "chaikin", "-k", "1", "-i", str(data), "-o", str(data))
     assert ok.returncode == 0
-    assert len(read_points(data)) == 2 * len(read_points(STAR))
+    assert len(read_points(data)) == 2 * (len(read_points(STAR)) - 1)  # the closing repeat
     assert sorted(p.name for p in tmp_path.iterdir()) == ["in.csv"]
 
 

@@ -99,7 +99,7 @@ def test_refine_matches_the_library_and_the_cli(client, tmp_path):
     polygon = tmp_path / "p.csv"
     polygon.write_text("x,y\n" + "\n".join(f"{x},{y}" for x, y in STAR))
     printed = cli_json("refine", "four-point", "-p", "w=1/16", "-i", str(polygon), "-k", "4",
-                       "--format", "json", "--parameters")
+                       "--closed", "--format", "json", "--parameters")
     assert printed == {"points": body["points"], "parameters": body["parameters"]}
 
 
@@ -130,8 +130,8 @@ def test_refine_exports_the_cli_svg_and_csv(client, tmp_path):
                                                  "levels": 3, "format": fmt})
         assert reply.headers["content-type"].startswith(kind)
         out = tmp_path / f"c.{fmt}"
-        CliRunner().invoke(cli, ["refine", "chaikin", "-i", str(polygon), "-k", "3", "-o",
-                                 str(out)])
+        CliRunner().invoke(cli, ["refine", "chaikin", "-i", str(polygon), "-k", "3", "--closed",
+                                 "-o", str(out)])
         assert reply.text == out.read_text()
 
 

@@ -446,6 +446,7 @@ def scheme_list() -> list[dict[str, Any]]:
             "aliases": list(e.aliases),
             "citation": e.citation,
             "description": e.description,
+            "default": e.default_values(),
             "free": list(built.parameters),
             "notes": dict(e.parameters),
             "options": _options_of(e.name),
