@@ -40,6 +40,8 @@ ALLOWED_SKIPS = {
     ("sweeps.md", "the full benchmark run"),
     ("reliability-files.md", "fuzzing runs for 20 s to an hour"),
     ("README.md", "starts a web server"),
+    ("README.md", "the full file benchmark"),
+    ("reliability.md", "a ten-minute fuzzing run"),
 }
 """(document, start of the reason) of every skipped block."""
 
