@@ -382,10 +382,8 @@ def _calls(tmp: Any) -> list[tuple[str, Any, str, str, dict[str, Any]]]:
     return calls
 
 
-# Hardening of the grammar and of Mask (core/parse.py, core/mask.py) and of the streaming io
-# internals (io/meshes.py, io/text.py, io/atomic.py) is other work: failures raised there are
-# collected by the second test, which is expected to fail until that work lands (it then
-# passes, and the xfail marker should be removed).
+# Failures raised in the grammar, Mask and the file internals are reported by a second test
+# of their own, so a regression there names the layer it comes from.
 ELSEWHERE = ("subdiv/core/parse.py", "subdiv/core/mask.py", "subdiv/io/meshes.py",
              "subdiv/io/text.py", "subdiv/io/atomic.py", "subdiv/core/atomic.py")
 
@@ -429,8 +427,6 @@ def test_every_public_callable_raises_only_subdiv_errors(failures):
     assert not mine, f"{len(mine)} calls raised a non-SubdivError:\n" + "\n".join(mine)
 
 
-@pytest.mark.xfail(reason="argument checks of core/parse.py, core/mask.py and the io "
-                          "internals: separate work items", strict=False)
 def test_mask_and_parser_raise_only_subdiv_errors(failures):
     theirs = [text for where, text in failures if where.endswith(ELSEWHERE)]
     assert not theirs, f"{len(theirs)} calls raised a non-SubdivError in the parser or " \

@@ -37,6 +37,7 @@ import mpmath
 import numpy as np
 import sympy
 
+from subdiv.core._checks import check_int, check_names
 from subdiv.core.errors import MaskError, ParameterError, ParseError, WorkLimitError
 from subdiv.core.parse import (
     MAX_EXPANSION_TERMS,
@@ -211,6 +212,7 @@ def to_coefficient(value: Any, params: Sequence[str]) -> sympy.Expr:
     >>> to_coefficient("1/2 + w", ["w"])
     w + 1/2
     """
+    params = check_names(params, "params", error=MaskError)
     if isinstance(value, str):
         return _canonical(parse_expression(value, params))
     if isinstance(value, sympy.Expr):
@@ -259,6 +261,11 @@ class Mask:
     ) -> None:
         if isinstance(arity, bool) or not isinstance(arity, Integral) or arity < 2:
             raise MaskError(f"arity must be an integer >= 2, got {arity!r}")
+        if isinstance(coefficients, str | bytes) or not isinstance(coefficients, Iterable):
+            raise MaskError("coefficients must be a sequence of numbers or expressions, "
+                            f"got {type(coefficients).__name__}")
+        if params is not None:
+            params = check_names(params, "params", error=MaskError)
         if arity > MAX_MASK_ARITY:
             raise MaskError(f"arity {arity} is above the largest supported, {MAX_MASK_ARITY}")
         if isinstance(start, bool) or not isinstance(start, Integral):
@@ -318,6 +325,7 @@ class Mask:
         """
         from subdiv.core.parse import parse_mask
 
+        params = check_names(params, "params", error=MaskError)
         coeffs = parse_mask(text, params)
         if start is None:
             start = -((len(coeffs) - 1) // 2)
@@ -342,10 +350,18 @@ class Mask:
         """
         if isinstance(arity, bool) or not isinstance(arity, Integral) or arity < 2:
             raise MaskError(f"arity must be an integer >= 2, got {arity!r}")
+        if not isinstance(rules, Mapping):
+            raise MaskError("rules must map each residue r to {offset: coefficient}, got "
+                            f"{type(rules).__name__}")
+        if params is not None:
+            params = check_names(params, "params", error=MaskError)
         entries: dict[int, Any] = {}
         for r, rule in rules.items():
-            if not 0 <= r < arity:
-                raise MaskError(f"rule residue {r} is outside 0..{arity - 1}")
+            if isinstance(r, bool) or not isinstance(r, Integral) or not 0 <= r < arity:
+                raise MaskError(f"rule residue {r!r} is not an integer in 0..{arity - 1}")
+            if not isinstance(rule, Mapping):
+                raise MaskError(f"the rule for residue {r} must map offsets to "
+                                f"coefficients, got {type(rule).__name__}")
             for offset, coeff in rule.items():
                 if isinstance(offset, bool) or not isinstance(offset, Integral):
                     raise MaskError(f"rule offsets must be integers, got {offset!r}")
@@ -397,7 +413,7 @@ class Mask:
 
     def coefficient(self, exponent: int) -> sympy.Expr:
         """``a_exponent`` (zero outside the support)."""
-        i = exponent - self._start
+        i = check_int(exponent, "exponent", error=MaskError) - self._start
         if 0 <= i < len(self._coefficients):
             return self._coefficients[i]
         return sympy.Integer(0)
@@ -408,6 +424,8 @@ class Mask:
 
     def symbol(self, z: sympy.Symbol = Z) -> sympy.Expr:
         """The Laurent polynomial ``a(z)``."""
+        if not isinstance(z, sympy.Expr):
+            raise MaskError(f"z must be a sympy symbol or expression, got {type(z).__name__}")
         return sympy.Add(*[c * z**e for e, c in self.items()])
 
     def rules(self) -> dict[int, dict[int, sympy.Expr]]:
@@ -497,6 +515,7 @@ class Mask:
 
     def shift(self, k: int) -> Mask:
         """``z^k a(z)``: the same scheme with the fine indices shifted by k."""
+        k = check_int(k, "the shift k", error=MaskError)
         return Mask(self._coefficients, self._start + k, self._arity, self._parameters)
 
     def scale(self, factor: Value) -> Mask:
@@ -545,6 +564,7 @@ class Mask:
 
     def sum_factor_multiplicity(self, limit: int = 64) -> int:
         """Largest k with ``(1 + ... + z^{m-1})^k`` dividing ``a(z)`` identically."""
+        limit = check_int(limit, "limit", lo=0, error=MaskError)
         k, mask = 0, self
         while k < limit:
             try:
@@ -556,9 +576,12 @@ class Mask:
 
     def power_step(self, levels: int) -> Mask:
         """The ``levels``-step mask ``a(z) a(z^m) ... a(z^{m^{L-1}})`` of arity ``m^L``."""
-        if levels < 1:
-            raise MaskError(f"levels must be >= 1, got {levels}")
+        levels = check_int(levels, "levels", lo=1, hi=64, error=MaskError)
         m = self._arity
+        span = (len(self._coefficients) - 1) * (m**levels - 1) // (m - 1) + 1
+        if span > MAX_MASK_SPAN:
+            raise WorkLimitError(f"the {levels}-step mask would have {span} coefficients, "
+                                 f"more than {MAX_MASK_SPAN}; use fewer levels")
         result = self
         for level in range(1, levels):
             step = m**level
@@ -578,6 +601,9 @@ class Mask:
         >>> w4.subs(w="1/16").coefficients[0]
         -1/16
         """
+        if values is not None and not isinstance(values, Mapping):
+            raise ParameterError("values must be a mapping of parameter names to values, "
+                                 f"got {type(values).__name__}")
         given = dict(values or {})
         given.update(kwargs)
         unknown = sorted(set(given) - set(self._parameters))
@@ -603,6 +629,12 @@ class Mask:
 
     def to_numpy(self, dtype: Any = np.float64) -> np.ndarray:
         """Coefficients as a float array (all parameters must be bound)."""
+        try:
+            kind = np.dtype(dtype)
+        except TypeError:
+            kind = None
+        if kind is None or kind.name not in ("float64", "float32"):
+            raise MaskError(f"dtype must be float64 or float32, got {dtype!r}")
         self.require_bound()
         if "floats" not in self._memo:
             floats = np.array([_to_float(c, overflow=np.inf) for c in self._coefficients],

@@ -41,6 +41,7 @@ from dataclasses import dataclass
 
 import sympy
 
+from subdiv.core._checks import check_int, check_names
 from subdiv.core.errors import ParseError
 
 __all__ = [
@@ -193,6 +194,9 @@ def expansion_terms(expr: sympy.Basic, cap: int = MAX_EXPANSION_TERMS) -> int:
     >>> expansion_terms((a + b + c + d) ** 32) > MAX_EXPANSION_TERMS
     True
     """
+    if not isinstance(expr, sympy.Basic):
+        raise ParseError(f"expected a sympy expression, got {type(expr).__name__}")
+    cap = check_int(cap, "cap", lo=1, error=ParseError)
     terms: dict[sympy.Basic, int] = {}
     total = 0
     stack: list[tuple[sympy.Basic, bool]] = [(expr, False)]
@@ -241,6 +245,9 @@ def check_expansion(expr: sympy.Basic, what: str = "an expression",
     ...
     subdiv.core.errors.ParseError: expanding an expression would build more than 500 terms ...
     """
+    if not isinstance(expr, sympy.Basic):
+        raise ParseError(f"expected a sympy expression, got {type(expr).__name__}")
+    cap = check_int(cap, "cap", lo=1, error=ParseError)
     count = expansion_terms(expr, cap)
     if count > cap:
         raise ParseError(
@@ -275,6 +282,7 @@ class _Parser:
         self.pos = 0
         self.depth = 0
         self.symbols: dict[str, sympy.Symbol] = {}
+        params = check_names(params, "params", error=ParseError)
         for name in params:
             _validate_param_name(name)
             self.symbols[name] = sympy.Symbol(name)
@@ -512,7 +520,7 @@ def parse_assignment(text: str, params: Iterable[str] | None = None) -> tuple[st
         raise ParseError(f"{text!r} is not an assignment", text, 1, "name=value, e.g. t=1/2")
     if not _NAME_RE.fullmatch(name):
         raise ParseError(f"invalid parameter name {name!r}", text, 1, "a name such as t or w")
-    allowed = None if params is None else list(params)
+    allowed = None if params is None else list(check_names(params, "params", error=ParseError))
     if allowed is not None and name not in allowed:
         close = difflib.get_close_matches(name, allowed, n=3)
         hint = f"; did you mean {', '.join(close)}?" if close else ""

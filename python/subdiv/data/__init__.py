@@ -77,7 +77,11 @@ def split_closing_point(points: np.ndarray) -> tuple[np.ndarray, bool]:
     >>> split_closing_point(np.array([[0.0, 0], [1, 0], [0, 1]]))[1]
     False
     """
-    arr = np.asarray(points)
+    try:
+        arr = np.asarray(points, dtype=float)
+    except (TypeError, ValueError):
+        raise PointsFileError("points must be a numeric array of shape (n, d) or "
+                              f"(b, n, d), got {type(points).__name__}") from None
     if arr.ndim < 2 or arr.shape[-2] < 3:
         return arr, False
     if np.array_equal(arr[..., 0, :], arr[..., -1, :]):

@@ -40,7 +40,10 @@ import numpy as np
 from subdiv.core.errors import PointsFileError
 from subdiv.io.text import format_rows, rows_per_chunk
 
-__all__ = ["chains", "obj_chunks", "ply_chunks", "read_obj", "read_ply"]
+# Nothing here is public: these are the streaming internals of subdiv.io, called by
+# subdiv.io.points with arguments it has already checked. Users call subdiv.io.read_points
+# and subdiv.io.write_points, which refuse bad input with SubdivError subclasses.
+__all__: list[str] = []
 
 _PLY_TYPES = {
     "char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1", "short": "i2", "int16": "i2",

@@ -34,7 +34,10 @@ try:  # the compiled formatter; absent in a build without the Rust extension
 except ImportError:  # pragma: no cover - exercised by the fallback test via monkeypatch
     _kernel_format_table = None
 
-__all__ = ["CHUNK_BYTES", "TableReader", "check_precision", "format_rows", "table_chunks"]
+# Nothing here is public: these are the streaming internals of subdiv.io, called by
+# subdiv.io.points with arguments it has already checked. Users call subdiv.io.read_points
+# and subdiv.io.write_points, which refuse bad input with SubdivError subclasses.
+__all__: list[str] = []
 
 CHUNK_BYTES = 4 * 2**20
 """Target size of one formatted or parsed block of text (4 MiB)."""
