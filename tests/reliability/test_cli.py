@@ -127,3 +127,19 @@ def test_bad_memory_limit_environment_does_not_break_the_cli() -> None:
                           capture_output=True, text=True, env=env, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert "SUBDIV_MEMORY_LIMIT='abc'" in proc.stderr and "P_{2i}" in proc.stdout
+
+
+@pytest.mark.parametrize("args", [
+    ["refine", "b-spline", "-i", "star", "-o", "OUT", "--memory-limit", "nan"],
+    ["refine", "b-spline", "-i", "star", "-o", "OUT", "--memory-limit", "inf"],
+    ["regularity", "four-point", "-p", "w=1/16", "--max-time", "nan"],
+    ["regularity", "four-point", "--over", "w", "--time-limit", "inf"],
+])
+def test_non_finite_budgets_are_option_errors(args, tmp_path) -> None:
+    """E5: --memory-limit nan/inf was a traceback (ValueError/OverflowError)."""
+    out = tmp_path / "out.csv"
+    result = CliRunner().invoke(main, [str(out) if a == "OUT" else a for a in args])
+    assert result.exit_code == 2, result.output
+    assert "positive finite number" in result.output
+    assert len(result.output.strip().splitlines()) == 1
+    assert not out.exists()

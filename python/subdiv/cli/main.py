@@ -26,6 +26,7 @@ from subdiv.analysis.limit import project_to_limit
 from subdiv.cli.options import (
     DEFAULT_LEVELS,
     LEVELS_HELP,
+    PositiveFinite,
     _one_line_errors,
     _OneLineErrors,
     _polygon_end_options,
@@ -176,7 +177,7 @@ def show_command(name: str | None, mask_text: str | None, params: tuple[str, ...
               help="Also write each point's parameter value (csv, tsv, json, npz).")
 @click.option("--precision", type=int, default=None, metavar="N",
               help="Significant digits in text output, as %.Ng (default: shortest exact).")
-@click.option("--memory-limit", type=click.FloatRange(min=0, min_open=True), default=None,
+@click.option("--memory-limit", type=PositiveFinite(), default=None,
               metavar="MIB", help="Refuse results larger than this many MiB (default 2048).")
 @click.option("--backend", type=click.Choice(("auto", "numpy", "rust")), default="auto",
               show_default=True,

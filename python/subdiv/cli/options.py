@@ -20,6 +20,7 @@ from __future__ import annotations
 import ast
 import contextlib
 import functools
+import math
 import os
 import re
 import sys
@@ -246,6 +247,28 @@ def sweep_interval_default(scheme: Scheme, names: Sequence[str]) -> str:
     return f"{to_text(min(e[0] for e in ends))},{to_text(max(e[1] for e in ends))}"
 
 
+class PositiveFinite(click.ParamType):
+    """A number > 0 that is finite: ``nan`` and ``inf`` are refused as the option's error.
+
+    Examples
+    --------
+    >>> PositiveFinite().convert("2.5", None, None)
+    2.5
+    """
+
+    name = "number"
+
+    def convert(self, value: Any, param: click.Parameter | None,
+                ctx: click.Context | None) -> float:
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            self.fail(f"{value!r} is not a number", param, ctx)
+        if not math.isfinite(number) or number <= 0:
+            self.fail(f"{value!r} must be a positive finite number", param, ctx)
+        return number
+
+
 class _OneLineErrors(click.Group):
     """A command group whose usage errors, like library errors, print one line."""
 
@@ -405,7 +428,7 @@ def quiet_option(func: F) -> F:
 
 def sweep_options(func: F) -> F:
     """Where and how a parameter sweep runs: results file, resume, Dask, time limit."""
-    func = click.option("--time-limit", type=click.FloatRange(min=0, min_open=True),
+    func = click.option("--time-limit", type=PositiveFinite(),
                         default=None, metavar="SECONDS",
                         help="Stop the sweep after this long with what it finished "
                              "[default: 21600, 6 hours].")(func)

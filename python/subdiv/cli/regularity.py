@@ -108,6 +108,7 @@ def regularity_summary(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
 def register(main: click.Group) -> None:
     """Add the ``regularity`` and ``limit`` commands to the ``subdiv`` group."""
     from subdiv.cli.options import (
+        PositiveFinite,
         _one_line_errors,
         _polygon_end_options,
         _polygon_input_option,
@@ -137,7 +138,7 @@ def register(main: click.Group) -> None:
                   help="Comma-separated k of the C^k intervals.")
     @click.option("--workers", type=click.IntRange(1, 1024), default=None,
                   help="Processes for the sweep [default: all cores].")
-    @click.option("--max-time", type=float, default=None, metavar="SECONDS",
+    @click.option("--max-time", type=PositiveFinite(), default=None, metavar="SECONDS",
                   help="JSR time budget per point.")
     @click.option("--max-length", type=int, default=12, show_default=True,
                   help="Longest product in the JSR search.")
