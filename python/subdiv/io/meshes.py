@@ -45,6 +45,9 @@ from subdiv.io.text import format_rows, rows_per_chunk
 # and subdiv.io.write_points, which refuse bad input with SubdivError subclasses.
 __all__: list[str] = []
 
+MAX_OBJ_INDEX = 2**31
+"""Largest vertex index an OBJ polyline may name (a file cannot hold more vertices here)."""
+
 _PLY_TYPES = {
     "char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1", "short": "i2", "int16": "i2",
     "ushort": "u2", "uint16": "u2", "int": "i4", "int32": "i4", "uint": "u4", "uint32": "u4",
@@ -213,9 +216,9 @@ def read_obj(stream: IO[str], source: str) -> np.ndarray:
                     raise PointsFileError(f"{source}: line {lineno}: {field[:20]!r} is not a "
                                           "vertex index") from None
                 k = count + k if k < 0 else k - 1
-                if k < 0:
-                    raise PointsFileError(f"{source}: line {lineno}: index {field} refers to "
-                                          "no vertex (indices start at 1)")
+                if not 0 <= k < MAX_OBJ_INDEX:  # checked here: beyond int64 before _assemble
+                    raise PointsFileError(f"{source}: line {lineno}: index {field[:20]} "
+                                          "refers to no vertex (indices start at 1)")
                 index.append(k)
             pairs.extend(itertools.pairwise(index))
         elif keyword == "f":
