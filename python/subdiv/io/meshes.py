@@ -307,6 +307,10 @@ def read_ply(handle: IO[bytes], size: int, source: str) -> np.ndarray:
     """Polyline(s) of a PLY file of ``size`` bytes (see the module notes)."""
     fmt, elements = _ply_header(handle, source)
     names = [e[0] for e in elements]
+    for twice in ("vertex", "edge"):
+        if names.count(twice) > 1:
+            raise PointsFileError(f"{source}: PLY file has {names.count(twice)} {twice!r} "
+                                  "elements; expected one")
     if "vertex" not in names:
         raise PointsFileError(f"{source}: PLY file has no 'vertex' element")
     vertex_props = [p[0] for p in elements[names.index("vertex")][2]]
