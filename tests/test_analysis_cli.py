@@ -6,6 +6,7 @@ import json
 
 from click.testing import CliRunner
 
+from _terminal import run_on_a_terminal
 from subdiv.cli.main import main
 
 
@@ -62,3 +63,15 @@ def test_cli_errors_are_one_line() -> None:
                  ["analyze", "chaikin", "--lmax", "99"]):
         code, _, err = run(*args)
         assert code == 2 and err.startswith("error: ") and err.count("\n") == 1
+
+
+def test_ranges_progress_on_a_terminal_only() -> None:
+    args = ["ranges", "four-point", "--over", "w", "--lmax", "3", "--json"]
+    out, term = run_on_a_terminal(args)
+    assert "scans (n, L)" in term and "4/4" in term  # C^0 and C^1, each at L = 2 and 3
+    json.loads(out)
+    _, quiet = run_on_a_terminal([*args, "--quiet"])
+    assert "scans (n, L)" not in quiet
+    out, term = run_on_a_terminal(["ranges", "tan-wang-shi-2017", "--over", "u,v", "--lmax",
+                                   "2", "--grid", "5x4"])
+    assert "grid passes (n, L)" in term and "C^0" in out

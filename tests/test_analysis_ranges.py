@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 
+import numpy as np
 import pytest
 import sympy
 
@@ -141,3 +142,94 @@ def test_sampled_ends_snap_to_known_exact_values() -> None:
     wl = one_parameter_ranges(scheme("wang-li-2018").mask, "t", lmax=2, nmax=2)
     (c2,) = wl.orders[2].by_levels[0][1]
     assert c2.lo_exact == 0 and "0.0000000006" not in str(wl)
+
+
+def _naive_lstep_norm(coeffs: list[float], start: int, m: int, levels: int) -> float:
+    """Product of the dilated masks by direct convolution, class sums by a dictionary."""
+    acc = np.array(coeffs, dtype=float)
+    for level in range(1, levels):
+        dil = np.zeros((len(coeffs) - 1) * m**level + 1)
+        dil[::m**level] = coeffs
+        acc = np.convolve(acc, dil)
+    big = m**levels
+    first = start * (big - 1) // (m - 1)
+    sums: dict[int, float] = {}
+    for i, c in enumerate(acc):
+        sums[(first + i) % big] = sums.get((first + i) % big, 0.0) + abs(c)
+    return max(sums.values())
+
+
+@pytest.mark.parametrize(("m", "start", "levels"), [(2, -3, 4), (3, -2, 3), (4, 1, 2),
+                                                     (3, 0, 1)])
+def test_batched_norms_match_a_direct_computation_in_any_batch_size(
+        monkeypatch: pytest.MonkeyPatch, m: int, start: int, levels: int) -> None:
+    from subdiv.analysis import ranges
+
+    rng = np.random.default_rng(m * 100 + levels)
+    base = rng.normal(size=(9, 5))
+    want = [_naive_lstep_norm(list(row), start, m, levels) for row in base]
+    assert np.allclose(ranges._batch_lstep_norms(base, start, m, levels), want,
+                       rtol=1e-12, atol=1e-13)
+    batches: list[int] = []
+    rows = ranges._lstep_norm_rows
+
+    def counting(part: np.ndarray, *args: int) -> np.ndarray:
+        batches.append(part.shape[0])
+        return rows(part, *args)
+
+    monkeypatch.setattr(ranges, "NORM_WORKSPACE", 1)  # one row a batch
+    monkeypatch.setattr(ranges, "_lstep_norm_rows", counting)
+    assert np.allclose(ranges._batch_lstep_norms(base, start, m, levels), want,
+                       rtol=1e-12, atol=1e-13)
+    assert batches == [1] * 9
+
+
+def test_a_large_scan_is_cut_into_batches_within_the_workspace(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    from subdiv.analysis import ranges
+
+    seen: list[tuple[int, int]] = []
+    monkeypatch.setattr(ranges, "_lstep_norm_rows",
+                        lambda part, *a: (seen.append(part.shape), np.zeros(len(part)))[1])
+    # 10^5 ternary rows at L = 8 would need about 16 GB in one batch
+    ranges._batch_lstep_norms(np.zeros((100_000, 4)), -2, 3, 8)
+    width = 3 * (3**8 - 1) // 2 + 1
+    per_row = 8 * (1 << (width - 1).bit_length())
+    assert len(seen) > 1 and sum(r for r, _ in seen) == 100_000
+    assert max(r for r, _ in seen) * per_row <= ranges.NORM_WORKSPACE
+
+
+def test_exact_lstep_norm_on_integers_equals_fraction_arithmetic() -> None:
+    from fractions import Fraction
+
+    from subdiv.analysis.norms import lstep_norm_values
+
+    coeffs = [Fraction(-1, 16), Fraction(0), Fraction(9, 16), Fraction(1), Fraction(9, 16),
+              Fraction(0), Fraction(-1, 16)]
+    for levels in (1, 2, 3):
+        acc = list(coeffs)
+        for level in range(1, levels):  # the L-step mask in Fractions, term by term
+            out = [Fraction(0)] * (len(acc) + (len(coeffs) - 1) * 2**level)
+            for j, b in enumerate(coeffs):
+                for i, x in enumerate(acc):
+                    out[i + j * 2**level] += x * b
+            acc = out
+        big, first = 2**levels, -3 * (2**levels - 1)
+        sums = [Fraction(0)] * big
+        for i, c in enumerate(acc):
+            sums[(first + i) % big] += abs(c)
+        got = lstep_norm_values([c / 2 for c in coeffs], -3, 2, levels)
+        assert isinstance(got, Fraction) and got == max(sums) / 2**levels
+
+
+def test_range_progress_counts_every_scan() -> None:
+    calls: list[tuple[int, int]] = []
+    one_parameter_ranges(scheme("four-point").mask, "w", lmax=3,
+                         progress=lambda d, t: calls.append((d, t)))
+    assert calls == [(k, 4) for k in range(5)]  # C^0, C^1 at L = 2, 3
+    calls.clear()
+    two_parameter_regions(scheme("tan-wang-shi-2017").mask, lmax=2, grid=(4, 3),
+                          progress=lambda d, t: calls.append((d, t)))
+    assert calls[0][0] == 0 and calls[-1][0] == calls[-1][1] and len(calls) == calls[-1][1] + 1
+    with pytest.raises(RangeError, match="progress must be a function"):
+        one_parameter_ranges(scheme("four-point").mask, "w", lmax=2, progress=3)

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import json
 import os
-import pty
 import subprocess
 import sys
 from pathlib import Path
 
 from click.testing import CliRunner
 
+from _terminal import run_on_a_terminal
 from subdiv.cli.main import main
 
 SWEEP = ["regularity", "four-point", "--over", "w", "--grid", "0:0.125:5", "--orders", "1",
@@ -38,32 +38,11 @@ def test_results_file_resume_and_refusals(tmp_path: Path) -> None:
     assert bad.exit_code == 2 and "--time-limit" in bad.output
 
 
-def _run_on_a_terminal(args: list[str]) -> tuple[str, str]:
-    """Run the CLI with stderr on a pseudo-terminal; return (stdout, terminal text)."""
-    leader, follower = pty.openpty()
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path), "COLUMNS": "100"}
-    proc = subprocess.Popen([sys.executable, "-m", "subdiv", *args], stdout=subprocess.PIPE,
-                            stderr=follower, env=env)
-    os.close(follower)
-    chunks = []
-    while True:
-        try:
-            data = os.read(leader, 4096)
-        except OSError:
-            break
-        if not data:
-            break
-        chunks.append(data)
-    out = proc.communicate(timeout=300)[0].decode()
-    os.close(leader)
-    return out, b"".join(chunks).decode(errors="replace")
-
-
 def test_progress_is_drawn_on_a_terminal_and_nowhere_else() -> None:
-    out, term = _run_on_a_terminal([*SWEEP, "--json"])
+    out, term = run_on_a_terminal([*SWEEP, "--json"])
     assert "alpha over w" in term and "5/5" in term
     json.loads(out)  # stdout stays clean JSON
-    _, quiet = _run_on_a_terminal([*SWEEP, "--json", "--quiet"])
+    _, quiet = run_on_a_terminal([*SWEEP, "--json", "--quiet"])
     assert "alpha over w" not in quiet
     piped = subprocess.run([sys.executable, "-m", "subdiv", *SWEEP], capture_output=True,
                            text=True, timeout=300,

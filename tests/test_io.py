@@ -109,3 +109,41 @@ def test_column_names(tmp_path: Path) -> None:
     assert path.read_text().splitlines()[0] == "u,v"
     with pytest.raises(PointsFileError, match="column names"):
         write_points(path, P, columns=["u"])
+
+
+def test_npy_checked_while_written_matches_np_save_and_refuses_nan_late(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from subdiv.io import points as points_module
+
+    monkeypatch.setattr(points_module, "CHUNK_BYTES", 64)  # many chunks on a small array
+    pts = np.random.default_rng(3).normal(size=(100, 3))
+    for arr in (pts, pts.reshape(4, 25, 3), pts[:1]):
+        write_points(tmp_path / "ours.npy", arr)
+        np.save(tmp_path / "numpy.npy", arr)
+        assert (tmp_path / "ours.npy").read_bytes() == (tmp_path / "numpy.npy").read_bytes()
+    target = tmp_path / "old.npy"
+    target.write_bytes(b"the old output")
+    late = pts.copy()
+    late[-1, 2] = np.nan  # in the last chunk: several chunks are out before it is seen
+    with pytest.raises(InvalidPointsError, match="NaN or infinite"):
+        write_points(target, late)
+    assert target.read_bytes() == b"the old output"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["numpy.npy", "old.npy", "ours.npy"]
+    write_points(target, late, allow_nan=True)  # NaN allowed on request, inf never
+    assert np.isnan(np.load(target)[-1, 2])
+    late[-1, 2] = np.inf
+    with pytest.raises(InvalidPointsError):
+        write_points(target, late, allow_nan=True)
+
+
+def test_npy_to_a_stream_is_checked_before_anything_is_written(tmp_path: Path) -> None:
+    class Binary(io.BytesIO):
+        def isatty(self) -> bool:
+            return False
+
+    sink = Binary()
+    bad = np.zeros((10, 2))
+    bad[9, 1] = np.inf
+    with pytest.raises(InvalidPointsError):
+        write_points("-", bad, fmt="npy", stdout=sink)
+    assert sink.getvalue() == b""

@@ -21,6 +21,7 @@ Examples
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
@@ -98,15 +99,25 @@ def lstep_norm_values(coeffs: Sequence[Number], start: int, arity: int, levels: 
                             f"got {coeffs!r}")
     if any(isinstance(c, float | np.floating) and not np.isfinite(c) for c in coeffs):
         raise AnalysisError("coeffs must be finite")
-    acc = list(coeffs)
+    scale: int | None = None
+    values: list[Any] = list(coeffs)
+    if all(isinstance(c, Fraction | int | np.integer) for c in coeffs):
+        # Exact input: work on integers over one common denominator D (the L-step mask has
+        # denominator D^L), several times faster than Fraction arithmetic and still exact.
+        fracs = [Fraction(c) for c in coeffs]
+        scale = math.lcm(*(f.denominator for f in fracs))
+        values = [f.numerator * (scale // f.denominator) for f in fracs]
+    acc = list(values)
     for level in range(1, levels):
-        acc = _convolve_dilated(acc, coeffs, arity**level)
+        acc = _convolve_dilated(acc, values, arity**level)
     # start of b^[L] is start * (1 + m + ... + m^{L-1})
     big = arity**levels
     first = start * (big - 1) // (arity - 1)
     sums: list[Any] = [0] * big
     for i, c in enumerate(acc):
         sums[(first + i) % big] += abs(c)
+    if scale is not None:
+        return Fraction(max(sums), scale**levels)
     return max(sums)
 
 

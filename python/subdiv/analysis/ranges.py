@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from fractions import Fraction
 from typing import Any
@@ -48,7 +48,7 @@ import sympy
 from subdiv.analysis.errors import RangeError
 from subdiv.analysis.norms import DEFAULT_LMAX, check_lmax, lstep_norm, lstep_norm_values
 from subdiv.analysis.symbols import analyse_symbol, difference_mask, exact_text
-from subdiv.core._checks import check_int, check_names, check_text
+from subdiv.core._checks import check_callable, check_int, check_names, check_text
 from subdiv.core.convert import SchemeLike, as_mask, label_of
 from subdiv.core.display import Display, Table
 from subdiv.core.errors import SubdivError
@@ -73,6 +73,12 @@ BRACKET = 1e-9
 """Width to which L > 1 interval endpoints are bracketed."""
 GRID_POINTS = 1201
 """Default number of grid points for L > 1 scans."""
+NORM_WORKSPACE = 64 * 2**20
+"""Bytes of float workspace one batch of sampled L-step norms may use; larger batches are
+cut into rows (a 10^5-point ternary scan at L = 8 would otherwise need about 16 GB)."""
+
+Progress = Callable[[int, int], None]
+"""``progress(done, total)``: called as the scans of a range computation finish."""
 _PREC = 60
 
 
@@ -346,12 +352,26 @@ class BracketedInterval:
 
 
 def _batch_lstep_norms(base: np.ndarray, start: int, m: int, levels: int) -> np.ndarray:
-    """Float ``||((1/m) S)^L||_inf`` for many masks at once.
+    """Float ``||((1/m) S)^L||_inf`` for many masks at once, in row batches.
 
     ``base[k]`` holds the coefficients of mask k already divided by m, exponents from
     ``start``. The L-step mask is the product of the dilated masks (by FFT convolution);
-    the norm is the largest residue-class sum of absolute values.
+    the norm is the largest residue-class sum of absolute values. Rows are processed in
+    batches whose workspace stays within ``NORM_WORKSPACE``.
     """
+    taps = base.shape[1]
+    size = (taps - 1) * ((m**levels - 1) // (m - 1)) + 1
+    # per row: the padded FFT input, its spectrum (complex, half length) twice, the
+    # product's inverse and the residue table: about six float arrays of the FFT length
+    per_row = 6 * 8 * (1 << max(size - 1, 1).bit_length()) + 8 * m**levels
+    rows = max(1, NORM_WORKSPACE // per_row)
+    if base.shape[0] <= rows:
+        return _lstep_norm_rows(base, start, m, levels)
+    return np.concatenate([_lstep_norm_rows(base[i:i + rows], start, m, levels)
+                           for i in range(0, base.shape[0], rows)])
+
+
+def _lstep_norm_rows(base: np.ndarray, start: int, m: int, levels: int) -> np.ndarray:
     acc = base
     for level in range(1, levels):
         step = m**level
@@ -361,10 +381,14 @@ def _batch_lstep_norms(base: np.ndarray, start: int, m: int, levels: int) -> np.
         nfft = 1 << (size - 1).bit_length()
         acc = np.fft.irfft(np.fft.rfft(acc, nfft) * np.fft.rfft(dil, nfft), nfft)[:, :size]
     big = m**levels
-    first = start * (big - 1) // (m - 1)
-    res = (first + np.arange(acc.shape[1])) % big
-    sums = np.stack([np.abs(acc[:, res == r]).sum(axis=1) for r in range(big)], axis=1)
-    return sums.max(axis=1)
+    # Entry j has exponent first + j and lies in residue class (first + j) mod m^L: shifting
+    # by first mod m^L and padding to whole rows of m^L puts class r in column r, so one
+    # reshape and one sum give every class sum (a boolean mask per class was O(m^L * size)).
+    shift = (start * (big - 1) // (m - 1)) % big
+    width = -(-(shift + acc.shape[1]) // big) * big
+    padded = np.zeros((acc.shape[0], width))
+    np.abs(acc, out=padded[:, shift:shift + acc.shape[1]])
+    return padded.reshape(acc.shape[0], -1, big).sum(axis=1).max(axis=1)
 
 
 class _FloatNorm:
@@ -583,7 +607,8 @@ def _pieces(diff: Mask, gens: Sequence[sympy.Symbol]) -> list[list[sympy.Poly]]:
 def one_parameter_ranges(mask: SchemeLike, parameter: str | None = None, lmax: int = DEFAULT_LMAX,
                          nmax: int | None = None, window: tuple[Any, Any] | None = None,
                          grid: int = GRID_POINTS, label: str = "custom",
-                         family: str = "") -> OneParameterRanges:
+                         family: str = "", progress: Progress | None = None,
+                         ) -> OneParameterRanges:
     """Ranges of a one-parameter family where the norm criterion proves C^n.
 
     Parameters
@@ -603,6 +628,11 @@ def one_parameter_ranges(mask: SchemeLike, parameter: str | None = None, lmax: i
         Scan points for L > 1 (3 .. 100000).
     label : str
         Name in the report; default: the Scheme's label (``"custom"`` for a bare mask).
+    family : str
+        Family text shown in the report (for a restricted line).
+    progress : callable, optional
+        Called as ``progress(done, total)`` before the first and after each sampled scan
+        (one per order n and level L > 1).
 
     Raises
     ------
@@ -626,6 +656,7 @@ def one_parameter_ranges(mask: SchemeLike, parameter: str | None = None, lmax: i
     if nmax is not None:
         nmax = check_int(nmax, "nmax", lo=0, hi=64, error=RangeError)
     family = check_text(family, "family", RangeError)
+    check_callable(progress, "progress", error=RangeError)
     win = _check_window(window)
     params = mask.parameters
     if parameter is not None:
@@ -664,13 +695,22 @@ def one_parameter_ranges(mask: SchemeLike, parameter: str | None = None, lmax: i
             win = (lo - pad, hi + pad)
         else:
             win = (-10.0, 10.0)
+    total = sum(1 for n in range(nmax + 1) if n in exact_sets) * (lmax - 1)
+    done = 0
+    if progress is not None:
+        progress(done, total)
     for n in range(nmax + 1):
         if n in exact_sets:
             diff = difference_mask(mask, n + 1)
             f = _FloatNorm(diff, name, m)
-            levels = tuple((lv, tuple(b.snapped(known) for b in _scan(f, lv, win, grid, name)))
-                           for lv in range(2, lmax + 1))
-            orders.append(OrderRange(n, True, exact_sets[n], (), levels, name))
+            levels = []
+            for lv in range(2, lmax + 1):
+                levels.append((lv, tuple(b.snapped(known)
+                                         for b in _scan(f, lv, win, grid, name))))
+                done += 1
+                if progress is not None:
+                    progress(done, total)
+            orders.append(OrderRange(n, True, exact_sets[n], (), tuple(levels), name))
             continue
         points = []
         for s in info.higher:
@@ -872,7 +912,8 @@ def _grid_norms(diff: Mask, names: tuple[str, str], us: np.ndarray, vs: np.ndarr
 def two_parameter_regions(mask: SchemeLike, names: tuple[str, str] | None = None,
                           lmax: int = 4, grid: tuple[int, int] = (41, 21),
                           window: tuple[tuple[Any, Any], tuple[Any, Any]] | None = None,
-                          label: str = "custom") -> TwoParameterRegions:
+                          label: str = "custom", progress: Progress | None = None,
+                          ) -> TwoParameterRegions:
     """Exact L = 1 regions (polygons when affine) and a certified-order grid map.
 
     Parameters
@@ -887,6 +928,11 @@ def two_parameter_regions(mask: SchemeLike, names: tuple[str, str] | None = None
         Grid points along the first and second parameter.
     window : ((u0, u1), (v0, v1)), optional
         Grid window; default from the C^0 polygon (or [-2, 2]^2).
+    label : str
+        Name in the report; default: the Scheme's label.
+    progress : callable, optional
+        Called as ``progress(done, total)`` before the first and after each grid pass (one
+        per order n and level L).
 
     Examples
     --------
@@ -907,6 +953,7 @@ def two_parameter_regions(mask: SchemeLike, names: tuple[str, str] | None = None
         raise RangeError(f"grid must be a pair of point counts (nu, nv), got {grid!r}")
     grid = (check_int(grid[0], "grid[0]", error=RangeError),
             check_int(grid[1], "grid[1]", error=RangeError))
+    check_callable(progress, "progress", error=RangeError)
     if window is not None and (isinstance(window, str) or not isinstance(window, Sequence)
                                or len(window) != 2):
         raise RangeError(f"window must be ((u0, u1), (v0, v1)), got {window!r}")
@@ -957,11 +1004,17 @@ def two_parameter_regions(mask: SchemeLike, names: tuple[str, str] | None = None
     flat_u, flat_v = uu.ravel(), vv.ravel()
     order = np.full(flat_u.shape, -1)
     alive = np.ones(flat_u.shape, dtype=bool)
+    total, done = info.multiplicity * lmax, 0
+    if progress is not None:
+        progress(done, total)
     for n in range(info.multiplicity):
         diff = difference_mask(mask, n + 1)
         ok = np.zeros(flat_u.shape, dtype=bool)
         for lv in range(1, lmax + 1):
             ok |= _grid_norms(diff, names, flat_u, flat_v, lv) < 1 - 1e-12
+            done += 1
+            if progress is not None:
+                progress(done, total)
         alive &= ok
         order[alive] = n
     omap = tuple(tuple(int(x) for x in row) for row in order.reshape(uu.shape))

@@ -35,6 +35,7 @@ from subdiv.cli.options import (
     ends_word,
     polygon_ends,
     progress_reporter,
+    quiet_option,
     resolve_member,
     resolve_scheme,
     with_note,
@@ -307,11 +308,12 @@ def _interval(text: str | None) -> tuple[Any, Any] | None:
 @click.option("--grid", default="41x21", show_default=True, metavar="NUxNV",
               help="Grid size for two-parameter maps.")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
+@quiet_option
 @_one_line_errors
 def ranges_command(name: str | None, mask_text: str | None, params: tuple[str, ...],
                    offset: int | None, arity: int, mask_params: str | None, over: str,
                    line: str | None, lmax: int | None, nmax: int | None,
-                   interval: str | None, grid: str, as_json: bool) -> None:
+                   interval: str | None, grid: str, as_json: bool, quiet: bool) -> None:
     """Parameter ranges where ||((1/m) S_(n+1))^L|| < 1 proves C^n (sufficient condition)."""
     scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
     names = [p.strip() for p in over.split(",") if p.strip()]
@@ -329,18 +331,21 @@ def ranges_command(name: str | None, mask_text: str | None, params: tuple[str, .
         mask, family = _analysis_ranges.restrict_to_line(mask, line)
         names = list(mask.parameters)
     if len(names) == 1:
-        result: Any = _analysis_ranges.one_parameter_ranges(
-            mask, names[0], lmax=8 if lmax is None else lmax, nmax=nmax,
-            window=_interval(interval), label=scheme.label, family=family)
+        with progress_reporter("scans (n, L)", quiet) as progress:
+            result: Any = _analysis_ranges.one_parameter_ranges(
+                mask, names[0], lmax=8 if lmax is None else lmax, nmax=nmax,
+                window=_interval(interval), label=scheme.label, family=family,
+                progress=progress)
     else:
         try:
             nu, nv = (int(x) for x in grid.lower().split("x"))
         except ValueError:
             raise _analysis_ranges.RangeError(f"--grid must look like 41x21, got {grid!r}"
                                               ) from None
-        result = _analysis_ranges.two_parameter_regions(
-            mask, (names[0], names[1]), lmax=3 if lmax is None else lmax, grid=(nu, nv),
-            label=scheme.label)
+        with progress_reporter("grid passes (n, L)", quiet) as progress:
+            result = _analysis_ranges.two_parameter_regions(
+                mask, (names[0], names[1]), lmax=3 if lmax is None else lmax,
+                grid=(nu, nv), label=scheme.label, progress=progress)
     if as_json:
         click.echo(json.dumps(result.to_dict(), indent=2))
     else:

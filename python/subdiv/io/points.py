@@ -38,7 +38,7 @@ from typing import IO, Any
 import numpy as np
 
 from subdiv.core._checks import check_bool, check_int
-from subdiv.core.atomic import open_output
+from subdiv.core.atomic import open_output, output_kind
 from subdiv.core.errors import InvalidPointsError, PointsFileError
 from subdiv.io.meshes import obj_chunks, ply_chunks, read_obj, read_ply
 from subdiv.io.text import CHUNK_BYTES, TableReader, check_precision, table_chunks
@@ -645,15 +645,24 @@ def write_points(
         if parameters.shape[0] != points.shape[-2]:
             raise PointsFileError(f"{parameters.shape[0]} parameters for "
                                   f"{points.shape[-2]} points")
-    finite = _all_finite(points) or (allow_nan and not np.any(np.isinf(points)))
-    if not finite or (parameters is not None and not _all_finite(parameters)):
-        raise InvalidPointsError(f"refusing to write NaN or infinite values to {target!r}; "
-                                 "the result overflowed or the input was not finite")
+    # A .npy file replaced atomically is checked a chunk at a time as it is written (one
+    # pass over memory instead of two; a refusal discards the unfinished temporary file).
+    # Everything else, and anything written in place (stdout, FIFOs, devices), is checked
+    # whole before the first byte goes out.
+    checked_while_written = (kind == "npy" and target != "-"
+                             and output_kind(target) == "replace"
+                             and points.flags.c_contiguous)
+    if not checked_while_written and not _writable_values(points, allow_nan):
+        raise _not_finite(target)
+    if parameters is not None and not _all_finite(parameters):
+        raise _not_finite(target)
     if kind in ("npy", "npz"):
         _refuse_binary_to_terminal(target, kind, stdout)
     chunks = _chunks(kind, points, control, closed, parameters, columns, precision)
     with open_output(target, stdout) as handle:
-        if kind == "npy":
+        if checked_while_written:
+            _write_npy_checked(handle, points, allow_nan, target)
+        elif kind == "npy":
             np.save(handle, points, allow_pickle=False)
         elif kind == "npz":
             arrays = {"points": points}
@@ -668,6 +677,31 @@ def write_points(
                 written += len(chunk)
                 if progress is not None:
                     progress(written, max(estimate, written))
+
+
+def _writable_values(values: np.ndarray, allow_nan: bool) -> bool:
+    return _all_finite(values) or (allow_nan and not np.any(np.isinf(values)))
+
+
+def _not_finite(target: str) -> InvalidPointsError:
+    return InvalidPointsError(f"refusing to write NaN or infinite values to {target!r}; the "
+                              "result overflowed or the input was not finite")
+
+
+def _write_npy_checked(handle: IO[bytes], points: np.ndarray, allow_nan: bool,
+                       target: str) -> None:
+    """``np.save``'s bytes for a C-contiguous array, each chunk checked while in cache."""
+    header = _io.BytesIO()
+    np.lib.format.write_array_header_1_0(header,
+                                         np.lib.format.header_data_from_array_1_0(points))
+    handle.write(header.getvalue())
+    flat = points.reshape(-1)
+    step = max(1, CHUNK_BYTES // max(points.itemsize, 1))
+    for start in range(0, flat.size, step):
+        part = flat[start:start + step]
+        if not _writable_values(part, allow_nan):
+            raise _not_finite(target)
+        handle.write(memoryview(part).cast("B"))
 
 
 def _refuse_binary_to_terminal(target: str, kind: str, stdout: IO[Any] | None) -> None:
