@@ -134,6 +134,18 @@ fn parse_ryu<'a>(text: &[u8], scratch: &'a mut [u8; 32]) -> Decimal<'a> {
 
 /// Append `x` (finite) as C's `%.{precision}g` does (`1 <= precision <= 17`).
 pub fn push_general(out: &mut Vec<u8>, scratch: &mut Vec<u8>, x: f64, precision: usize) {
+    // An integer with at most `precision` digits prints as itself under %g (mesh face
+    // indices, counts): integer formatting, several times faster than the decimal route.
+    // Below 2^53 every such float is an exact i64; -0.0 keeps its sign ("-0").
+    if x.trunc() == x && x.abs() < 9_007_199_254_740_992.0 && x.abs() < 10f64.powi(precision as i32)
+    {
+        if x == 0.0 && x.is_sign_negative() {
+            out.extend_from_slice(b"-0");
+        } else {
+            let _ = write!(out, "{}", x as i64);
+        }
+        return;
+    }
     scratch.clear();
     // Rust's `{:.*e}` is correctly rounded (exact decimal expansion, ties to even): the
     // same digits as glibc's and CPython's printf.
@@ -201,6 +213,20 @@ pub fn format_table(
     row_end: &[u8],
     precision: Option<usize>,
 ) -> Result<Vec<u8>, String> {
+    format_table_with(values, cols, &[sep], row_start, row_end, precision)
+}
+
+/// [`format_table`] with a separator for each gap between columns: the gap before column
+/// `j` (j >= 1) is `seps[(j - 1) % seps.len()]`, so one separator serves every gap and
+/// `cols - 1` of them lay out a row such as an OBJ face `f 1//1 2//2 3//3`.
+pub fn format_table_with(
+    values: &[f64],
+    cols: usize,
+    seps: &[&[u8]],
+    row_start: &[u8],
+    row_end: &[u8],
+    precision: Option<usize>,
+) -> Result<Vec<u8>, String> {
     use rayon::prelude::*;
     if let Some(bad) = values.iter().position(|v| !v.is_finite()) {
         return Err(format!(
@@ -212,12 +238,12 @@ pub fn format_table(
     let block = ROWS_PER_TASK * cols;
     if values.len() <= block {
         return Ok(format_block(
-            values, cols, sep, row_start, row_end, precision,
+            values, cols, seps, row_start, row_end, precision,
         ));
     }
     let parts: Vec<Vec<u8>> = values
         .par_chunks(block)
-        .map(|part| format_block(part, cols, sep, row_start, row_end, precision))
+        .map(|part| format_block(part, cols, seps, row_start, row_end, precision))
         .collect();
     Ok(parts.concat())
 }
@@ -225,12 +251,13 @@ pub fn format_table(
 fn format_block(
     values: &[f64],
     cols: usize,
-    sep: &[u8],
+    seps: &[&[u8]],
     row_start: &[u8],
     row_end: &[u8],
     precision: Option<usize>,
 ) -> Vec<u8> {
-    let per_value = precision.map_or(24, |p| p + 8) + sep.len();
+    let widest = seps.iter().map(|s| s.len()).max().unwrap_or(0);
+    let per_value = precision.map_or(24, |p| p + 8) + widest;
     let rows = values.len() / cols;
     let mut out = Vec::with_capacity(rows * (cols * per_value + row_start.len() + row_end.len()));
     let mut buffer = ryu::Buffer::new();
@@ -238,8 +265,8 @@ fn format_block(
     for row in values.chunks(cols) {
         out.extend_from_slice(row_start);
         for (j, &v) in row.iter().enumerate() {
-            if j > 0 {
-                out.extend_from_slice(sep);
+            if j > 0 && !seps.is_empty() {
+                out.extend_from_slice(seps[(j - 1) % seps.len()]);
             }
             match precision {
                 None => push_shortest(&mut out, &mut buffer, v),
@@ -261,9 +288,10 @@ pub mod python {
     /// Text of a float64 table: per row `row_start`, values joined by `sep`, `row_end`.
     ///
     /// `precision=None` writes Python's `repr` of each value, `precision=n` its `%.{n}g`.
-    /// Raises `ValueError` for NaN/inf or a precision outside 1..=17.
+    /// `separators` (optional, non-empty) replaces `sep` by one separator per gap, used
+    /// cyclically. Raises `ValueError` for NaN/inf or a precision outside 1..=17.
     #[pyfunction]
-    #[pyo3(signature = (values, sep, row_start, row_end, precision=None))]
+    #[pyo3(signature = (values, sep, row_start, row_end, precision=None, separators=None))]
     fn format_table<'py>(
         py: Python<'py>,
         values: PyReadonlyArray2<'py, f64>,
@@ -271,9 +299,12 @@ pub mod python {
         row_start: &str,
         row_end: &str,
         precision: Option<usize>,
+        separators: Option<Vec<String>>,
     ) -> PyResult<Bound<'py, PyBytes>> {
         // A panic (a bug) becomes the kernel's InternalError, never a PanicException.
-        crate::python::guard(|| format_table_impl(py, values, sep, row_start, row_end, precision))
+        crate::python::guard(|| {
+            format_table_impl(py, values, sep, row_start, row_end, precision, separators)
+        })
     }
 
     fn format_table_impl<'py>(
@@ -283,7 +314,11 @@ pub mod python {
         row_start: &str,
         row_end: &str,
         precision: Option<usize>,
+        separators: Option<Vec<String>>,
     ) -> PyResult<Bound<'py, PyBytes>> {
+        if separators.as_ref().is_some_and(|s| s.is_empty()) {
+            return Err(PyValueError::new_err("separators must not be empty"));
+        }
         if let Some(p) = precision {
             if !(1..=17).contains(&p) {
                 return Err(PyValueError::new_err(format!(
@@ -301,9 +336,15 @@ pub mod python {
                 &data
             }
         };
-        let (sep, row_start, row_end) = (sep.as_bytes(), row_start.as_bytes(), row_end.as_bytes());
+        let seps: Vec<&[u8]> = match &separators {
+            Some(list) => list.iter().map(|s| s.as_bytes()).collect(),
+            None => vec![sep.as_bytes()],
+        };
+        let (row_start, row_end) = (row_start.as_bytes(), row_end.as_bytes());
         let text = py
-            .allow_threads(|| super::format_table(slice, cols, sep, row_start, row_end, precision))
+            .allow_threads(|| {
+                super::format_table_with(slice, cols, &seps, row_start, row_end, precision)
+            })
             .map_err(PyValueError::new_err)?;
         Ok(PyBytes::new(py, &text))
     }
@@ -374,6 +415,15 @@ mod tests {
             (2.5, 1, "2"),
             (1e100, 17, "1e+100"),
             (0.1, 17, "0.10000000000000001"),
+            (999.0, 3, "999"),
+            (1000.0, 3, "1e+03"),
+            (-1234.0, 4, "-1234"),
+            (4000000.0, 17, "4000000"),
+            (9007199254740991.0, 17, "9007199254740991"),
+            (9007199254740992.0, 17, "9007199254740992"),
+            (1e16, 16, "1e+16"),
+            (-7.0, 1, "-7"),
+            (10.0, 1, "1e+01"),
         ];
         for (x, p, want) in cases {
             assert_eq!(general(x, p), want, "value {x} precision {p}");
@@ -386,7 +436,7 @@ mod tests {
             .map(|i| i as f64 / 7.0)
             .collect();
         let whole = format_table(&values, 3, b",", b"", b"\n", None).unwrap();
-        assert_eq!(whole, format_block(&values, 3, b",", b"", b"\n", None));
+        assert_eq!(whole, format_block(&values, 3, &[b","], b"", b"\n", None));
     }
 
     #[test]
@@ -394,5 +444,13 @@ mod tests {
         let text = format_table(&[1.0, 2.5, -3.0, 4.0], 2, b",", b"", b"\n", None).unwrap();
         assert_eq!(text, b"1.0,2.5\n-3.0,4.0\n");
         assert!(format_table(&[1.0, f64::NAN], 2, b",", b"", b"\n", None).is_err());
+    }
+
+    #[test]
+    fn separators_per_gap_lay_out_obj_faces() {
+        let faces = [1.0, 1.0, 2.0, 2.0, 3.0, 3.0, 10.0, 10.0, 200.0, 200.0, 4e6, 4e6];
+        let seps: [&[u8]; 5] = [b"//", b" ", b"//", b" ", b"//"];
+        let text = format_table_with(&faces, 6, &seps, b"f ", b"\n", Some(17)).unwrap();
+        assert_eq!(text, b"f 1//1 2//2 3//3\nf 10//10 200//200 4000000//4000000\n");
     }
 }

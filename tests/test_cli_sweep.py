@@ -48,3 +48,13 @@ def test_progress_is_drawn_on_a_terminal_and_nowhere_else() -> None:
                            text=True, timeout=300,
                            env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)})
     assert piped.returncode == 0 and piped.stderr == ""
+
+
+def test_a_single_alpha_shows_a_spinner_on_a_terminal_only() -> None:
+    args = ["regularity", "four-point", "-p", "w=1/16", "--json"]
+    out, term = run_on_a_terminal(args)
+    assert json.loads(out)["alpha"] == 2.0
+    # the search usually ends before the first redraw; rich draws the line once at start
+    assert "joint spectral radius search (budget 20 s)" in term
+    _, quiet = run_on_a_terminal([*args, "--quiet"])
+    assert "spectral radius search" not in quiet

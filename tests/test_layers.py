@@ -19,7 +19,7 @@ ROOT = Path(subdiv.__file__).parent
 # rank of each top-level part of the package; equal ranks may not import each other
 RANKS: dict[str, int] = {
     "core": 0,
-    "_kernel": 0,
+    "_kernel": -1,  # the compiled extension: below everything, imports nothing of ours
     "data": 1,
     "refinement": 2,
     "analysis": 3,

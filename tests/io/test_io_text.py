@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from subdiv.core import floattext
 from subdiv.core.errors import PointsFileError
 from subdiv.io import read_points, write_points
 from subdiv.io import text as text_module
@@ -48,7 +49,7 @@ def test_write_without_kernel_is_identical(tmp_path: Path, monkeypatch: pytest.M
                                            ) -> None:
     points = np.random.default_rng(2).normal(size=(40_000, 2))  # > 16384 rows: parallel
     write_points(tmp_path / "k.csv", points)
-    monkeypatch.setattr(text_module, "_kernel_format_table", None)
+    monkeypatch.setattr(floattext, "_kernel_format_table", None)
     write_points(tmp_path / "p.csv", points)
     assert (tmp_path / "k.csv").read_bytes() == (tmp_path / "p.csv").read_bytes()
     np.testing.assert_array_equal(read_points(tmp_path / "p.csv"), points)
@@ -118,7 +119,7 @@ def test_numbers_python_would_accept_but_a_table_should_not(text: str) -> None:
 
 def test_progress_reports_the_bytes_written(tmp_path: Path,
                                             monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(text_module, "CHUNK_BYTES", 4096)  # several chunks
+    monkeypatch.setattr(floattext, "CHUNK_BYTES", 4096)  # several chunks
     calls: list[tuple[int, int]] = []
     path = tmp_path / "p.csv"
     write_points(path, np.random.default_rng(4).normal(size=(2000, 3)),

@@ -179,7 +179,7 @@ def test_bad_net_files(tmp_path) -> None:
 
 
 def test_a_failing_writer_leaves_the_old_file_untouched(tmp_path, monkeypatch) -> None:
-    target = tmp_path / "keep.obj"
+    target = tmp_path / "keep.ply"
     target.write_text("old")
 
     def broken_export(self, path, **kwargs):
@@ -190,7 +190,44 @@ def test_a_failing_writer_leaves_the_old_file_untouched(tmp_path, monkeypatch) -
     monkeypatch.setattr(trimesh.Trimesh, "export", broken_export)
     with pytest.raises(OSError, match="disk full"):
         write_mesh(str(target), grid("patch"))
+    assert target.read_text() == "old" and sorted(os.listdir(tmp_path)) == ["keep.ply"]
+
+
+def test_a_streamed_obj_failing_half_way_leaves_the_old_file(tmp_path, monkeypatch) -> None:
+    from subdiv.core.errors import PointsFileError
+    from subdiv.surface import mesh as mesh_module
+
+    target = tmp_path / "keep.obj"
+    target.write_text("old")
+    calls = []
+    real = mesh_module.format_rows
+
+    def fail_on_faces(block, *args, **kwargs):
+        calls.append(block.shape)
+        if len(calls) == 3:  # v and vn are out; the faces fail
+            raise OSError("disk full")
+        return real(block, *args, **kwargs)
+
+    monkeypatch.setattr(mesh_module, "format_rows", fail_on_faces)
+    with pytest.raises(PointsFileError, match="cannot write .*disk full"):
+        write_mesh(str(target), grid("patch"))
     assert target.read_text() == "old" and sorted(os.listdir(tmp_path)) == ["keep.obj"]
+
+
+def test_obj_is_streamed_in_chunks_with_exact_coordinates(tmp_path, monkeypatch) -> None:
+    from subdiv.core import floattext
+
+    monkeypatch.setattr(floattext, "CHUNK_BYTES", 2048)  # many chunks on a small grid
+    g = grid("torus") * (1 / 3)  # coordinates with 16-17 significant digits
+    path = tmp_path / "t.obj"
+    info = write_mesh(str(path), g, closed=CLOSED["torus"], faces="quad")
+    lines = path.read_text().splitlines()
+    coords = np.array([[float(x) for x in ln.split()[1:]] for ln in lines if ln[:2] == "v "])
+    np.testing.assert_array_equal(coords, g.reshape(-1, 3))  # shortest repr round-trips
+    faces = [ln for ln in lines if ln.startswith("f ")]
+    assert len(faces) == info["faces"] and all(len(f.split()) == 5 for f in faces)
+    first = grid_faces(g.shape[:2], CLOSED["torus"], "quad")[0] + 1
+    assert faces[0] == "f " + " ".join(f"{i}//{i}" for i in first)
 
 
 def test_vertex_bound_is_checked_before_building(tmp_path) -> None:
@@ -208,5 +245,7 @@ def test_missing_libraries_say_how_to_install(tmp_path, monkeypatch) -> None:
     monkeypatch.setitem(sys.modules, "meshio", None)
     for faces in ("triangle", "quad"):
         with pytest.raises(MeshDependencyError, match=r"pip install 'subdiv\[mesh\]'"):
-            write_mesh(str(tmp_path / "a.obj"), grid("patch"), faces=faces)
+            write_mesh(str(tmp_path / "a.ply"), grid("patch"), faces=faces)
     assert os.listdir(tmp_path) == []
+    write_mesh(str(tmp_path / "a.obj"), grid("patch"))  # OBJ needs no library
+    assert os.listdir(tmp_path) == ["a.obj"]

@@ -39,6 +39,7 @@ from subdiv.cli.options import (
     resolve_member,
     resolve_scheme,
     with_note,
+    working_indicator,
 )
 from subdiv.core import catalog
 from subdiv.core.parse import to_text
@@ -243,10 +244,11 @@ def _analysis_report(scheme: Scheme, lmax: int) -> dict[str, Any]:
 @click.option("--lmax", type=int, default=_analysis_norms.DEFAULT_LMAX, show_default=True,
               help=f"Largest L tried (at most {_analysis_norms.LMAX_CAP}).")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
+@quiet_option
 @_one_line_errors
 def analyze_command(name: str | None, mask_text: str | None, params: tuple[str, ...],
                     offset: int | None, arity: int, mask_params: str | None, lmax: int,
-                    as_json: bool) -> None:
+                    as_json: bool, quiet: bool) -> None:
     """Symbol, sum rules, difference masks and a C^n certificate (sufficient condition)."""
     scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
     _analysis_norms.check_lmax(lmax, scheme.arity)
@@ -258,7 +260,8 @@ def analyze_command(name: str | None, mask_text: str | None, params: tuple[str, 
     if as_json:
         report = _analysis_report(scheme, lmax)
         if info.sum_rules_hold:
-            report["regularity"] = regularity_summary(scheme)
+            with working_indicator("alpha: joint spectral radius search", quiet):
+                report["regularity"] = regularity_summary(scheme)
         click.echo(json.dumps(report, indent=2))
         return
     mask = scheme.mask
@@ -271,7 +274,9 @@ def analyze_command(name: str | None, mask_text: str | None, params: tuple[str, 
                    "with -p, or run `subdiv ranges`")
     elif info.sum_rules_hold:
         click.echo(str(_analysis_norms.certify(mask, lmax)))
-        click.echo(f"true smoothness: {hoelder_regularity(scheme)}")
+        with working_indicator("alpha: joint spectral radius search", quiet):
+            alpha = hoelder_regularity(scheme)
+        click.echo(f"true smoothness: {alpha}")
     if info.sum_rules_hold:
         click.echo(str(reproduction_report(scheme)))
 

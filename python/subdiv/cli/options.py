@@ -419,6 +419,26 @@ def progress_reporter(what: str, quiet: bool = False
         yield update
 
 
+@contextlib.contextmanager
+def working_indicator(what: str, quiet: bool = False) -> Iterator[None]:
+    """A spinner with the elapsed time on stderr while work of unknown length runs.
+
+    For searches bounded by a time budget rather than a count (a joint spectral radius),
+    where no honest fraction done exists. Drawn only when stderr is a terminal and
+    ``--quiet`` is not given; rich redraws it from its own thread.
+    """
+    if quiet or not sys.stderr.isatty():
+        yield
+        return
+    from rich.console import Console
+    from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+    with Progress(SpinnerColumn(), TextColumn(what), TimeElapsedColumn(),
+                  console=Console(stderr=True), transient=True) as bar:
+        bar.add_task(what, total=None)
+        yield
+
+
 def quiet_option(func: F) -> F:
     """``--quiet``: no progress bar on stderr."""
     return click.option("-q", "--quiet", is_flag=True,

@@ -122,6 +122,7 @@ def register(main: click.Group) -> None:
         sweep_grid_default,
         sweep_options,
         with_note,
+        working_indicator,
     )
     from subdiv.io.points import read_points, write_points
 
@@ -160,10 +161,13 @@ def register(main: click.Group) -> None:
             raise ParameterError("--max-time must be positive")
         if over is None:
             budget = JSRBudget(max_length=max_length, max_time=max_time or 20.0)
-            reg = hoelder_regularity(scheme, budget)
-            if as_json:
+            with working_indicator(f"alpha: joint spectral radius search (budget "
+                                   f"{budget.max_time:g} s)", quiet):
+                reg = hoelder_regularity(scheme, budget)
+                summary = regularity_summary(scheme, budget) if as_json else None
+            if summary is not None:
                 out = reg.to_dict()
-                out.update(regularity_summary(scheme, budget))
+                out.update(summary)
                 click.echo(json.dumps(out, indent=2))
                 return
             click.echo(str(reg))

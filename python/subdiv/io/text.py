@@ -28,22 +28,20 @@ from typing import IO
 import numpy as np
 
 from subdiv.core.errors import PointsFileError
-
-try:  # the compiled formatter; absent in a build without the Rust extension
-    from subdiv._kernel import format_table as _kernel_format_table
-except ImportError:  # pragma: no cover - exercised by the fallback test via monkeypatch
-    _kernel_format_table = None
+from subdiv.core.floattext import (  # noqa: F401  (the writers' names, re-exported here)
+    CHUNK_BYTES,
+    MAX_PRECISION,
+    _kernel_format_table,
+    _python_format_rows,
+    format_rows,
+    rows_per_chunk,
+    table_chunks,
+)
 
 # Nothing here is public: these are the streaming internals of subdiv.io, called by
 # subdiv.io.points with arguments it has already checked. Users call subdiv.io.read_points
 # and subdiv.io.write_points, which refuse bad input with SubdivError subclasses.
 __all__: list[str] = []
-
-CHUNK_BYTES = 4 * 2**20
-"""Target size of one formatted or parsed block of text (4 MiB)."""
-
-MAX_PRECISION = 17
-"""17 significant digits identify every float64."""
 
 _NUMBER = re.compile(r"[+-]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|inf(?:inity)?|nan)",
                      re.IGNORECASE | re.ASCII)
@@ -65,53 +63,6 @@ def check_precision(precision: object) -> int | None:
         raise PointsFileError(f"precision must be an integer number of significant digits "
                               f"1..{MAX_PRECISION}, got {precision!r} (--precision)")
     return int(precision)
-
-
-def format_rows(block: np.ndarray, sep: str, row_start: str = "", row_end: str = "\n",
-                precision: int | None = None) -> bytes:
-    """Text of a finite float64 ``(rows, cols)`` block: each row ``row_start`` + values
-    joined by ``sep`` + ``row_end``, each value ``repr`` or ``%.{precision}g``.
-
-    Examples
-    --------
-    >>> format_rows(np.array([[1.0, 0.5]]), ", ", "[", "]")
-    b'[1.0, 0.5]'
-    """
-    block = np.ascontiguousarray(block, dtype=np.float64)
-    if _kernel_format_table is not None and not np.isnan(block).any():
-        return _kernel_format_table(block, sep, row_start, row_end, precision)
-    # NaN (an undetermined value the caller chose to write, as "nan"): the kernel refuses it
-    return _python_format_rows(block, sep, row_start, row_end, precision)
-
-
-def _python_format_rows(block: np.ndarray, sep: str, row_start: str, row_end: str,
-                        precision: int | None) -> bytes:
-    rows = block.tolist()
-    if precision is None:
-        text = "".join([row_start + sep.join(map(repr, row)) + row_end for row in rows])
-    else:
-        pattern = row_start + sep.join([f"%.{precision}g"] * block.shape[1]) + row_end
-        text = "".join([pattern % tuple(row) for row in rows])
-    return text.encode("ascii")
-
-
-def rows_per_chunk(columns: int, precision: int | None = None) -> int:
-    """Rows formatted together so one chunk of text is about :data:`CHUNK_BYTES`."""
-    per_value = (24 if precision is None else precision + 8) + 1
-    return max(1, CHUNK_BYTES // (max(1, columns) * per_value))
-
-
-def table_chunks(table: np.ndarray, sep: str, *, row_start: str = "", row_end: str = "\n",
-                 precision: int | None = None, leading: np.ndarray | None = None
-                 ) -> Iterator[bytes]:
-    """The text of ``table`` (n, d) in chunks; ``leading`` (n,) is an extra first column."""
-    columns = table.shape[1] + (leading is not None)
-    step = rows_per_chunk(columns, precision)
-    for begin in range(0, table.shape[0], step):
-        block = table[begin:begin + step]
-        if leading is not None:
-            block = np.column_stack([leading[begin:begin + step], block])
-        yield format_rows(block, sep, row_start, row_end, precision)
 
 
 # reading ---------------------------------------------------------------------------------

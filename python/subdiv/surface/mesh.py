@@ -1,11 +1,14 @@
 """Meshes of refined nets: quads or triangles with vertex normals, written as OBJ, PLY, STL
 or glTF (binary ``.glb``) by well-kept libraries.
 
-Triangles are written with trimesh (OBJ with ``vn`` referenced by every face, PLY with
-``nx ny nz`` vertex properties, STL with facet normals, GLB with a ``NORMAL`` attribute);
-quads with meshio (OBJ and PLY; STL and glTF store triangles only). Both come with the
-``mesh`` extra: ``pip install 'subdiv[mesh]'``. Files are written to a temporary name and
-renamed into place, so a failure leaves no partial file.
+OBJ (triangles or quads, with ``vn`` referenced by every face) is text, streamed in chunks
+through subdiv's float formatter (:mod:`subdiv.core.floattext`): every coordinate as the
+shortest text that reads back to the same float, at about the speed of the memory, with no
+library needed. The binary formats are written by well-kept libraries: triangles with trimesh
+(PLY with ``nx ny nz`` vertex properties, STL with facet normals, GLB with a ``NORMAL``
+attribute), quads with meshio (PLY; STL and glTF store triangles only). Both come with the
+``mesh`` extra: ``pip install 'subdiv[mesh]'``. A regular file is replaced only when the
+whole write succeeded, so a failure leaves no partial file.
 
 Faces follow the grid: quad ``(i, j), (i+1, j), (i+1, j+1), (i, j+1)``, wrapping around in
 a closed direction (no duplicated vertices), so face normals point along
@@ -27,12 +30,15 @@ Examples
 from __future__ import annotations
 
 import os
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from subdiv.core._checks import check_int, check_path
+from subdiv.core.atomic import open_output
+from subdiv.core.floattext import format_rows, rows_per_chunk
 from subdiv.surface.errors import MeshDependencyError, MeshError, NetError
 from subdiv.surface.nets import atomic_path
 from subdiv.surface.refine import pair, validate_net
@@ -231,6 +237,17 @@ def write_mesh(path: str | os.PathLike[str], points: Any, closed: Any = (False, 
                            f"shape {vn.shape}")
         vn = vn.reshape(-1, 3)
     vertices = grid.reshape(-1, 3)
+    if fmt == "obj":
+        if not np.all(np.isfinite(vertices)):
+            raise NetError("the grid has NaN or infinite points; refusing to write them")
+        target = check_path(path, "path", MeshError)
+        if os.path.isdir(target):
+            raise MeshError(f"{os.fspath(path)!r} is a folder; give a file name")
+        with open_output(target) as handle:
+            for chunk in _obj_chunks(vertices, vn, cells, (big_m, big_n), faces):
+                handle.write(chunk)
+        return {"path": os.fspath(path), "format": fmt, "face_kind": faces,
+                "vertices": int(vertices.shape[0]), "faces": int(cells.shape[0])}
     library = _meshio() if faces == "quad" else _trimesh()
     with atomic_path(path) as tmp:
         if faces == "quad":
@@ -242,11 +259,27 @@ def write_mesh(path: str | os.PathLike[str], points: Any, closed: Any = (False, 
         else:
             mesh = library.Trimesh(vertices=vertices, faces=cells, vertex_normals=vn,
                                    process=False)
-            if fmt == "obj":
-                mesh.export(tmp, file_type="obj", include_normals=True)
-            elif fmt == "ply":
+            if fmt == "ply":
                 mesh.export(tmp, file_type="ply", vertex_normal=True)
             else:
                 mesh.export(tmp, file_type=fmt)
     return {"path": os.fspath(path), "format": fmt, "face_kind": faces,
             "vertices": int(vertices.shape[0]), "faces": int(cells.shape[0])}
+
+
+def _obj_chunks(vertices: np.ndarray, normals: np.ndarray, cells: np.ndarray,
+                shape: tuple[int, int], face_kind: str) -> Iterator[bytes]:
+    """OBJ text in chunks: ``v`` rows, ``vn`` rows, then faces ``f a//a b//b c//c``."""
+    yield (f"# written by subdiv: {shape[0]} x {shape[1]} grid, {vertices.shape[0]} "
+           f"vertices, {cells.shape[0]} {face_kind} faces, normals referenced by index\n"
+           ).encode()
+    for prefix, table in (("v ", vertices), ("vn ", normals.reshape(-1, 3))):
+        step = rows_per_chunk(3)
+        for begin in range(0, table.shape[0], step):
+            yield format_rows(table[begin:begin + step], " ", prefix)
+    corners = cells.shape[1]
+    step = rows_per_chunk(2 * corners, precision=17)
+    for begin in range(0, cells.shape[0], step):
+        # each 1-based index twice (vertex//normal); integers print exactly at 17 digits
+        block = np.repeat(cells[begin:begin + step].astype(np.float64) + 1.0, 2, axis=1)
+        yield format_rows(block, " ", "f ", "\n", 17, ["//", " "])
