@@ -98,3 +98,29 @@ def test_bad_input_names_the_input_flag(tmp_path) -> None:
     assert result.exit_code == 2
     assert result.output.startswith("error: -i/--input: ") and "missing" in result.output
     assert not (tmp_path / "x.obj").exists()
+
+
+def test_mesh_write_progress_on_a_terminal_only(net_file, tmp_path) -> None:
+    from _terminal import run_on_a_terminal
+
+    out = tmp_path / "t.obj"
+    args = ["surface", "b-spline", "-i", str(net_file), "-k", "3", "-o", str(out)]
+    stdout, term = run_on_a_terminal(args)
+    assert f"writing {out} (bytes)" in term and "wrote" in stdout
+    _, quiet = run_on_a_terminal([*args, "--quiet"])
+    assert "(bytes)" not in quiet
+
+
+def test_obj_progress_counts_the_bytes_written(tmp_path, monkeypatch) -> None:
+    from subdiv.core import floattext
+    from subdiv.surface.mesh import write_mesh
+
+    monkeypatch.setattr(floattext, "CHUNK_BYTES", 4096)
+    calls: list[tuple[int, int]] = []
+    path = tmp_path / "p.obj"
+    grid = refine("b-spline", torus_net(8, 6), levels=2)
+    write_mesh(str(path), grid, closed=(True, True),
+               progress=lambda done, total: calls.append((done, total)))
+    done = [d for d, _ in calls]
+    assert len(calls) > 3 and done == sorted(done) and done[-1] == path.stat().st_size
+    assert all(total >= d for d, total in calls)

@@ -46,7 +46,14 @@ def _for_flag(flag: str) -> Iterator[None]:
 
 def register(main: click.Group) -> None:
     """Add ``subdiv surface`` to the command group."""
-    from subdiv.cli.options import _one_line_errors, _scheme_options, resolve_scheme
+    from subdiv.cli.options import (
+        _one_line_errors,
+        _scheme_options,
+        progress_reporter,
+        quiet_option,
+        resolve_scheme,
+        working_indicator,
+    )
 
     @main.command("surface")
     @_scheme_options
@@ -73,13 +80,14 @@ def register(main: click.Group) -> None:
     @click.option("--analyze", is_flag=True,
                   help="Report the surface Hoelder exponent (min of the two directions').")
     @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
+    @quiet_option
     @_one_line_errors
     def surface_command(name: str | None, mask_text: str | None, params: tuple[str, ...],
                         offset: int | None, arity: int, mask_params: str | None,
                         input_path: str, output_path: str | None, levels: int,
                         closed_u: bool, closed_v: bool, boundary: str, v_name: str | None,
                         v_params: tuple[str, ...], faces: str, fmt: str | None,
-                        analyze: bool, as_json: bool) -> None:
+                        analyze: bool, as_json: bool, quiet: bool) -> None:
         """Refine a control net with a tensor-product scheme; write a mesh or the grid.
 
         NAME (or --mask) is the scheme of direction u, and of v unless --v-scheme is given.
@@ -123,7 +131,7 @@ def register(main: click.Group) -> None:
                 kind = "mesh"
                 with _for_flag("-o/--output (suffix) or --format"):
                     mesh_format(output_path, given)
-                require_mesh_libraries(faces)
+                require_mesh_libraries(faces, mesh_format(output_path, given))
                 if faces == "quad" and mesh_format(output_path, given) not in ("obj", "ply"):
                     raise InvalidArgumentError(
                         "--faces quad needs an OBJ or PLY output (STL and glTF store "
@@ -146,7 +154,11 @@ def register(main: click.Group) -> None:
         report: dict[str, Any] = {"input": input_path, "net": list(net.shape),
                                   "schemes": [scheme_u.label, scheme_v.label],
                                   "levels": levels, "closed": list(closed)}
-        regularity = surface_regularity(schemes) if analyze else None
+        regularity = None
+        if analyze:
+            with working_indicator("alpha of both directions: joint spectral radius search",
+                                   quiet):
+                regularity = surface_regularity(schemes)
         if output_path is not None:
             grid = refine(schemes, net, levels, closed, boundary)
             report["grid"] = list(grid.shape)
@@ -154,7 +166,9 @@ def register(main: click.Group) -> None:
                 write_net(output_path, grid, fmt)
                 report["output"] = {"path": output_path, "format": "grid"}
             else:
-                report["output"] = write_mesh(output_path, grid, closed, faces, format=fmt)
+                with progress_reporter(f"writing {output_path} (bytes)", quiet) as progress:
+                    report["output"] = write_mesh(output_path, grid, closed, faces,
+                                                  format=fmt, progress=progress)
         if regularity is not None:
             report["regularity"] = regularity.to_dict()
         if as_json:

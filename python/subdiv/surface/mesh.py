@@ -30,13 +30,13 @@ Examples
 from __future__ import annotations
 
 import os
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from subdiv.core._checks import check_int, check_path
+from subdiv.core._checks import check_callable, check_int, check_path
 from subdiv.core.atomic import open_output
 from subdiv.core.floattext import format_rows, rows_per_chunk
 from subdiv.surface.errors import MeshDependencyError, MeshError, NetError
@@ -53,13 +53,18 @@ MAX_MESH_VERTICES = 4_000_000
 """Default bound on the vertices of one mesh file (a text OBJ of that size is ~300 MB)."""
 
 
-def require_mesh_libraries(faces: str = "triangle") -> None:
+def require_mesh_libraries(faces: str = "triangle", fmt: str | None = None) -> None:
     """Raise :class:`MeshDependencyError` now (before any work) if the writer is missing.
+
+    OBJ (``fmt="obj"``) is written by subdiv itself and needs no library.
 
     Examples
     --------
     >>> require_mesh_libraries("quad")
+    >>> require_mesh_libraries("triangle", "obj")
     """
+    if fmt == "obj":
+        return
     _meshio() if faces == "quad" else _trimesh()
 
 
@@ -163,7 +168,8 @@ def vertex_normals(points: np.ndarray, closed: Any = (False, False)) -> np.ndarr
 
 def write_mesh(path: str | os.PathLike[str], points: Any, closed: Any = (False, False),
                faces: str = "triangle", normals: Any = None, format: str | None = None,
-               max_vertices: int = MAX_MESH_VERTICES) -> dict[str, Any]:
+               max_vertices: int = MAX_MESH_VERTICES,
+               progress: Callable[[int, int], None] | None = None) -> dict[str, Any]:
     """Write a grid of points (a refined net) as a mesh file.
 
     Parameters
@@ -182,6 +188,9 @@ def write_mesh(path: str | os.PathLike[str], points: Any, closed: Any = (False, 
     format : {"obj", "ply", "stl", "glb"}, optional
     max_vertices : int
         Refuse grids of more points (checked before anything is built).
+    progress : callable, optional
+        OBJ: called as ``progress(bytes_written, total_bytes_estimate)`` after each chunk
+        (the CLI draws a bar with it on a terminal).
 
     Returns
     -------
@@ -243,9 +252,16 @@ def write_mesh(path: str | os.PathLike[str], points: Any, closed: Any = (False, 
         target = check_path(path, "path", MeshError)
         if os.path.isdir(target):
             raise MeshError(f"{os.fspath(path)!r} is a folder; give a file name")
+        check_callable(progress, "progress", error=MeshError)
+        # about 20 bytes a coordinate (v and vn), 2 x 8 a face corner
+        estimate = vertices.size * 2 * 20 + cells.size * 16
+        written = 0
         with open_output(target) as handle:
             for chunk in _obj_chunks(vertices, vn, cells, (big_m, big_n), faces):
                 handle.write(chunk)
+                written += len(chunk)
+                if progress is not None:
+                    progress(written, max(written, estimate))
         return {"path": os.fspath(path), "format": fmt, "face_kind": faces,
                 "vertices": int(vertices.shape[0]), "faces": int(cells.shape[0])}
     library = _meshio() if faces == "quad" else _trimesh()
