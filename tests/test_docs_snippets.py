@@ -42,6 +42,7 @@ ALLOWED_SKIPS = {
     ("README.md", "starts a web server"),
     ("README.md", "the full file benchmark"),
     ("reliability.md", "a ten-minute fuzzing run"),
+    ("README.md", "the full ranges benchmark"),
 }
 """(document, start of the reason) of every skipped block."""
 

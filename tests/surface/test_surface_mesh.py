@@ -209,7 +209,7 @@ def test_a_streamed_obj_failing_half_way_leaves_the_old_file(tmp_path, monkeypat
         return real(block, *args, **kwargs)
 
     monkeypatch.setattr(mesh_module, "format_rows", fail_on_faces)
-    with pytest.raises(PointsFileError, match="cannot write .*disk full"):
+    with pytest.raises(PointsFileError, match=r"cannot write .*disk full"):
         write_mesh(str(target), grid("patch"))
     assert target.read_text() == "old" and sorted(os.listdir(tmp_path)) == ["keep.obj"]
 
