@@ -167,6 +167,30 @@ def test_every_entry_has_metadata_and_converges_formally(e) -> None:
         assert scheme(alias).mask == built.mask
 
 
+@pytest.mark.parametrize("e", entries(), ids=lambda e: e.name)
+def test_listing_metadata_is_what_the_built_scheme_says(e) -> None:
+    # `subdiv schemes` lists the plain metadata without building (no sympy); it must say
+    # exactly what the sympy masks say, so the two cannot drift apart
+    built = e.make()
+    assert e.parameter_names() == built.parameters == built.mask.parameters
+    assert e.arity == built.arity == built.mask.arity
+    row = e.summary()
+    assert row["name"] == built.name == e.name
+    assert row["description"] == built.description and row["citation"] == built.citation
+    assert row["aliases"] == list(built.aliases)
+    assert row["default"] == e.default_values()
+    assert set(row["default"]) == set(built.parameters)  # a default for every parameter
+    assert row["parameters"] == [*built.parameters,
+                                 *(f"{o.name}={o.default}" for o in e.options)]
+    arity_option = [o for o in e.options if o.name == "arity"]
+    if arity_option:  # listed as "any": every allowed arity really builds with that arity
+        assert row["arity"] == "any"
+        for m in (arity_option[0].minimum, 3, arity_option[0].maximum):
+            assert e.make(arity=m).arity == m
+    else:
+        assert row["arity"] == built.arity
+
+
 def test_required_names_exist() -> None:
     required = {"wang-li-2018", "tan-wang-shi-2017", "tan-wang-shi-2017-four-point",
                 "four-point", "dubuc-deslauriers", "b-spline", "chaikin", "cao-tan-2013",

@@ -35,7 +35,7 @@ _PUBLIC: dict[str, tuple[str, str | None]] = {
     "Scheme": ("subdiv.core.scheme", "Scheme"),
     "data_path": ("subdiv.data", "data_path"),
     "subdivision_matrix": ("subdiv.refinement.matrix", "subdivision_matrix"),
-    "BOUNDARY_MODES": ("subdiv.refinement.plan", "BOUNDARY_MODES"),
+    "BOUNDARY_MODES": ("subdiv.refinement.modes", "BOUNDARY_MODES"),
     "DEFAULT_MEMORY_LIMIT": ("subdiv.refinement.refine", "DEFAULT_MEMORY_LIMIT"),
     "refine": ("subdiv.refinement.refine", "refine"),
     "rust_available": ("subdiv.refinement.refine", "rust_available"),
@@ -122,6 +122,6 @@ if TYPE_CHECKING:  # static checkers see the names the lazy loader gives
     from subdiv.core.scheme import Scheme
     from subdiv.data import data_path
     from subdiv.refinement.matrix import subdivision_matrix
-    from subdiv.refinement.plan import BOUNDARY_MODES
+    from subdiv.refinement.modes import BOUNDARY_MODES
     from subdiv.refinement.refine import DEFAULT_MEMORY_LIMIT, refine, rust_available
     from subdiv.refinement.stencil import StencilTable, refinement_table

@@ -31,6 +31,7 @@ import numpy as np
 import sympy
 
 from subdiv.analysis.errors import AnalysisError, LmaxError
+from subdiv.analysis.lmax import DEFAULT_LMAX, LMAX_CAP
 from subdiv.analysis.symbols import analyse_symbol, difference_mask
 from subdiv.core._checks import check_int
 from subdiv.core.convert import SchemeLike, as_mask
@@ -39,11 +40,6 @@ from subdiv.core.mask import Mask
 
 __all__ = ["DEFAULT_LMAX", "LMAX_CAP", "Certificate", "Witness", "certify", "lstep_norm",
            "lstep_norm_values"]
-
-DEFAULT_LMAX = 8
-"""Default largest L tried."""
-LMAX_CAP = 14
-"""Largest L accepted (the L-step mask has about len(a) * m^L coefficients)."""
 
 Number = Fraction | float
 

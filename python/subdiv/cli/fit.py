@@ -48,7 +48,7 @@ def register(main: click.Group) -> None:
         resolve_scheme,
         shipped_or_path,
     )
-    from subdiv.io.points import FORMATS
+    from subdiv.io.formats import FORMATS
 
     @main.command("fit")
     @_scheme_options

@@ -14,15 +14,12 @@ Examples
 from __future__ import annotations
 
 import json
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
-import sympy
 
-from subdiv.analysis import norms as _analysis_norms
-from subdiv.analysis import ranges as _analysis_ranges
-from subdiv.analysis import symbols as _analysis_symbols
-from subdiv.analysis.limit import project_to_limit
+from subdiv.analysis.errors import RangeError
+from subdiv.analysis.lmax import DEFAULT_LMAX, LMAX_CAP
 from subdiv.cli.options import (
     DEFAULT_LEVELS,
     LEVELS_HELP,
@@ -42,18 +39,13 @@ from subdiv.cli.options import (
     working_indicator,
 )
 from subdiv.core import catalog
-from subdiv.core.parse import to_text
-from subdiv.core.scheme import Scheme
-from subdiv.io.points import (
-    FORMATS,
-    READ_FORMATS,
-    WRITE_OVERHEAD_BYTES,
-    read_points,
-    write_points,
-)
-from subdiv.refinement.refine import check_memory_limit
-from subdiv.refinement.refine import refine as refine_points
+from subdiv.io.formats import FORMATS, READ_FORMATS
 
+if TYPE_CHECKING:
+    from subdiv.core.scheme import Scheme
+
+# sympy, numpy, scipy and the analysis modules are imported inside the commands that use
+# them, so `subdiv --help` and `subdiv schemes` start fast (tests/test_cli_startup.py).
 
 def _short_citation(citation: str) -> str:
     head = citation.split(",")[0]
@@ -76,20 +68,7 @@ def schemes_command(as_json: bool) -> None:
 
     refine, plot and limit use the default member when no -p is given.
     """
-    rows = []
-    for e in catalog.entries():
-        built = e.make()
-        params = [p for p, _ in e.parameters] or list(built.parameters)
-        options = [f"{o.name}={o.default}" for o in e.options]
-        rows.append({
-            "default": e.default_values(),
-            "name": e.name,
-            "arity": "any" if any(o.name == "arity" for o in e.options) else built.arity,
-            "parameters": params + options,
-            "aliases": list(e.aliases),
-            "citation": e.citation,
-            "description": e.description,
-        })
+    rows = [e.summary() for e in catalog.entries()]  # plain metadata: no sympy
     if as_json:
         click.echo(json.dumps(rows, indent=2))
         return
@@ -105,6 +84,10 @@ def schemes_command(as_json: bool) -> None:
 
 def describe(scheme: Scheme) -> dict[str, Any]:
     """The facts ``subdiv show`` prints, as JSON-ready data (exact values as text)."""
+    import sympy
+
+    from subdiv.core.parse import to_text
+
     mask = scheme.mask
     sums = mask.submask_sums()
     return {
@@ -197,6 +180,10 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
 
     Without -p a catalogue family uses its default member (say `subdiv schemes`).
     """
+    from subdiv.io.points import WRITE_OVERHEAD_BYTES, read_points, write_points
+    from subdiv.refinement.refine import check_memory_limit
+    from subdiv.refinement.refine import refine as refine_points
+
     scheme, note = resolve_member(name, mask_text, params, offset, arity, mask_params)
     points, closed = polygon_ends(read_points(input_path, input_format), is_open)
     limit = None if memory_limit is None else max(1, int(memory_limit * 2**20))
@@ -208,6 +195,8 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
                            return_parameters=True, memory_limit=limit)
     refined, parameters = result
     if to_limit:
+        from subdiv.analysis.limit import project_to_limit
+
         refined = project_to_limit(scheme, refined, levels, closed, boundary)
     with progress_reporter(f"writing {output_path}") as progress:
         write_points(output_path, refined, fmt, control=points, closed=closed,
@@ -227,6 +216,9 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
 # =====================================================================================
 
 def _analysis_report(scheme: Scheme, lmax: int) -> dict[str, Any]:
+    from subdiv.analysis import norms as _analysis_norms
+    from subdiv.analysis import symbols as _analysis_symbols
+
     info = _analysis_symbols.analyse_symbol(scheme.mask)
     report: dict[str, Any] = {"scheme": scheme.label, "symbol": info.to_dict()}
     if scheme.parameters:
@@ -241,8 +233,8 @@ def _analysis_report(scheme: Scheme, lmax: int) -> dict[str, Any]:
 
 @main.command("analyze")
 @_scheme_options
-@click.option("--lmax", type=int, default=_analysis_norms.DEFAULT_LMAX, show_default=True,
-              help=f"Largest L tried (at most {_analysis_norms.LMAX_CAP}).")
+@click.option("--lmax", type=int, default=DEFAULT_LMAX, show_default=True,
+              help=f"Largest L tried (at most {LMAX_CAP}).")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
 @quiet_option
 @_one_line_errors
@@ -250,6 +242,9 @@ def analyze_command(name: str | None, mask_text: str | None, params: tuple[str, 
                     offset: int | None, arity: int, mask_params: str | None, lmax: int,
                     as_json: bool, quiet: bool) -> None:
     """Symbol, sum rules, difference masks and a C^n certificate (sufficient condition)."""
+    from subdiv.analysis import norms as _analysis_norms
+    from subdiv.analysis import symbols as _analysis_symbols
+
     scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
     _analysis_norms.check_lmax(lmax, scheme.arity)
     info = _analysis_symbols.analyse_symbol(scheme.mask)
@@ -284,8 +279,7 @@ def analyze_command(name: str | None, mask_text: str | None, params: tuple[str, 
 def _pair(text: str, what: str) -> tuple[str, str]:
     parts = [p.strip() for p in text.split(",")]
     if len(parts) != 2 or not all(parts):
-        raise _analysis_ranges.RangeError(f"{what} must be two comma-separated values, "
-                                          f"got {text!r}")
+        raise RangeError(f"{what} must be two comma-separated values, got {text!r}")
     return parts[0], parts[1]
 
 
@@ -320,6 +314,8 @@ def ranges_command(name: str | None, mask_text: str | None, params: tuple[str, .
                    line: str | None, lmax: int | None, nmax: int | None,
                    interval: str | None, grid: str, as_json: bool, quiet: bool) -> None:
     """Parameter ranges where ||((1/m) S_(n+1))^L|| < 1 proves C^n (sufficient condition)."""
+    from subdiv.analysis import ranges as _analysis_ranges
+
     scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
     names = [p.strip() for p in over.split(",") if p.strip()]
     missing = [p for p in names if p not in scheme.parameters]

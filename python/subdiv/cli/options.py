@@ -26,10 +26,9 @@ import re
 import sys
 import warnings
 from collections.abc import Callable, Iterable, Iterator, Sequence
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import click
-import numpy as np
 
 from subdiv.core import catalog
 from subdiv.core.errors import (
@@ -42,10 +41,15 @@ from subdiv.core.errors import (
     SubdivWarning,
     UnknownSchemeError,
 )
-from subdiv.core.parse import parse_assignment, to_text
-from subdiv.core.scheme import Scheme
-from subdiv.data import data_path, split_closing_point
-from subdiv.refinement.plan import BOUNDARY_MODES
+from subdiv.refinement.modes import BOUNDARY_MODES
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from subdiv.core.scheme import Scheme
+
+# numpy, sympy (core.parse, core.scheme) and the data folder are imported inside the helpers
+# that use them: the option definitions here are built on every start, `--help` included.
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -159,6 +163,8 @@ def _one_line_errors(func: F) -> F:
 # schemes --------------------------------------------------------------------------------
 
 def _parameter_values(pairs: Sequence[str]) -> dict[str, str]:
+    from subdiv.core.parse import parse_assignment
+
     values: dict[str, str] = {}
     for pair in pairs:
         name, _ = parse_assignment(pair)  # validates the name and the value's grammar
@@ -178,6 +184,8 @@ def resolve_scheme(name: str | None, mask_text: str | None, params: Sequence[str
     if (name is None) == (mask_text is None):
         raise click.UsageError("give a scheme NAME or --mask TEXT (exactly one)")
     if mask_text is not None:
+        from subdiv.core.scheme import Scheme
+
         declared = [p.strip() for p in (mask_params or "").split(",") if p.strip()]
         declared = sorted(set(declared) | set(values))
         scheme = Scheme.from_mask(mask_text, offset=offset, arity=arity, params=declared,
@@ -234,6 +242,7 @@ def sweep_grid_default(scheme: Scheme, parameter: str, points: int) -> str:
     '-1/4:1/4:101'
     """
     from subdiv.analysis.windows import sweep_window
+    from subdiv.core.parse import to_text
 
     lo, hi = sweep_window(scheme, parameter)
     return f"{to_text(lo)}:{to_text(hi)}:{points}"
@@ -242,6 +251,7 @@ def sweep_grid_default(scheme: Scheme, parameter: str, points: int) -> str:
 def sweep_interval_default(scheme: Scheme, names: Sequence[str]) -> str:
     """``LO,HI`` for ``plot --kind alpha/region``: the hull of the parameters' windows."""
     from subdiv.analysis.windows import sweep_window
+    from subdiv.core.parse import to_text
 
     ends = [sweep_window(scheme, n) for n in names]
     return f"{to_text(min(e[0] for e in ends))},{to_text(max(e[1] for e in ends))}"
@@ -325,6 +335,8 @@ def shipped_or_path(ctx: click.Context | None, param: click.Parameter | None,
         return value
     if any(c in value for c in (os.sep, "/", ":")):  # a path, or file.npz:NAME
         return value
+    from subdiv.data import data_path
+
     try:
         return str(data_path(value))
     except PointsFileError:
@@ -369,12 +381,15 @@ def polygon_ends(points: np.ndarray, is_open: bool | None) -> tuple[np.ndarray, 
 
     Examples
     --------
+    >>> import numpy as np
     >>> square = np.array([[0.0, 0], [1, 0], [1, 1], [0, 1], [0, 0]])
     >>> [(len(p), c) for p, c in (polygon_ends(square, None), polygon_ends(square, True))]
     [(4, True), (5, False)]
     """
     if is_open:
         return points, False
+    from subdiv.data import split_closing_point
+
     trimmed, repeats = split_closing_point(points)
     if is_open is None:
         return trimmed, repeats

@@ -20,23 +20,18 @@ Examples
 from __future__ import annotations
 
 import json
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
-import numpy as np
 
-from subdiv.analysis.regularity import (
-    JSRBudget,
-    SweepRun,
-    _finite,
-    hoelder_regularity,
-    regularity_grid,
-    regularity_ranges,
-)
-from subdiv.core.convert import as_mask
 from subdiv.core.errors import BoundaryError, ParameterError
-from subdiv.core.mask import Mask
-from subdiv.core.scheme import Scheme
+
+if TYPE_CHECKING:
+    from subdiv.analysis.regularity import JSRBudget, SweepRun
+    from subdiv.core.mask import Mask
+    from subdiv.core.scheme import Scheme
+
+# numpy, sympy and subdiv.analysis are imported inside the commands (fast `subdiv --help`).
 
 __all__ = ["parse_grid", "register", "regularity_summary"]
 
@@ -88,7 +83,9 @@ def regularity_summary(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
     >>> d["alpha"], d["reproduction"]["generation_degree"]
     (2.0, 2)
     """
+    from subdiv.analysis.regularity import _finite, hoelder_regularity
     from subdiv.analysis.reproduction import reproduction_report
+    from subdiv.core.convert import as_mask
 
     mask = as_mask(scheme, bound=False)
     out: dict[str, Any] = {}
@@ -124,7 +121,6 @@ def register(main: click.Group) -> None:
         with_note,
         working_indicator,
     )
-    from subdiv.io.points import read_points, write_points
 
     @main.command("regularity")
     @_scheme_options
@@ -154,6 +150,16 @@ def register(main: click.Group) -> None:
                            results_path: str | None, resume: bool, scheduler: str | None,
                            time_limit: float | None, quiet: bool, as_json: bool) -> None:
         """Critical Hoelder exponent alpha: exact where a polytope certifies it."""
+        import numpy as np
+
+        from subdiv.analysis.regularity import (
+            JSRBudget,
+            SweepRun,
+            hoelder_regularity,
+            regularity_grid,
+            regularity_ranges,
+        )
+
         scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
         if max_length < 1 or max_length > 30:
             raise ParameterError("--max-length must be 1..30")
@@ -240,7 +246,10 @@ def register(main: click.Group) -> None:
 
         Without -p a catalogue family uses its default member (see `subdiv schemes`).
         """
+        import numpy as np
+
         from subdiv.analysis.limit import limit_points
+        from subdiv.io.points import read_points, write_points
 
         scheme, note = resolve_member(name, mask_text, params, offset, arity, mask_params)
         points, closed = polygon_ends(read_points(input_path), is_open)

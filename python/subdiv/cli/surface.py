@@ -28,7 +28,7 @@ from typing import Any
 
 import click
 
-from subdiv.refinement.plan import BOUNDARY_MODES
+from subdiv.refinement.modes import BOUNDARY_MODES
 
 __all__ = ["register"]
 

@@ -21,11 +21,17 @@ from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from math import comb
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from subdiv.core.errors import ParameterError, UnknownSchemeError
-from subdiv.core.mask import Mask, Value
-from subdiv.core.scheme import Scheme
+
+if TYPE_CHECKING:
+    from subdiv.core.mask import Value
+    from subdiv.core.scheme import Scheme
+
+# Mask and Scheme (sympy) are imported inside the builders, so listing the catalogue
+# (`subdiv schemes`, names(), entry()) never imports sympy: each entry carries its arity and
+# parameter names as plain data, checked against the built masks by tests/test_catalog.py.
 
 __all__ = ["CatalogueEntry", "entries", "entry", "names", "scheme"]
 
@@ -113,6 +119,53 @@ class CatalogueEntry:
     """Sweep window (parameter, low, high), exact text: where ``regularity --over`` and
     ``plot --kind alpha/region`` look when no ``--grid``/``--interval`` is given. It
     contains the exact L=1 C^0 set (tests/test_catalog.py checks)."""
+    arity: int = 2
+    """The arity m of the scheme built with the default options (a family with an
+    ``arity`` option lists as ``any``); tests/test_catalog.py checks it against the mask."""
+
+    def parameter_names(self) -> tuple[str, ...]:
+        """The free symbolic parameters of the built scheme, in order, without building it.
+
+        Examples
+        --------
+        >>> entry("tan-wang-shi-2017").parameter_names()
+        ('u', 'v')
+        """
+        return tuple(name for name, _ in self.parameters)
+
+    def listed_arity(self) -> int | str:
+        """The arity ``subdiv schemes`` lists: an integer, or ``"any"`` for a family whose
+        ``arity`` is an option.
+
+        Examples
+        --------
+        >>> entry("ternary-four-point").listed_arity(), entry("b-spline").listed_arity()
+        (3, 'any')
+        """
+        return "any" if any(o.name == "arity" for o in self.options) else self.arity
+
+    def summary(self) -> dict[str, Any]:
+        """What ``subdiv schemes`` lists for this entry, as JSON-ready data.
+
+        Plain metadata: building it imports no sympy (tests/test_catalog.py checks it
+        against the built scheme of every entry).
+
+        Examples
+        --------
+        >>> row = entry("four-point").summary()
+        >>> row["arity"], row["parameters"], row["default"]
+        (2, ['w'], {'w': '1/16'})
+        """
+        options = [f"{o.name}={o.default}" for o in self.options]
+        return {
+            "default": self.default_values(),
+            "name": self.name,
+            "arity": self.listed_arity(),
+            "parameters": [*self.parameter_names(), *options],
+            "aliases": list(self.aliases),
+            "citation": self.citation,
+            "description": self.description,
+        }
 
     def default_values(self) -> dict[str, str]:
         """The default member's parameter values, e.g. ``{"w": "1/16"}``.
@@ -187,6 +240,8 @@ def _as_int(raw: Any, opt: IntegerOption) -> int:
 # builders ----------------------------------------------------------------------------
 
 def _wang_li() -> Scheme:
+    from subdiv.core.scheme import Scheme
+
     # Rules (4) of Wang & Li 2018, transcribed term by term.
     a0, a1 = "(1/16 t^2 - 1/16 t)", "(-1/2 t^2 + 1/2 t)"
     a2, a3 = "(-1/2 t^2 - 3/16 t + 1)", "(3/4 t^2 - 1/8 t)"
@@ -203,6 +258,8 @@ def _wang_li() -> Scheme:
 
 
 def _tan_wang_shi() -> Scheme:
+    from subdiv.core.scheme import Scheme
+
     # Rules (4) of Tan, Wang & Shi 2017.
     rules = """
     p_{2i} = 9/256 v p_{i-2} + (21/64 v - 7/608 u) p_{i-1} + (1 - 153/608 u - 65/128 v) p_i
@@ -217,6 +274,8 @@ def _tan_wang_shi() -> Scheme:
 
 
 def _tan_wang_shi_four_point() -> Scheme:
+    from subdiv.core.scheme import Scheme
+
     # Scheme (5) of Tan, Wang & Shi 2017, as printed.
     return Scheme.from_rules(
         "p_{2i} = -7/608 p_{i-1} + 455/608 p_i + 175/608 p_{i+1} - 15/608 p_{i+2},"
@@ -225,6 +284,8 @@ def _tan_wang_shi_four_point() -> Scheme:
 
 
 def _four_point() -> Scheme:
+    from subdiv.core.scheme import Scheme
+
     return Scheme.from_rules(
         "P_{2i} = P_i, P_{2i+1} = -w P_{i-1} + (1/2 + w) P_i + (1/2 + w) P_{i+1} - w P_{i+2}",
         params=["w"],
@@ -232,6 +293,8 @@ def _four_point() -> Scheme:
 
 
 def _six_point() -> Scheme:
+    from subdiv.core.scheme import Scheme
+
     return Scheme.from_rules(
         "P_{2i} = P_i, P_{2i+1} = w P_{i-2} - (1/16 + 3w) P_{i-1} + (9/16 + 2w) P_i"
         " + (9/16 + 2w) P_{i+1} - (1/16 + 3w) P_{i+2} + w P_{i+3}",
@@ -258,6 +321,9 @@ def lagrange_weights(nodes: list[int], x: Fraction) -> list[Fraction]:
 
 
 def _dubuc_deslauriers(n: int, arity: int) -> Scheme:
+    from subdiv.core.mask import Mask
+    from subdiv.core.scheme import Scheme
+
     nodes = list(range(-n + 1, n + 1))
     rules: dict[int, dict[int, Any]] = {0: {0: 1}}
     for r in range(1, arity):
@@ -267,6 +333,9 @@ def _dubuc_deslauriers(n: int, arity: int) -> Scheme:
 
 
 def _b_spline(degree: int, arity: int) -> Scheme:
+    from subdiv.core.mask import Mask
+    from subdiv.core.scheme import Scheme
+
     # a(z) = m (1 + z + ... + z^{m-1})^{d+1} / m^{d+1}; binary: (1+z)^{d+1} / 2^d.
     base = [Fraction(1)] * arity
     coeffs = [Fraction(1)]
@@ -287,10 +356,14 @@ def _binary_b_spline(degree: int) -> Scheme:
 
 
 def _chaikin() -> Scheme:
+    from subdiv.core.scheme import Scheme
+
     return Scheme.from_rules("P_{2i} = 3/4 P_i + 1/4 P_{i+1}, P_{2i+1} = 1/4 P_i + 3/4 P_{i+1}")
 
 
 def _dyn_floater_hormann() -> Scheme:
+    from subdiv.core.scheme import Scheme
+
     return Scheme.from_rules(
         "P_{2i} = (-7 P_{i-1} + 105 P_i + 35 P_{i+1} - 5 P_{i+2})/128,"
         "P_{2i+1} = (-5 P_{i-1} + 35 P_i + 105 P_{i+1} - 7 P_{i+2})/128"
@@ -305,6 +378,8 @@ def _cao_tan() -> Scheme:
 
 
 def _hids_ternary() -> Scheme:
+    from subdiv.core.scheme import Scheme
+
     a0, a1, a2, a3 = "(-1/18 - mu/6)", "(13/18 + mu/2)", "(7/18 - mu/2)", "(-1/18 + mu/6)"
     return Scheme.from_rules(
         f"P_{{3i}} = P_i, P_{{3i+1}} = {a0} P_{{i-1}} + {a1} P_i + {a2} P_{{i+1}} + {a3} P_{{i+2}},"
@@ -407,6 +482,7 @@ _ENTRIES: list[CatalogueEntry] = [
         claims=(("mu", 2, "1/15 < mu < 1/9"),),
         defaults=(("mu", "1/11"),),
         windows=(("mu", "-1", "1/2"),),
+        arity=3,
     ),
 ]
 

@@ -40,6 +40,7 @@ import numpy as np
 from subdiv.core._checks import check_bool, check_int
 from subdiv.core.atomic import open_output, output_kind
 from subdiv.core.errors import InvalidPointsError, PointsFileError
+from subdiv.io.formats import FORMATS, READ_FORMATS
 from subdiv.io.meshes import obj_chunks, ply_chunks, read_obj, read_ply
 from subdiv.io.text import CHUNK_BYTES, TableReader, check_precision, table_chunks
 
@@ -80,8 +81,6 @@ def _numeric(values: Any, name: str, ndims: tuple[int, ...] = (2, 3),
 __all__ = ["FORMATS", "READ_FORMATS", "WRITE_OVERHEAD_BYTES", "detect_format", "read_points",
            "render_svg", "write_points"]
 
-FORMATS = ("csv", "tsv", "json", "npy", "npz", "obj", "ply", "svg")
-READ_FORMATS = ("csv", "tsv", "json", "npy", "npz", "obj", "ply")
 MAX_INPUT_BYTES = 1024**3
 """Largest input accepted (1 GiB), a file or standard input."""
 MAX_ARRAY_BYTES = 4 * 1024**3

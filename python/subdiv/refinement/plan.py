@@ -42,11 +42,10 @@ import sympy
 
 from subdiv.core.errors import BoundaryError, InvalidArgumentError
 from subdiv.core.mask import Mask
+from subdiv.refinement.modes import BOUNDARY_MODES, GHOST_MODE_CODES
 
 __all__ = ["BOUNDARY_MODES", "GHOST_MODE_CODES", "LevelPlan", "RefinementPlan", "make_plan"]
 
-BOUNDARY_MODES = ("interior", "reflect", "linear")
-GHOST_MODE_CODES = {"interior": 0, "reflect": 1, "linear": 2}
 MAX_LEVELS = 64
 """Most refinement levels accepted in one call (the memory budget usually binds first)."""
 
