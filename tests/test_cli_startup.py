@@ -1,0 +1,76 @@
+"""What the command line imports to start: ``subdiv --help`` and ``subdiv schemes`` import
+none of sympy, numpy, scipy or matplotlib (``benchmarks/startup.py`` times them).
+
+Each check runs in a fresh interpreter, since this test process has long imported them all.
+No timings are asserted: the modules a command leaves in ``sys.modules`` are what decide
+its start-up time, and they do not depend on the machine's load.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import subdiv
+
+HEAVY = ("sympy", "numpy", "scipy", "matplotlib", "mpmath", "rich")
+
+PROBE = """
+import contextlib, io, json, sys
+from subdiv.cli.main import main
+out = io.StringIO()
+with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
+    try:
+        code = main(sys.argv[1:], prog_name="subdiv")
+    except SystemExit as stop:
+        code = stop.code
+loaded = sorted({name.split(".")[0] for name in sys.modules})
+print(json.dumps({"code": code, "output": out.getvalue(), "loaded": loaded}))
+"""
+"""Run ``subdiv ARGS`` through click in this interpreter; print what it loaded."""
+
+
+def run_cli(*args: str, cwd: Path | None = None) -> dict:
+    env_path = str(Path(subdiv.__file__).resolve().parents[1])
+    done = subprocess.run([sys.executable, "-c", PROBE, *args], capture_output=True,
+                          text=True, timeout=120, check=True, cwd=cwd,
+                          env={"PYTHONPATH": env_path, "PATH": "/usr/bin:/bin"})
+    return json.loads(done.stdout)
+
+
+def heavy(result: dict) -> list[str]:
+    return [m for m in HEAVY if m in result["loaded"]]
+
+
+def test_the_probe_sees_an_import() -> None:
+    # the check must be able to fail: `subdiv show` builds a sympy mask
+    result = run_cli("show", "chaikin")
+    assert result["code"] in (0, None) and "symbol" in result["output"]
+    assert "sympy" in result["loaded"] and "numpy" in result["loaded"]
+
+
+@pytest.mark.parametrize("args", [("--help",), ("refine", "--help"), ("regularity", "--help"),
+                                  ("plot", "--help"), ("figures", "--help"), ("fit", "--help"),
+                                  ("surface", "--help"), ("serve", "--help")],
+                         ids=" ".join)
+def test_help_imports_no_heavy_package(args: tuple[str, ...]) -> None:
+    result = run_cli(*args)
+    assert result["code"] in (0, None)
+    assert "Usage: subdiv" in result["output"]
+    assert heavy(result) == []
+
+
+def test_schemes_imports_no_heavy_package() -> None:
+    result = run_cli("schemes")
+    assert result["code"] in (0, None)
+    lines = result["output"].splitlines()
+    assert lines[0].split() == ["name", "arity", "parameters", "default", "citation"]
+    assert ["ternary-four-point", "3", "mu"] in [line.split()[:3] for line in lines], lines
+    assert heavy(result) == []
+    as_json = run_cli("schemes", "--json")
+    assert [row["name"] for row in json.loads(as_json["output"])] == subdiv.scheme_names()
+    assert heavy(as_json) == []
