@@ -1,9 +1,12 @@
 """Start-up time of the command line, against the interpreter's own start (one run).
 
 Each row is the wall time of a fresh ``python`` process (best of ``--runs``, measured around
-``subprocess.run``), next to ``python -c pass`` timed in the same run; ``ratio`` is the row's
-time over that baseline. The ``subdiv`` rows run ``python -m subdiv ...``, which imports what
-the ``subdiv`` console script imports, from the same checkout as this script.
+``subprocess.run``, after one untimed run), next to ``python -c pass`` timed in the same run;
+``ratio`` is the row's time over that baseline. The processes may write ``.pyc`` files
+(``PYTHONDONTWRITEBYTECODE`` is dropped from their environment), as a user's second run
+finds them; without them every run would compile the sources again. The ``subdiv`` rows
+run ``python -m subdiv ...``, which imports what the ``subdiv`` console script imports, from
+the same checkout as this script.
 
 Targets (issue 12, item 4): ``subdiv --help`` and ``subdiv schemes`` under 0.3 s, ``subdiv
 refine`` of a small file (10 points, two levels) under 0.5 s.
@@ -33,7 +36,10 @@ SMALL_POLYGON = "x,y\n" + "".join(f"{i},{(i * 7) % 5}\n" for i in range(10))
 
 
 def best_wall_time(argv: list[str], runs: int, env: dict[str, str], cwd: str) -> float:
-    """Best wall time in seconds of ``runs`` fresh processes; a failing one stops the run."""
+    """Best wall time in seconds of ``runs`` fresh processes, after one untimed run (it
+    writes the byte code); a failing one stops the run."""
+    subprocess.run(argv, env=env, cwd=cwd, check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
     best = float("inf")
     for _ in range(runs):
         start = time.perf_counter()
@@ -70,6 +76,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--runs must be at least 1")
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(
         [str(PACKAGE_ROOT), *filter(None, [os.environ.get("PYTHONPATH")])])}
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         rows = [(label, best_wall_time(cmd, runs, env, tmp), target)

@@ -74,3 +74,28 @@ def test_schemes_imports_no_heavy_package() -> None:
     as_json = run_cli("schemes", "--json")
     assert [row["name"] for row in json.loads(as_json["output"])] == subdiv.scheme_names()
     assert heavy(as_json) == []
+
+
+def test_small_refine_imports_no_sympy(tmp_path: Path) -> None:
+    # a catalogue name with literal values refines with the sympy-free catalogue masks
+    # (tests/test_rational_mask.py checks they equal the sympy ones); numpy is needed
+    (tmp_path / "small.csv").write_text("x,y\n0,0\n1,2\n2,1\n3,3\n4,0\n", encoding="utf-8")
+    result = run_cli("refine", "four-point", "-p", "w=0.05", "-i", "small.csv", "-k", "2",
+                     "-o", "out.csv", cwd=tmp_path)
+    assert result["code"] in (0, None)
+    assert heavy(result) == ["numpy"]
+    rows = (tmp_path / "out.csv").read_text(encoding="utf-8").splitlines()
+    assert rows[0] == "x,y" and len(rows) == 1 + 17  # 5 open points, 2 levels: 9, then 17
+    assert rows[1] == "0.0,0.0" and rows[-1] == "4.0,0.0"  # interpolatory: the ends stay
+
+
+def test_expression_values_still_refine(tmp_path: Path) -> None:
+    # the same command with a value the fast path leaves alone takes the sympy path
+    (tmp_path / "small.csv").write_text("x,y\n0,0\n1,2\n2,1\n3,3\n4,0\n", encoding="utf-8")
+    result = run_cli("refine", "four-point", "-p", "w=1/20 + 0", "-i", "small.csv", "-k", "2",
+                     "-o", "expr.csv", cwd=tmp_path)
+    assert result["code"] in (0, None) and "sympy" in result["loaded"]
+    fast = run_cli("refine", "four-point", "-p", "w=0.05", "-i", "small.csv", "-k", "2",
+                   "-o", "fast.csv", cwd=tmp_path)
+    assert fast["code"] in (0, None)
+    assert (tmp_path / "expr.csv").read_bytes() == (tmp_path / "fast.csv").read_bytes()

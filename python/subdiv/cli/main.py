@@ -34,6 +34,7 @@ from subdiv.cli.options import (
     progress_reporter,
     quiet_option,
     resolve_member,
+    resolve_member_fast,
     resolve_scheme,
     with_note,
     working_indicator,
@@ -184,13 +185,19 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
     from subdiv.refinement.refine import check_memory_limit
     from subdiv.refinement.refine import refine as refine_points
 
-    scheme, note = resolve_member(name, mask_text, params, offset, arity, mask_params)
+    fast = None if to_limit else resolve_member_fast(name, mask_text, params)  # no sympy
+    if fast is None:
+        scheme, note = resolve_member(name, mask_text, params, offset, arity, mask_params)
+        refinable: Any = scheme
+        label = scheme.label
+    else:
+        refinable, label, note = fast
     points, closed = polygon_ends(read_points(input_path, input_format), is_open)
     limit = None if memory_limit is None else max(1, int(memory_limit * 2**20))
     limit = check_memory_limit(limit)
     if limit > WRITE_OVERHEAD_BYTES:
         limit -= WRITE_OVERHEAD_BYTES  # the budget covers the streamed write too
-    result = refine_points(scheme, points, levels=levels, closed=closed,
+    result = refine_points(refinable, points, levels=levels, closed=closed,
                            boundary=boundary, backend=backend,  # type: ignore[arg-type]
                            return_parameters=True, memory_limit=limit)
     refined, parameters = result
@@ -203,7 +210,7 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
                      parameters=parameters if with_parameters else None, precision=precision,
                      progress=progress)
     if output_path != "-":
-        click.echo(with_note(f"wrote {refined.shape[-2]} points ({scheme.label}, {levels} "
+        click.echo(with_note(f"wrote {refined.shape[-2]} points ({label}, {levels} "
                              f"levels, {ends_word(closed)}) to {output_path}", note), err=True)
     elif note:
         click.echo(f"note: {note}", err=True)

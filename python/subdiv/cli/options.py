@@ -46,6 +46,7 @@ from subdiv.refinement.modes import BOUNDARY_MODES
 if TYPE_CHECKING:
     import numpy as np
 
+    from subdiv.core.rational_mask import RationalMask
     from subdiv.core.scheme import Scheme
 
 # numpy, sympy (core.parse, core.scheme) and the data folder are imported inside the helpers
@@ -216,10 +217,48 @@ def resolve_member(name: str | None, mask_text: str | None, params: Sequence[str
     chosen = {k: v for k, v in defaults.items() if k in scheme.parameters and k not in keep}
     if not chosen:
         return scheme, ""
-    bound = scheme.bind(chosen)
+    return scheme.bind(chosen), _default_note(chosen)
+
+
+def _default_note(chosen: dict[str, str]) -> str:
+    """``using the default w=1/16; -p w=... to change`` (empty when no default was used)."""
+    if not chosen:
+        return ""
     given = ", ".join(f"{k}={v}" for k, v in chosen.items())
     change = " ".join(f"-p {k}=..." for k in chosen)
-    return bound, f"using the default {given}; {change} to change"
+    return f"using the default {given}; {change} to change"
+
+
+def resolve_member_fast(name: str | None, mask_text: str | None, params: Sequence[str]
+                        ) -> tuple[RationalMask, str, str] | None:
+    """:func:`resolve_member` without sympy, for a catalogue name whose ``-p`` values are
+    plain integers, fractions or decimals: ``(mask, label, note)``, or None for the full path.
+
+    ``refine`` of a small file then starts without importing sympy; the mask, label and note
+    are the ones :func:`resolve_member` gives (``tests/test_rational_mask.py`` checks).
+
+    Examples
+    --------
+    >>> mask, label, note = resolve_member_fast("four-point", None, [])
+    >>> label, note
+    ('four-point(w=1/16)', 'using the default w=1/16; -p w=... to change')
+    >>> resolve_member_fast("four-point", None, ["w=sqrt(2)/20"]) is None
+    True
+    """
+    if name is None or mask_text is not None:
+        return None
+    given = []
+    for pair in params:
+        key, sep, text = pair.partition("=")
+        if not sep:
+            return None
+        given.append((key.strip(), text))
+    from subdiv.core.rational_mask import catalogue_member
+
+    member = catalogue_member(name, given)
+    if member is None:
+        return None
+    return member.mask, member.label, _default_note(dict(member.defaults_used))
 
 
 def with_note(line: str, note: str) -> str:

@@ -36,13 +36,20 @@ import functools
 import math
 from dataclasses import dataclass
 from fractions import Fraction
+from numbers import Rational
+from typing import TYPE_CHECKING
 
 import numpy as np
-import sympy
 
 from subdiv.core.errors import BoundaryError, InvalidArgumentError
-from subdiv.core.mask import Mask
+from subdiv.core.rational_mask import RationalMask
 from subdiv.refinement.modes import BOUNDARY_MODES, GHOST_MODE_CODES
+
+if TYPE_CHECKING:
+    from subdiv.core.mask import Mask
+
+# A plan takes a Mask or the command line's sympy-free RationalMask (the same numeric
+# interface); sympy is imported only with a Mask, which has imported it already.
 
 __all__ = ["BOUNDARY_MODES", "GHOST_MODE_CODES", "LevelPlan", "RefinementPlan", "make_plan"]
 
@@ -129,10 +136,10 @@ def _valid_run(offsets: list[tuple[int, int]], m: int, a: int, b: int) -> tuple[
     return low, high
 
 
-def _exact_shift(mask: Mask) -> Fraction | float:
+def _exact_shift(mask: Mask | RationalMask) -> Fraction | float:
     mu = mask.grid_shift()
-    if isinstance(mu, sympy.Rational):
-        return Fraction(int(mu.p), int(mu.q))
+    if isinstance(mu, Rational):  # sympy's rationals and Fractions
+        return Fraction(int(mu.numerator), int(mu.denominator))
     return float(mu)
 
 
@@ -166,9 +173,12 @@ def make_plan(
     >>> make_plan(scheme("four-point", w="1/16").mask, 5, 2, closed=False).sizes
     (5, 9, 17)
     """
-    if not isinstance(mask, Mask):
-        raise InvalidArgumentError(f"make_plan takes a Mask, got {type(mask).__name__} (use "
-                                   "subdiv.core.convert.as_mask)")
+    if not isinstance(mask, RationalMask):
+        from subdiv.core.mask import Mask
+
+        if not isinstance(mask, Mask):
+            raise InvalidArgumentError(f"make_plan takes a Mask, got {type(mask).__name__} "
+                                       "(use subdiv.core.convert.as_mask)")
     if isinstance(n, bool) or not isinstance(n, int | np.integer):
         raise InvalidArgumentError(f"n must be an integer point count, got {n!r}")
     if isinstance(levels, bool) or not isinstance(levels, int | np.integer) or levels < 0:

@@ -22,11 +22,11 @@ from __future__ import annotations
 import functools
 import os
 import warnings
-from typing import Any, Literal
+from fractions import Fraction
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
-from subdiv.core.convert import as_mask
 from subdiv.core.errors import (
     FloatOverflowError,
     InvalidArgumentError,
@@ -39,10 +39,24 @@ from subdiv.core.errors import (
     SubdivError,
     SubdivWarning,
 )
-from subdiv.core.mask import Mask
-from subdiv.core.scheme import Scheme
+from subdiv.core.rational_mask import RationalMask
 from subdiv.refinement import numpy_backend
 from subdiv.refinement.plan import GHOST_MODE_CODES, RefinementPlan, make_plan
+
+if TYPE_CHECKING:
+    from subdiv.core.mask import Mask
+    from subdiv.core.scheme import Scheme
+
+
+def _as_mask(scheme: Scheme | Mask | RationalMask | str) -> Mask | RationalMask:
+    """The bound mask to refine with. The command line's sympy-free RationalMask is taken
+    as it is; everything else goes through :func:`subdiv.core.convert.as_mask` (imported
+    here, so that a small ``subdiv refine`` never imports sympy)."""
+    if isinstance(scheme, RationalMask):
+        return scheme
+    from subdiv.core.convert import as_mask
+
+    return as_mask(scheme)
 
 __all__ = [
     "DEFAULT_MEMORY_LIMIT",
@@ -109,6 +123,7 @@ def check_kernel_caps(mask: Mask) -> None:
 
     Examples
     --------
+    >>> from subdiv.core.mask import Mask
     >>> check_kernel_caps(Mask([1, 1], arity=3)) is None
     True
     """
@@ -282,7 +297,8 @@ def extra_bytes(plan: RefinementPlan, return_parameters: bool) -> int:
 
 def _short(value: Any) -> str:
     """A sub-mask sum as a person would read it: exact when short, else 6 digits."""
-    text = str(value) if value.is_Rational else f"{float(value):.6g}"
+    exact = isinstance(value, Fraction) or getattr(value, "is_Rational", False)
+    text = str(value) if exact else f"{float(value):.6g}"
     return text if len(text) <= 24 else f"{float(value):.6g}"
 
 
@@ -314,7 +330,7 @@ refining with it does not converge'
     >>> convergence_warning("chaikin") is None
     True
     """
-    return _convergence_warning(as_mask(scheme))
+    return _convergence_warning(_as_mask(scheme))
 
 
 def check_memory_limit(limit: Any) -> int:
@@ -441,7 +457,7 @@ def refine(
     if not isinstance(closed, bool | np.bool_):
         raise InvalidArgumentError(f"closed must be True or False, got {closed!r}")
     check_memory_limit(memory_limit)
-    mask = as_mask(scheme)
+    mask = _as_mask(scheme)
     check_kernel_caps(mask)
     arr = validate_points(points, kind)
     batched = arr.ndim == 3
