@@ -126,7 +126,16 @@ def test_bad_memory_limit_environment_does_not_break_the_cli() -> None:
     proc = subprocess.run([sys.executable, "-m", "subdiv", "show", "chaikin"],
                           capture_output=True, text=True, env=env, timeout=120)
     assert proc.returncode == 0, proc.stderr
-    assert "SUBDIV_MEMORY_LIMIT='abc'" in proc.stderr and "P_{2i}" in proc.stdout
+    assert "P_{2i}" in proc.stdout
+    # the budget is read where it is used (show does not load the refinement, so it starts
+    # faster); refine says, in one line, that it ignores the unusable value
+    proc = subprocess.run([sys.executable, "-m", "subdiv", "refine", "chaikin", "-i", "star",
+                           "-k", "1", "-o", "-"], capture_output=True, text=True, env=env,
+                          timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    warned = [line for line in proc.stderr.splitlines() if "SUBDIV_MEMORY_LIMIT='abc'" in line]
+    assert len(warned) == 1 and warned[0].startswith("warning: "), proc.stderr
+    assert proc.stdout.startswith("x,y\n")
 
 
 @pytest.mark.parametrize("args", [

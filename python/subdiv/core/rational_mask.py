@@ -32,8 +32,10 @@ from typing import Any
 
 from subdiv.core.errors import MaskError
 
-__all__ = ["CatalogueMember", "RationalMask", "build_table", "catalogue_member",
-           "exact_literal"]
+# Nothing here is public: the command line's fast path, called by
+# subdiv.cli.options.resolve_member_fast with text it has split, and by refine/make_plan,
+# which take the masks it builds. Users build schemes with subdiv.scheme and subdiv.Mask.
+__all__: list[str] = []
 
 _LITERAL = re.compile(r"-?\d{1,15}(?:/\d{1,15}|\.\d{1,15})?")
 """The parameter values taken here: integers, fractions and decimals of at most 15 digits
