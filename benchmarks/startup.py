@@ -9,7 +9,9 @@ run ``python -m subdiv ...``, which imports what the ``subdiv`` console script i
 the same checkout as this script.
 
 Targets (issue 12, item 4): ``subdiv --help`` and ``subdiv schemes`` under 0.3 s, ``subdiv
-refine`` of a small file (10 points, two levels) under 0.5 s.
+refine`` of a small file (10 points, two levels) under 0.5 s. The last row, no target, is the
+same refine with ``-p "w=(1/16)"``: an expression, so the mask is built with sympy (the path
+of ``--mask``, expressions and integer options) instead of the sympy-free catalogue table.
 
 Run: ``python benchmarks/startup.py [--runs N]`` (default 10 runs); ``--smoke`` (2 runs)
 finishes in a few seconds for the test suite.
@@ -57,12 +59,15 @@ def cases(folder: Path) -> list[tuple[str, list[str], float | None]]:
     polygon.write_text(SMALL_POLYGON, encoding="utf-8")
     refine = ["refine", "four-point", "-i", str(polygon), "-k", "2", "-o",
               str(folder / "out.csv")]
+    # an expression value is read by the sympy parser: the path every non-literal -p takes
+    sympy_path = [*refine[:2], "-p", "w=(1/16)", *refine[2:]]
     return [
         ("python -c pass", [python, "-c", "pass"], None),
         ('python -c "import subdiv"', [python, "-c", "import subdiv"], None),
         ("subdiv --help", [*cli, "--help"], 0.3),
         ("subdiv schemes", [*cli, "schemes"], 0.3),
         ("subdiv refine four-point -i small.csv -k 2 -o out.csv", [*cli, *refine], 0.5),
+        ('the same with -p "w=(1/16)" (sympy path)', [*cli, *sympy_path], None),
     ]
 
 

@@ -19,3 +19,5 @@ def test_startup_benchmark_smoke() -> None:
                         ("subdiv refine four-point -i small.csv -k 2 -o out.csv", "0.5")):
         pattern = rf"\| `{re.escape(row)}` \| [\d.]+ \| [\d.]+x \| < {target} s \| (met|NOT met) \|"
         assert re.search(pattern, out), (row, out)
+    sympy_row = re.escape('| `the same with -p "w=(1/16)" (sympy path)` |')
+    assert re.search(sympy_row + r" [\d.]+ \| [\d.]+x \| - \| - \|", out), out
