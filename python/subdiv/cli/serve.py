@@ -18,12 +18,8 @@ Examples
 
 from __future__ import annotations
 
-import errno
 import importlib.util
-import socket
 import sys
-import threading
-import webbrowser
 
 import click
 
@@ -47,6 +43,9 @@ def _web_available() -> bool:
 
 def _bind(host: str, port: int) -> int:
     """Check that ``host:port`` is free (0: pick a free port) and return the port."""
+    import errno
+    import socket  # here, not at the top: every subdiv command imports this module
+
     family = socket.AF_INET6 if ":" in host else socket.AF_INET
     try:
         with socket.socket(family) as sock:
@@ -73,6 +72,9 @@ def register(main: click.Group) -> None:
     @_one_line_errors
     def serve_command(port: int, host: str, open_browser: bool) -> None:
         """Start the interactive scheme designer and print its URL (Ctrl+C stops it)."""
+        import threading
+        import webbrowser
+
         if not _web_available():
             raise ServeError(MISSING_EXTRA)
         import uvicorn
