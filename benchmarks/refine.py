@@ -38,7 +38,7 @@ import numpy as np
 import scipy.signal
 
 import subdiv
-from subdiv.refinement.refine import as_mask
+from subdiv.core.convert import as_mask
 
 BIG = 1 << 62  # memory_limit: the benchmark sizes its own runs
 
