@@ -48,6 +48,7 @@ if TYPE_CHECKING:
 # sympy, numpy, scipy and the analysis modules are imported inside the commands that use
 # them, so `subdiv --help` and `subdiv schemes` start fast (tests/test_cli_startup.py).
 
+
 def _short_citation(citation: str) -> str:
     head = citation.split(",")[0]
     year = next((w.strip(".,;") for w in reversed(citation.replace(";", ",").split())
