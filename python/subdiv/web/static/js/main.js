@@ -751,7 +751,13 @@ function setupFiles() {
   $("import").addEventListener("change", async (e) => {
     const file = e.target.files[0];
     if (!file) return;
-    const text = await file.text();
+    track(1); // reading the file is work in flight too: the page is not settled until done
+    let text;
+    try {
+      text = await file.text();
+    } finally {
+      track(-1);
+    }
     e.target.value = "";
     const format = file.name.toLowerCase().endsWith(".json") ? "json" : "csv";
     try {
