@@ -31,6 +31,7 @@ Examples
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Callable, Iterable
 from dataclasses import replace
 from pathlib import Path
@@ -43,11 +44,47 @@ from subdiv.core.atomic import open_output
 from subdiv.core.catalog import scheme
 from subdiv.core.errors import PointsFileError
 from subdiv.data import load
-from subdiv.plotting.curves import plot_curve, plot_family, plot_region, plot_regularity
+from subdiv.plotting.curves import (
+    BAND_TOLERANCE,
+    legend_outside,
+    plot_curve,
+    plot_family,
+    plot_order_map,
+    plot_regularity,
+)
 
-__all__ = ["FIGURES", "make_figures"]
+__all__ = ["DEFAULT_DPI", "FIGURES", "MAX_DPI", "check_dpi", "make_figures", "save_figure"]
 
 FORMATS = ("png", "svg", "pdf")
+NONE_CERTIFIED_LEVEL = -0.5
+"""Height of the certified-order step where the norm criterion certifies nothing."""
+DEFAULT_DPI = 150
+"""Resolution of written figures: a one-panel figure is about 900 pixels wide."""
+MAX_DPI = 1200
+"""The most dots per inch a figure is written at (a 3 x 2 panel figure: 15,000 pixels)."""
+
+
+def check_dpi(dpi: Any) -> float:
+    """A resolution in dots per inch: a finite number, 0 < dpi <= :data:`MAX_DPI`.
+
+    Examples
+    --------
+    >>> check_dpi(300)
+    300.0
+    >>> check_dpi(0)
+    Traceback (most recent call last):
+    ...
+    subdiv.core.errors.PointsFileError: dpi must be a number in (0, 1200], got 0
+    """
+    if isinstance(dpi, bool) or not isinstance(dpi, int | float) or not (
+            0 < float(dpi) <= MAX_DPI):  # NaN fails the comparison too
+        raise PointsFileError(f"dpi must be a number in (0, {MAX_DPI}], got {dpi!r}")
+    return float(dpi)
+
+
+def _math(text: str) -> str:
+    """``C^3`` typeset as mathtext ``$C^{3}$`` (analysis verdicts are plain text)."""
+    return re.sub(r"C\^(\d+|k|n)", r"$C^{\1}$", text)
 
 
 def _load(name: str) -> np.ndarray:
@@ -63,21 +100,21 @@ def _figure(ncols: int = 1, nrows: int = 1, size: tuple[float, float] | None = N
 
 
 def wang_li_fig1() -> Any:
-    fig, axes = _figure()
+    fig, axes = _figure(size=(5.8, 4.2))
     ax = axes[0, 0]
     plot_family(scheme("wang-li-2018"), "t", ["0", "0.4", "0.5", "0.6", "1"], _load("star.csv"),
                 levels=6, ax=ax)
-    ax.legend(fontsize=7, loc="lower right")
+    legend_outside(ax)
     ax.set_title("Wang-Li (4): outside to inside t = 0, 0.4, 0.5, 0.6, 1", fontsize=9)
     return fig
 
 
 def wang_li_fig2() -> Any:
-    fig, axes = _figure()
+    fig, axes = _figure(size=(5.8, 4.2))
     ax = axes[0, 0]
     plot_family(scheme("wang-li-2018"), "t", ["0", "0.25", "0.4", "0.5", "0.75", "1"],
                 _load("blob.csv"), levels=6, ax=ax, cmap="plasma")
-    ax.legend(fontsize=7, loc="upper right")
+    legend_outside(ax)
     ax.set_title("Wang-Li (4): t = 0, 0.25, 0.4, 0.5, 0.75, 1", fontsize=9)
     return fig
 
@@ -89,10 +126,12 @@ def wang_li_fig3() -> Any:
     star = _load("star.csv")
     for ax, t, tag in zip(axes[0], ("-1", "2.35"), "ab", strict=True):
         s = scheme("wang-li-2018", t=t)
-        plot_curve(s, star, levels=6, ax=ax, linewidth=0.7)
+        drawn = plot_curve(s, star, levels=6, ax=ax, linewidth=0.7)
         report = fractal_report(s, star)  # default 8 levels, as docs/papers.md quotes
         dim = f", box dim. {report.box.dimension:.2f}" if report.box else ""
-        ax.set_title(f"({tag}) t = {t}: {report.verdict}{dim}", fontsize=8)
+        inset = ("\ninset: the control polygon (the grey dot) at its own scale"
+                 if "inset" in drawn else "")
+        ax.set_title(f"({tag}) t = {t}: {_math(report.verdict)}{dim}{inset}", fontsize=8)
     return fig
 
 
@@ -105,7 +144,7 @@ def tws_fig1() -> Any:
             plot_curve(scheme("tan-wang-shi-2017", u=u, v=v), _load(polygon), levels=6,
                        closed=closed, ax=ax)
             tag = "abcdef"[3 * row + col]
-            ax.set_title(f"({tag}) u = {u}, v = {v} (paper: {claim})", fontsize=8)
+            ax.set_title(f"({tag}) u = {u}, v = {v} (paper: {_math(claim)})", fontsize=8)
     return fig
 
 
@@ -120,7 +159,7 @@ def _shape_data_figure(files: tuple[str, ...], prop: str) -> Any:
         plot_curve(s, data, levels=6, closed=False, ax=ax)
         c = check(s, data[:, 0], data[:, 1])
         verdict = getattr(c, prop)
-        value = f"Q0 = {c.Q0:.3g}" if prop == "monotone" else f"R0 = {c.R0:.3g}"
+        value = f"$Q_0$ = {c.Q0:.3g}" if prop == "monotone" else f"$R_0$ = {c.R0:.3g}"
         status = "certified" if verdict.certified else "not certified"
         ax.set_title(f"({tag}) {value}: {prop} {status}", fontsize=8)
         ax.set_aspect("auto")
@@ -153,7 +192,7 @@ def wang_li_smoothness() -> Any:
     from subdiv.analysis.norms import certify
     from subdiv.analysis.regularity import DEFAULT_SWEEP_BUDGET, regularity_sweep
 
-    fig, axes = _figure(size=(7.5, 4.4))
+    fig, axes = _figure(size=(9.6, 4.4))
     ax = axes[0, 0]
     family = scheme("wang-li-2018")
     ts = np.linspace(-1.0, 2.5, 71)
@@ -164,28 +203,56 @@ def wang_li_smoothness() -> Any:
     orders = []
     for value in values:
         cert = certify(family.bind(t=value).mask)
-        orders.append(-0.5 if cert.smoothness is None else cert.smoothness)
+        orders.append(NONE_CERTIFIED_LEVEL if cert.smoothness is None else cert.smoothness)
     sq = sympy.sqrt
     claimed = {0: [(float((3 - 2 * sq(11)) / 7), float((1 + sq(89)) / 8))],
                1: [(0.0, float((3 + sq(89)) / 10))],
                2: [(0.0, float((-1 + sq(33)) / 4))],
                3: [(0.5, 0.5), (1.0, 1.0)]}
-    plot_regularity(ts, sweep.lower, sweep.upper, ax=ax, claimed=claimed,
-                    label="Hoelder exponent alpha (bounds)")
+    drawn = plot_regularity(ts, sweep.lower, sweep.upper, ax=ax, claimed=claimed,
+                            claim_source="Theorem 4")
+    _band_inset(ax, ts, np.array(sweep.lower, dtype=float), np.array(sweep.upper, dtype=float),
+                drawn)
     ax.plot(ts, orders, color="tab:green", drawstyle="steps-mid", linewidth=1.0,
-            label="certified C^k by the norm criterion (L <= 8)")
-    ax.legend(fontsize=7, loc="upper right")
+            label="$C^k$ certified by the norm criterion ($L \\leq 8$);\n"
+                  f"at {NONE_CERTIFIED_LEVEL}: nothing certified")
+    none = [t for t, k in zip(ts, orders, strict=True) if k == NONE_CERTIFIED_LEVEL]
+    if none:
+        ax.annotate("nothing certified", xy=(float(np.mean(none)), NONE_CERTIFIED_LEVEL),
+                    xytext=(0, -11), textcoords="offset points", ha="center", fontsize=7,
+                    color="tab:green")
+    legend_outside(ax, fontsize=7.5)
     ax.set_ylim(-1, 5.2)
-    ax.set_xlabel("t")
-    ax.set_title("Wang-Li: true smoothness alpha(t), the norm criterion, and Theorem 4 "
-                 "(red bars)", fontsize=9)
+    ax.set_xlabel("$t$")
+    ax.set_title("Wang-Li: true smoothness $\\alpha(t)$, the norm criterion, and Theorem 4",
+                 fontsize=9)
     return fig
+
+
+def _band_inset(ax: Any, ts: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+                drawn: dict[str, Any]) -> None:
+    """Magnify where the bounds on alpha differ: a band 0.03 wide is 3 pixels otherwise."""
+    apart = np.flatnonzero(upper - lower > BAND_TOLERANCE * np.maximum(1.0, np.abs(upper)))
+    if apart.size == 0:
+        return
+    lo, hi = ts[max(apart[0] - 1, 0)], ts[apart[-1]]
+    inset = ax.inset_axes((1.72, 2.55, 0.74, 2.45), transform=ax.transData)
+    colour = drawn["alpha"].get_color()
+    inset.fill_between(ts, lower, upper, color=colour, alpha=0.35, linewidth=0)
+    inset.plot(ts, lower, color=colour, linewidth=1.2)
+    inset.plot(ts, upper, color=colour, linewidth=0.9, linestyle=":")
+    window = (lower >= 0) & (ts >= lo) & (ts <= hi)
+    inset.set_xlim(lo, hi)
+    inset.set_ylim(float(lower[window].min()) - 0.02, float(upper[window].max()) + 0.02)
+    inset.tick_params(labelsize=6, length=2, pad=1)
+    inset.set_title(r"zoom: lower and upper bound on $\alpha$", fontsize=7, pad=2)
+    ax.indicate_inset_zoom(inset, edgecolor="0.45")
 
 
 def tws_uv_map() -> Any:
     from subdiv.analysis.ranges import two_parameter_regions
 
-    fig, axes = _figure(size=(6.0, 4.5))
+    fig, axes = _figure(size=(7.4, 4.5))
     ax = axes[0, 0]
     family = scheme("tan-wang-shi-2017")
     regions = two_parameter_regions(family.mask, ("u", "v"), lmax=2, grid=(61, 41),
@@ -193,22 +260,28 @@ def tws_uv_map() -> Any:
     rows, cols = regions.grid_shape  # rows follow v, columns follow u
     us, vs = np.linspace(-1, 3, cols), np.linspace(-1, 2, rows)
     grid = np.array(regions.order_map, dtype=float)
-    drawn = plot_region(us, vs, grid, ax=ax)
+    drawn = plot_order_map(us, vs, grid, ax=ax, title="certified ($L \\leq 2$)")
     colours = {0: "tab:red", 1: "tab:orange", 2: "white", 3: "black"}
+    outlines = []
     for n, poly in regions.polygons:
         if poly is None or poly.empty or not poly.bounded or n not in colours:
             continue
         pts = np.array([(float(a), float(b)) for a, b in poly.vertices] + [
             tuple(float(c) for c in poly.vertices[0])])
-        ax.plot(pts[:, 0], pts[:, 1], color=colours[n], linewidth=1.2,
-                label=f"exact L = 1 region, C^{n}")
-    ax.legend(fontsize=6, loc="upper right")
-    fig.colorbar(drawn["mesh"], ax=ax, label="certified C^k (L <= 2); -1: none")
+        outlines += ax.plot(pts[:, 0], pts[:, 1], color=colours[n], linewidth=1.2,
+                            label=f"$C^{{{n}}}$")
     line = np.linspace(-1, 3, 2)
-    ax.plot(line, 1 - line, "w:", linewidth=1)
+    outlines += ax.plot(line, 1 - line, ":", color="white", linewidth=1, label="$u + v = 1$")
+    # both legends beside the axes: the orders from the top, the outlines from the bottom
+    ax.add_artist(drawn["legend"])
+    legend_outside(ax, outlines, title="exact $L = 1$ regions", facecolor="0.72",
+                   frameon=True, edgecolor="none", loc="lower left",
+                   bbox_to_anchor=(1.02, 0.0))
     ax.set_xlim(-1, 3)
     ax.set_ylim(-1, 2)
-    ax.set_title("Tan-Wang-Shi (4): certified smoothness; dotted u + v = 1", fontsize=9)
+    ax.set_xlabel("$u$")
+    ax.set_ylabel("$v$")
+    ax.set_title("Tan-Wang-Shi (4): certified smoothness over $(u, v)$", fontsize=9)
     return fig
 
 
@@ -251,13 +324,15 @@ FIGURES: dict[str, Callable[[], Any]] = {
 }
 
 
-def save_figure(fig: Any, path: str | os.PathLike[str], dpi: int = 130) -> Path:
+def save_figure(fig: Any, path: str | os.PathLike[str], dpi: float = DEFAULT_DPI) -> Path:
     """Save a figure the way ``-o PATH`` writes everything (:func:`subdiv.core.atomic.open_output`).
 
     A regular file is replaced only when the figure is complete and keeps its mode; a
     read-only file is refused; links, FIFOs and devices are written through; ``-`` is
-    standard output.
+    standard output. ``dpi`` (dots per inch, see :func:`check_dpi`) sets the pixel size of
+    a PNG and the resolution of anything rasterised in SVG and PDF.
     """
+    dpi = check_dpi(dpi)
     target = Path(path)
     fmt = target.suffix.lstrip(".").lower()
     if not isinstance(fmt, str) or fmt not in FORMATS:
@@ -265,24 +340,48 @@ def save_figure(fig: Any, path: str | os.PathLike[str], dpi: int = 130) -> Path:
     if str(path) != "-" and not target.parent.is_dir():
         raise PointsFileError(f"output folder {str(target.parent)!r} does not exist")
     with open_output(path) as handle:
-        fig.savefig(handle, dpi=dpi, format=fmt)
+        fig.savefig(handle, dpi=dpi, format=fmt, metadata=_METADATA.get(fmt))
     return target
 
 
+_METADATA = {"png": {"Software": None}, "svg": {"Date": None}, "pdf": {"CreationDate": None}}
+"""No build- or time-dependent stamps, so a redrawn figure is the same file."""
+
+
 def make_figures(out: str | os.PathLike[str], fmt: str = "png",
-                 only: Iterable[str] | None = None) -> list[Path]:
+                 only: Iterable[str] | None = None, dpi: float = DEFAULT_DPI,
+                 progress: Callable[[Path, int, int], None] | None = None) -> list[Path]:
     """Write the figures into folder ``out`` (created if missing); returns the paths.
+
+    Parameters
+    ----------
+    out : path
+        The folder.
+    fmt : {"png", "svg", "pdf"}
+        Image format.
+    only : list of str, optional
+        Just these figures (names of :data:`FIGURES`), in this order.
+    dpi : float
+        Resolution (:func:`check_dpi`).
+    progress : callable, optional
+        Called as ``progress(path, done, total)`` right after each file is written, in
+        order (the CLI prints each name as it comes).
 
     Raises
     ------
     PointsFileError
-        Unknown figure names or format.
+        Unknown figure names or format, or a dpi out of range; nothing is written then.
 
     Examples
     --------
     >>> import tempfile
     >>> [p.suffix for p in make_figures(tempfile.mkdtemp(), "svg", only=["tws-fig4"])]
     ['.svg']
+    >>> seen = []
+    >>> _ = make_figures(tempfile.mkdtemp(), only=["tws-fig2", "tws-fig3"],
+    ...                  progress=lambda path, done, total: seen.append((path.name, done, total)))
+    >>> seen
+    [('tws-fig2.png', 1, 2), ('tws-fig3.png', 2, 2)]
     """
     if only is not None and (isinstance(only, str) or not hasattr(only, "__iter__")):
         raise PointsFileError(f"only must be a list of figure names, got {only!r}")
@@ -294,6 +393,14 @@ def make_figures(out: str | os.PathLike[str], fmt: str = "png",
         raise PointsFileError(f"unknown figure(s) {unknown}; available: {', '.join(FIGURES)}")
     if not isinstance(fmt, str) or fmt not in FORMATS:
         raise PointsFileError(f"unknown figure format {fmt!r}; use {', '.join(FORMATS)}")
+    dpi = check_dpi(dpi)
+    if progress is not None and not callable(progress):
+        raise PointsFileError(f"progress must be callable, got {progress!r}")
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
-    return [save_figure(FIGURES[name](), folder / f"{name}.{fmt}") for name in names]
+    written = []
+    for name in names:
+        written.append(save_figure(FIGURES[name](), folder / f"{name}.{fmt}", dpi))
+        if progress is not None:
+            progress(written[-1], len(written), len(names))
+    return written
