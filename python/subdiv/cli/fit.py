@@ -140,6 +140,9 @@ def register(main: click.Group) -> None:
                 summary, report = str(fitted), fitted.to_dict()
             control = fitted.control
         write_points(output_path, control, fmt, closed=closed)
+        from subdiv.cli.options import say_projection
+
+        say_projection(output_path, fmt, control.shape[-1])
         if as_json:
             click.echo(json.dumps(report, indent=2))
         elif output_path != "-":

@@ -210,6 +210,9 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
         write_points(output_path, refined, fmt, control=points, closed=closed,
                      parameters=parameters if with_parameters else None, precision=precision,
                      progress=progress)
+    from subdiv.cli.options import say_projection
+
+    say_projection(output_path, fmt, refined.shape[-1])
     if output_path != "-":
         click.echo(with_note(f"wrote {refined.shape[-2]} points ({label}, {levels} "
                              f"levels, {ends_word(closed)}) to {output_path}", note), err=True)

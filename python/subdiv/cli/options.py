@@ -515,3 +515,17 @@ def sweep_options(func: F) -> F:
     return click.option("--results", "results_path", default=None, metavar="FILE",
                         help="Append every finished point to this JSON Lines file, so "
                              "the sweep can be resumed.")(func)
+
+
+def say_projection(output_path: str, fmt: str | None, dims: int) -> None:
+    """One line on stderr when an SVG shows fewer coordinates than the points have.
+
+    SVG is a plane; the file states the projection too (:func:`subdiv.io.render_svg`).
+    """
+    from subdiv.io.points import detect_format, svg_projection_note
+
+    kind = detect_format(output_path, fmt or ("csv" if output_path == "-" else None))
+    note = svg_projection_note(dims) if kind == "svg" else None
+    if note:
+        click.echo(f"note: {note} (write .csv, .obj or .ply to keep every coordinate)",
+                   err=True)

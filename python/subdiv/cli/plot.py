@@ -21,10 +21,45 @@ from subdiv.core.errors import SubdivError
 __all__ = ["register"]
 
 KINDS = ("curve", "curvature", "comb", "basis", "alpha", "region")
+DEFAULT_DPI = 150
+"""``--dpi`` default: :data:`subdiv.plotting.figures.DEFAULT_DPI` (a test keeps them equal;
+that module is not imported here, so ``--help`` stays fast)."""
+MAX_DPI = 1200
+"""``--dpi`` cap: :data:`subdiv.plotting.figures.MAX_DPI`."""
 
 
 class PlotUnavailableError(SubdivError):
     """matplotlib is not installed."""
+
+
+class Dpi(click.ParamType):
+    """``--dpi``: a finite number of dots per inch, 0 < dpi <= :data:`MAX_DPI`.
+
+    Examples
+    --------
+    >>> Dpi().convert("300", None, None)
+    300.0
+    """
+
+    name = "number"
+
+    def convert(self, value: Any, param: click.Parameter | None,
+                ctx: click.Context | None) -> float:
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            self.fail(f"{value!r} is not a number", param, ctx)
+        if not 0 < number <= MAX_DPI:  # NaN fails too
+            self.fail(f"{value!r} must be a number of dots per inch in (0, {MAX_DPI}]",
+                      param, ctx)
+        return number
+
+
+def _dpi_option(func: Any) -> Any:
+    return click.option("--dpi", type=Dpi(), default=DEFAULT_DPI, show_default=True,
+                        help="Resolution in dots per inch: a PNG's pixel size (a one-panel "
+                             f"figure is about 6 x DPI pixels wide); at most {MAX_DPI}."
+                        )(func)
 
 
 def _matplotlib() -> None:
@@ -44,6 +79,8 @@ def register(main: click.Group) -> None:
         _polygon_end_options,
         _scheme_options,
         polygon_ends,
+        progress_reporter,
+        quiet_option,
         resolve_member,
         shipped_or_path,
         with_note,
@@ -78,20 +115,26 @@ def register(main: click.Group) -> None:
                        "[default: the scheme's window, see `subdiv regularity --help`].")
     @click.option("--points", type=int, default=41, show_default=True,
                   help="--kind alpha / region: grid points per parameter.")
+    @_dpi_option
     @_one_line_errors
     def plot_command(name: str | None, mask_text: str | None, params: tuple[str, ...],
                      offset: int | None, arity: int, mask_params: str | None,
                      input_path: str | None, output_path: str, levels: int, is_open: bool | None,
                      boundary: str, kind: str, derivatives: int, force: bool,
                      family: str | None, over: str | None, interval: str | None,
-                     points: int) -> None:
+                     points: int, dpi: float) -> None:
         """Plot a curve, its curvature, the basic limit function, alpha over a parameter
-        (``--kind alpha --over t``) or a (u, v) smoothness map (``--kind region``)."""
+        (``--kind alpha --over t``) or a (u, v) smoothness map (``--kind region``).
+
+        3-D control points are drawn in a 3-D axes (curve, comb and --family); nothing is
+        projected. Other dimensions are refused.
+        """
         _matplotlib()
         from matplotlib.figure import Figure
 
         from subdiv.io.points import read_points
         from subdiv.plotting.curves import (
+            legend_outside,
             plot_basic_limit_function,
             plot_curvature,
             plot_curve,
@@ -103,24 +146,26 @@ def register(main: click.Group) -> None:
         scheme, default_note = resolve_member(name, mask_text, params, offset, arity,
                                               mask_params, free)
         fig = Figure(figsize=(6, 5), layout="constrained")
-        ax = fig.add_subplot()
         if kind == "basis":
+            ax = fig.add_subplot()
             plot_basic_limit_function(scheme, levels=levels, derivatives=derivatives, ax=ax,
                                       force=force)
-            ax.legend()
+            legend_outside(ax)
         elif kind in ("alpha", "region"):
+            ax = fig.add_subplot()
             _parameter_plot(scheme, kind, over, interval, points, ax, fig)
         else:
             if input_path is None:
                 raise click.UsageError("give the control polygon with -i FILE")
             points, closed = polygon_ends(read_points(input_path), is_open)
+            ax = fig.add_subplot(projection=_projection(points, kind, input_path))
             if family is not None:
                 pname, _, values = family.partition("=")
                 if not values:
                     raise click.UsageError("--family looks like t=0,1/2,1")
                 plot_family(scheme, pname.strip(), [v.strip() for v in values.split(",")],
                             points, levels=levels, closed=closed, boundary=boundary, ax=ax)
-                ax.legend(fontsize=7)
+                legend_outside(ax)
             elif kind == "curve":
                 plot_curve(scheme, points, levels=levels, closed=closed, boundary=boundary,
                            ax=ax)
@@ -130,7 +175,7 @@ def register(main: click.Group) -> None:
         unproven = ax.get_title()  # set by the plotting layer only for an unproven derivative
         ax.set_title(f"{scheme.label}  [{unproven}]" if unproven else scheme.label,
                      fontsize=9, color="tab:red" if unproven else "black")
-        save_figure(fig, output_path)
+        save_figure(fig, output_path, dpi)
         done = f"wrote {output_path}" + (f" ({unproven}, drawn because of --force)"
                                          if unproven else "")
         click.echo(with_note(done, default_note), err=True)
@@ -142,10 +187,16 @@ def register(main: click.Group) -> None:
                   show_default=True, help="Image format of the written files.")
     @click.option("--only", multiple=True, metavar="NAME", help="Just these figures.")
     @click.option("--list", "list_only", is_flag=True, help="List the figure names.")
+    @_dpi_option
+    @quiet_option
     @_one_line_errors
     def figures_command(out_dir: str, fmt: str, only: tuple[str, ...],
-                        list_only: bool) -> None:
-        """Regenerate the papers' figures (and subdiv's new ones) into DIR."""
+                        list_only: bool, dpi: float, quiet: bool) -> None:
+        """Regenerate the papers' figures (and subdiv's new ones) into DIR.
+
+        Each file's path is printed as soon as it is written; on a terminal a progress
+        line on stderr counts the figures (not with --quiet, nor when piped).
+        """
         from subdiv.plotting.figures import FIGURES, make_figures
 
         if list_only:
@@ -153,9 +204,30 @@ def register(main: click.Group) -> None:
                 click.echo(figure_name)
             return
         _matplotlib()
-        written = make_figures(out_dir, fmt, list(only) or None)
-        for path in written:
-            click.echo(str(path))
+        with progress_reporter("drawing figures", quiet) as bar:
+            def written(path: Any, done: int, total: int) -> None:
+                click.echo(str(path))
+                if bar is not None:
+                    bar(done, total)
+
+            if bar is not None:
+                bar(0, len(only) or len(FIGURES))
+            make_figures(out_dir, fmt, list(only) or None, dpi=dpi, progress=written)
+
+
+def _projection(points: Any, kind: str, input_path: str) -> str | None:
+    """The axes for the points: 3-D for 3-D points (never a silent projection)."""
+    from subdiv.core.errors import InvalidPointsError
+
+    dims = points.shape[-1] if points.ndim == 2 else None
+    if dims not in (2, 3):
+        shape = "x".join(map(str, points.shape))
+        raise InvalidPointsError(f"-i {input_path}: subdiv plot draws one polygon of 2-D or "
+                                 f"3-D points, got shape {shape}; `subdiv refine -o FILE` "
+                                 "writes other dimensions")
+    if dims == 3 and kind == "curvature":
+        return None  # curvature against the parameter: a 2-D graph of the 3-D curve
+    return "3d" if dims == 3 else None
 
 
 def _parameter_plot(scheme: Any, kind: str, over: str | None, interval: str | None,
@@ -165,7 +237,7 @@ def _parameter_plot(scheme: Any, kind: str, over: str | None, interval: str | No
 
     from subdiv.analysis.errors import RangeError
     from subdiv.core.parse import parse_number
-    from subdiv.plotting.curves import plot_region, plot_regularity
+    from subdiv.plotting.curves import legend_outside, plot_order_map, plot_regularity
 
     names = [n.strip() for n in (over or "").split(",") if n.strip()]
     need = 1 if kind == "alpha" else 2
@@ -188,6 +260,7 @@ def _parameter_plot(scheme: Any, kind: str, over: str | None, interval: str | No
 
         sweep = regularity_sweep(scheme, names[0], [f"{v:.6g}" for v in grid])
         plot_regularity(grid, sweep.lower, sweep.upper, ax=ax)
+        legend_outside(ax)
         ax.set_xlabel(names[0])
         return
     from subdiv.analysis.ranges import two_parameter_regions
@@ -196,9 +269,9 @@ def _parameter_plot(scheme: Any, kind: str, over: str | None, interval: str | No
                                     grid=(points, points), window=((lo, hi), (lo, hi)),
                                     label=scheme.label)
     rows, cols = regions.grid_shape
-    drawn = plot_region(np.linspace(lo, hi, cols), np.linspace(lo, hi, rows),
-                        np.array(regions.order_map, dtype=float), ax=ax)
-    fig.colorbar(drawn["mesh"], ax=ax, label="certified C^k (L <= 2); -1: none")
+    plot_order_map(np.linspace(lo, hi, cols), np.linspace(lo, hi, rows),
+                   np.array(regions.order_map, dtype=float), ax=ax,
+                   title="certified ($L \\leq 2$)")
     ax.set_xlabel(names[0])
     ax.set_ylabel(names[1])
 

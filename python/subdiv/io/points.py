@@ -79,7 +79,7 @@ def _numeric(values: Any, name: str, ndims: tuple[int, ...] = (2, 3),
     return arr
 
 __all__ = ["FORMATS", "READ_FORMATS", "WRITE_OVERHEAD_BYTES", "detect_format", "read_points",
-           "render_svg", "write_points"]
+           "render_svg", "svg_projection_note", "write_points"]
 
 MAX_INPUT_BYTES = 1024**3
 """Largest input accepted (1 GiB), a file or standard input."""
@@ -485,18 +485,45 @@ def _all_finite(arr: np.ndarray) -> bool:
 
 # writing -------------------------------------------------------------------------------
 
+def svg_projection_note(dims: int) -> str | None:
+    """What an SVG of points with ``dims`` coordinates leaves out, or None (1-D and 2-D).
+
+    SVG is a plane: 3-D (or higher) points are drawn as their orthographic projection onto
+    the first two coordinates. :func:`render_svg` writes this note into the file (as a
+    ``<desc>`` and as a visible caption) and ``subdiv refine`` / ``subdiv fit`` print it on
+    stderr, so the dropped coordinates are never dropped silently.
+
+    Examples
+    --------
+    >>> svg_projection_note(3)
+    'SVG is 2-D: drawn is the projection onto (x, y); z is not drawn'
+    >>> svg_projection_note(2) is None
+    True
+    """
+    dims = check_int(dims, "dims", lo=1, hi=1 << 20, error=PointsFileError)
+    if dims <= 2:
+        return None
+    if dims == 3:
+        return "SVG is 2-D: drawn is the projection onto (x, y); z is not drawn"
+    return f"SVG is 2-D: drawn is the projection onto (x0, x1); x2..x{dims - 1} are not drawn"
+
+
 def render_svg(curves: np.ndarray, control: np.ndarray | None = None, closed: bool = True,
                size: int = 800, stroke: str = "#1f4e9c") -> str:
     """An SVG document drawing each curve as a polyline (first two coordinates).
 
     ``control`` (optional) is drawn as a dashed grey polygon with its vertices marked.
-    One-dimensional data are drawn against the point index.
+    One-dimensional data are drawn against the point index. Points with more than two
+    coordinates are projected onto the first two, and the file says so
+    (:func:`svg_projection_note`) in a ``<desc>`` and in a caption under the drawing.
 
     Examples
     --------
     >>> svg = render_svg(np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]))
     >>> svg.count("<polygon"), svg.rstrip().endswith("</svg>")
     (1, True)
+    >>> "z is not drawn" in render_svg(np.array([[0.0, 0, 0], [1, 0, 2], [0, 1, 4]]))
+    True
     """
     curves = _numeric(curves, "curves")
     control = None if control is None else _numeric(control, "control")
@@ -528,12 +555,18 @@ def render_svg(curves: np.ndarray, control: np.ndarray | None = None, closed: bo
 
     width = (float(hi[0] - lo[0]) + 2 * margin) * scale
     height = (float(hi[1] - lo[1]) + 2 * margin) * scale
+    note = svg_projection_note(max(batch.shape[-1], 0 if ctrl is None else ctrl.shape[-1]))
+    caption = 22.0 if note else 0.0  # a strip under the drawing for the note
     tag = "polygon" if closed else "polyline"
     parts = [
         '<?xml version="1.0" encoding="UTF-8"?>',
-        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0f}" height="{height:.0f}" '
-        f'viewBox="0 0 {width:.3f} {height:.3f}">',
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0f}" '
+        f'height="{height + caption:.0f}" viewBox="0 0 {width:.3f} {height + caption:.3f}">',
     ]
+    if note:
+        parts.append(f"<desc>{note}</desc>")
+        parts.append(f'<text x="4" y="{height + caption - 6:.3f}" font-family="sans-serif" '
+                     f'font-size="12" fill="#444444">{note}</text>')
     if ctrl is not None:
         for poly in planar(ctrl):
             parts.append(f'<{tag} points="{coords(poly)}" fill="none" stroke="#888888" '

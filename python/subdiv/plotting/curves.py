@@ -19,6 +19,7 @@ Examples
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Iterable, Sequence
 from typing import Any
 
@@ -89,7 +90,13 @@ def _draw(ax: Any, path: np.ndarray, **style: Any) -> Any:
 
 def _equal_aspect(ax: Any) -> None:
     if getattr(ax, "name", "") == "3d":
+        from matplotlib.ticker import MaxNLocator
+
         ax.set_aspect("equal")
+        for axis, name in ((ax.xaxis, "$x$"), (ax.yaxis, "$y$"), (ax.zaxis, "$z$")):
+            axis.set_major_locator(MaxNLocator(5))
+            axis.set_label_text(name)
+        ax.tick_params(labelsize=8)
     else:
         ax.set_aspect("equal", adjustable="datalim")
 
@@ -417,8 +424,8 @@ def plot_curvature(scheme: SchemeLike, points: Any, levels: int = 7,
 
     With ``comb=True`` the curve is drawn with a tooth along the normal at every few
     points, of length proportional to the curvature (``comb_scale``, default: a tenth of the
-    curve's size over the largest |curvature|). 3-D points get a 3-D comb along the principal normal (the curvature is
-    then unsigned). Returns ``{"curvature": Line2D}`` or
+    curve's size over the largest |curvature|). 3-D points get a 3-D comb along the
+    principal normal (the curvature is then unsigned). Returns ``{"curvature": Line2D}`` or
     ``{"curve": Line2D, "comb": LineCollection, "envelope": Line2D}``.
 
     Curvature needs a C^2 limit: a scheme whose certified Hoelder bound does not exceed 2
@@ -504,10 +511,11 @@ def plot_regularity(params: Sequence[float], lower: Sequence[float],
 
     ``lower``/``upper`` are bounds on alpha. Where they differ by more than
     :data:`BAND_TOLERANCE` (relative) the band between them is shaded and its upper edge
-    drawn dotted, so that a narrow band still shows; elsewhere the one line is alpha. ``claimed`` maps an order k to the intervals a source
-    (``claim_source``, e.g. ``"Theorem 4"``) states for C^k: a bar at height k, or a dot
-    for an isolated value (an interval ``(a, a)``); ``certified`` the same for what our
-    analysis proves. Every kind of item is labelled once, so ``ax.legend()`` lists them all.
+    drawn dotted, so that a narrow band still shows; elsewhere the one line is alpha.
+    ``claimed`` maps an order k to the intervals a source (``claim_source``, e.g.
+    ``"Theorem 4"``) states for C^k: a bar at height k, or a dot for an isolated value (an
+    interval ``(a, a)``); ``certified`` the same for what our analysis proves. Every kind of
+    item is labelled once, so ``ax.legend()`` lists them all.
 
     Returns ``{"alpha": Line2D, "band": PolyCollection or None, "upper": Line2D or None,
     "levels": [Line2D], "claimed": [Line2D], "certified": [Line2D]}``.
@@ -689,8 +697,7 @@ def plot_order_map(u: Sequence[float], v: Sequence[float], orders: Any, ax: Any 
     present = sorted({int(k) for k in np.unique(grid)})
     colours = _order_colours(present)
     cmap = ListedColormap([colours[k] for k in present])
-    edges = [present[0] - 0.5] + [(a + b) / 2 for a, b in zip(present, present[1:],
-                                                               strict=False)]
+    edges = [present[0] - 0.5] + [(a + b) / 2 for a, b in itertools.pairwise(present)]
     norm = BoundaryNorm([*edges, present[-1] + 0.5], cmap.N)
     drawn = plot_region(u, v, grid, ax=ax, polygons=polygons, cmap="viridis", norm=norm,
                         **kwargs)

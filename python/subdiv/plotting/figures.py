@@ -245,7 +245,7 @@ def _band_inset(ax: Any, ts: np.ndarray, lower: np.ndarray, upper: np.ndarray,
     inset.set_xlim(lo, hi)
     inset.set_ylim(float(lower[window].min()) - 0.02, float(upper[window].max()) + 0.02)
     inset.tick_params(labelsize=6, length=2, pad=1)
-    inset.set_title(r"zoom: lower and upper bound on $\alpha$", fontsize=7, pad=2)
+    inset.set_title(r"zoom: both bounds on $\alpha$", fontsize=7, pad=2)
     ax.indicate_inset_zoom(inset, edgecolor="0.45")
 
 
