@@ -6,6 +6,7 @@ Run as a subprocess-free click invocation; stderr is kept apart from stdout.
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from click.testing import CliRunner
 
@@ -73,3 +74,144 @@ def test_refine_warns_in_one_line_for_a_non_convergent_mask(tmp_path) -> None:
     assert "divide the mask by 8" in warnings[0]
     quiet = run("refine", "--mask", "[1, 4, 6, 4, 1]/8", "-i", STAR, "-o", str(out))
     assert "warning" not in quiet.stderr
+
+
+# --- readability: --dpi, 3-D, discrete region legend, progressive file list (issue 12) ---
+
+HELIX = "x,y,z\n" + "\n".join(f"{c},{s},{0.4 * k}" for k, (c, s) in enumerate(
+    [(1, 0), (0, 1), (-1, 0), (0, -1), (1, 0), (0, 1), (-1, 0)])) + "\n"
+
+
+def _png_size(path) -> tuple[int, int]:
+    import matplotlib.image
+
+    height, width = matplotlib.image.imread(path).shape[:2]
+    return width, height
+
+
+def test_dpi_sets_the_png_pixel_size(tmp_path) -> None:
+    sizes = {}
+    for dpi in ("50", "100"):
+        out = tmp_path / f"p{dpi}.png"
+        result = run("plot", "chaikin", "-i", STAR, "-k", "3", "--dpi", dpi, "-o", str(out))
+        assert result.exit_code == 0, result.output
+        sizes[dpi] = _png_size(out)
+    assert sizes["100"] == (2 * sizes["50"][0], 2 * sizes["50"][1])
+    out = tmp_path / "fig.png"
+    result = run("figures", "--out", str(tmp_path), "--only", "tws-fig2", "--dpi", "40")
+    assert result.exit_code == 0, result.output
+    width, _ = _png_size(tmp_path / "tws-fig2.png")
+    assert width == round(2 * 4.2 * 40)  # two panels 4.2 inches wide
+
+
+@pytest.mark.parametrize("bad", ["0", "-3", "nan", "inf", "5000", "lots"])
+def test_bad_dpi_is_one_cli_error_and_writes_nothing(tmp_path, bad) -> None:
+    for args in (["plot", "chaikin", "-i", STAR, "-o", str(tmp_path / "p.png")],
+                 ["figures", "--out", str(tmp_path / "figs"), "--only", "tws-fig2"]):
+        result = run(*args, "--dpi", bad)
+        assert result.exit_code == 2
+        (line,) = result.stderr.strip().splitlines()
+        assert line.startswith("error:") and "--dpi" in line and "Traceback" not in line
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_dpi_defaults_agree_between_cli_and_library() -> None:
+    from subdiv.cli import plot as cli_plot
+    from subdiv.plotting import figures
+
+    assert (cli_plot.DEFAULT_DPI, cli_plot.MAX_DPI) == (figures.DEFAULT_DPI, figures.MAX_DPI)
+
+
+@pytest.fixture
+def saved(monkeypatch):
+    """The figures the CLI saves, kept for inspection (the file is still written)."""
+    from subdiv.plotting import figures
+
+    kept = []
+    real = figures.save_figure
+
+    def keep(fig, path, dpi=figures.DEFAULT_DPI):
+        kept.append(fig)
+        return real(fig, path, dpi)
+
+    monkeypatch.setattr(figures, "save_figure", keep)
+    return kept
+
+
+def test_plot_draws_3d_points_in_a_3d_axes(tmp_path, saved) -> None:
+    data = tmp_path / "helix.csv"
+    data.write_text(HELIX)
+    for kind in ("curve", "comb"):
+        out = tmp_path / f"{kind}.png"
+        result = run("plot", "b-spline", "-i", str(data), "--open", "--kind", kind,
+                     "-o", str(out))
+        assert result.exit_code == 0, result.output
+        ax = saved[-1].axes[0]
+        assert ax.name == "3d"
+        z = max((ln.get_data_3d()[2] for ln in ax.lines), key=len)
+        assert np.ptp(z) > 2  # the heights are drawn, not dropped
+    four = tmp_path / "four.csv"
+    four.write_text("a,b,c,d\n0,0,0,0\n1,0,1,2\n1,1,2,1\n0,1,3,0\n")
+    result = run("plot", "b-spline", "-i", str(four), "-o", str(tmp_path / "x.png"))
+    assert result.exit_code == 2 and "2-D or 3-D" in result.stderr
+    assert not (tmp_path / "x.png").exists()
+
+
+def test_region_plot_has_a_discrete_legend(tmp_path, saved) -> None:
+    from matplotlib.collections import QuadMesh
+
+    out = tmp_path / "region.png"
+    result = run("plot", "tan-wang-shi-2017", "--kind", "region", "--over", "u,v",
+                 "--interval=-1,2", "--points", "9", "-o", str(out))
+    assert result.exit_code == 0, result.output
+    (fig,) = saved
+    assert not [a for a in fig.axes if a.get_label() == "<colorbar>"]
+    ax = fig.axes[0]
+    mesh = next(c for c in ax.collections if isinstance(c, QuadMesh))
+    orders = sorted({int(k) for k in np.asarray(mesh.get_array()).reshape(-1)})
+    texts = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert texts == ["none certified" if k < 0 else f"$C^{{{k}}}$" for k in orders]
+
+
+def test_figures_prints_each_file_as_it_is_written(tmp_path, monkeypatch) -> None:
+    """The first name is out before the second figure is drawn: a failing second figure
+    leaves the first file and its name printed."""
+    from subdiv.plotting import figures
+
+    def broken():
+        raise figures.PointsFileError("second figure failed")
+
+    monkeypatch.setitem(figures.FIGURES, "tws-fig3", broken)
+    result = run("figures", "--out", str(tmp_path), "--only", "tws-fig2", "--only",
+                 "tws-fig3")
+    assert result.exit_code == 2
+    assert result.stdout.splitlines() == [str(tmp_path / "tws-fig2.png")]
+    assert (tmp_path / "tws-fig2.png").is_file()
+
+
+@pytest.mark.parametrize("quiet", [[], ["--quiet"]])
+def test_figures_piped_prints_only_the_file_list(tmp_path, quiet) -> None:
+    result = run("figures", "--out", str(tmp_path), "--only", "tws-fig2", "--only",
+                 "tws-fig4", *quiet)
+    assert result.exit_code == 0, result.output
+    assert result.stdout.splitlines() == [str(tmp_path / "tws-fig2.png"),
+                                          str(tmp_path / "tws-fig4.png")]
+    assert result.stderr == ""
+
+
+def test_refine_to_svg_states_the_projection_of_3d_points(tmp_path) -> None:
+    data = tmp_path / "helix.csv"
+    data.write_text(HELIX)
+    out = tmp_path / "h.svg"
+    result = run("refine", "b-spline", "-i", str(data), "--open", "-k", "2", "-o", str(out))
+    assert result.exit_code == 0, result.output
+    notes = [line for line in result.stderr.splitlines() if line.startswith("note:")]
+    assert len(notes) == 1 and "z is not drawn" in notes[0] and "(x, y)" in notes[0]
+    assert out.read_text().count("z is not drawn") == 2  # <desc> and the visible caption
+    flat = tmp_path / "flat.svg"
+    result = run("refine", "b-spline", "-i", STAR, "-k", "2", "-o", str(flat))
+    assert result.exit_code == 0 and "note:" not in result.stderr
+    assert "not drawn" not in flat.read_text()
+    csv = tmp_path / "h.csv"
+    result = run("refine", "b-spline", "-i", str(data), "--open", "-k", "2", "-o", str(csv))
+    assert "note:" not in result.stderr and csv.read_text().startswith("x,y,z\n")

@@ -147,3 +147,17 @@ def test_npy_to_a_stream_is_checked_before_anything_is_written(tmp_path: Path) -
     with pytest.raises(InvalidPointsError):
         write_points("-", bad, fmt="npy", stdout=sink)
     assert sink.getvalue() == b""
+
+
+def test_svg_of_3d_points_says_what_it_leaves_out() -> None:
+    from subdiv.io.points import svg_projection_note
+
+    helix = np.column_stack([np.cos(np.arange(6)), np.sin(np.arange(6)), np.arange(6.0)])
+    svg = render_svg(helix, control=helix, closed=False)
+    note = svg_projection_note(3)
+    assert f"<desc>{note}</desc>" in svg and f">{note}</text>" in svg
+    four = render_svg(np.hstack([helix, helix[:, :1]]), closed=False)
+    assert "x2..x3 are not drawn" in four
+    plain = render_svg(helix[:, :2], closed=False)
+    assert "<desc>" not in plain and "<text" not in plain
+    assert svg_projection_note(2) is None and svg_projection_note(1) is None

@@ -9,20 +9,26 @@ True
 
 from subdiv.plotting.curves import (
     curvature,
+    legend_outside,
+    order_label,
     plot_basic_limit_function,
     plot_curvature,
     plot_curve,
     plot_family,
+    plot_order_map,
     plot_region,
     plot_regularity,
 )
 
 __all__ = [
     "curvature",
+    "legend_outside",
+    "order_label",
     "plot_basic_limit_function",
     "plot_curvature",
     "plot_curve",
     "plot_family",
+    "plot_order_map",
     "plot_region",
     "plot_regularity",
 ]

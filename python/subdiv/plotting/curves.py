@@ -118,6 +118,11 @@ def legend_outside(ax: Any, handles: Sequence[Any] | None = None, side: str = "r
     >>> legend_outside(ax).get_texts()[0].get_text()
     'a line'
     """
+    if not hasattr(ax, "legend") or not hasattr(ax, "get_legend_handles_labels"):
+        raise InvalidArgumentError(f"ax must be matplotlib Axes, got {type(ax).__name__}")
+    if handles is not None and (isinstance(handles, str) or not hasattr(handles, "__iter__")
+                                or not all(hasattr(h, "get_label") for h in handles)):
+        raise InvalidArgumentError(f"handles must be matplotlib artists, got {handles!r:.60}")
     side = check_choice(side, "side", ("right", "below"))
     where = ({"loc": "upper left", "bbox_to_anchor": (1.02, 1.0)} if side == "right" else
              {"loc": "upper center", "bbox_to_anchor": (0.5, -0.14), "ncols": 2})

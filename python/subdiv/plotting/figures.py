@@ -53,7 +53,7 @@ from subdiv.plotting.curves import (
     plot_regularity,
 )
 
-__all__ = ["DEFAULT_DPI", "FIGURES", "MAX_DPI", "check_dpi", "make_figures", "save_figure"]
+__all__ = ["DEFAULT_DPI", "FIGURES", "MAX_DPI", "check_dpi", "make_figures"]
 
 FORMATS = ("png", "svg", "pdf")
 NONE_CERTIFIED_LEVEL = -0.5

@@ -62,6 +62,8 @@ def fit_example_figure() -> Any:
     """Two panels: (a) interpolation of 10 points, (b) GCV least squares of 400 noisy ones."""
     from matplotlib.figure import Figure
 
+    from subdiv.plotting.curves import legend_outside
+
     cubic = scheme("b-spline", degree=3)
     data = example_data()
     numbers = example_numbers()
@@ -84,11 +86,11 @@ def fit_example_figure() -> Any:
     ax_b.plot(ring[:, 0], ring[:, 1], "s", color="0.55", ms=3)
     ax_b.plot(*np.vstack([smooth, smooth[:1]]).T, color="C0", lw=1.8, label="fit (GCV)")
     ax_b.set_title(f"(b) least squares, GCV smoothing\nerror vs true curve "
-                   f"{numbers['noisy_error']:.3f} -> {numbers['fit_error']:.3f} (RMS)")
+                   f"{numbers['noisy_error']:.3f} $\\to$ {numbers['fit_error']:.3f} (RMS)")
     ax_a.set_title("(a) interpolation of 10 points\ncubic B-spline, exact limit stencil")
     for ax in (ax_a, ax_b):
         ax.set_aspect("equal")
-        ax.legend(loc="center", fontsize=8, framealpha=0.9)
+        legend_outside(ax, side="below", ncols=3, bbox_to_anchor=(0.5, -0.08))
         ax.set_xlim(-1.8, 1.8)
         ax.set_ylim(-1.6, 1.6)
     return fig

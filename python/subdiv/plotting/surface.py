@@ -204,8 +204,8 @@ def torus_figure(path: Any = None, t_values: tuple[str, ...] = WANG_LI_TORUS_T,
         if reg.alpha is None:
             smooth = "no continuous limit"
         else:
-            smooth = f"Hoelder alpha = {reg.alpha:.4g}" + ("" if reg.exact else " (bounds)")
-            smooth += f", C^{reg.smoothness}"
+            smooth = rf"Hölder $\alpha$ = {reg.alpha:.4g}" + ("" if reg.exact else " (bounds)")
+            smooth += f", $C^{{{reg.smoothness}}}$"
         plot_surface(s, net, levels=levels, ax=ax, cmap="viridis",
                      title=f"Wang-Li t = {t}\n{smooth}")
         ax.view_init(elev=38, azim=-60)
