@@ -121,7 +121,7 @@ def test_no_legend_covers_any_data(made: dict) -> None:
                         points = points[_inside(points, ax.get_window_extent(renderer))]
                     hit = _inside(points, box)
                     assert not hit.any(), f"{name}: legend covers {artist!r}"
-                for mesh in (c for c in ax.collections if isinstance(c, QuadMesh)):
+                if any(isinstance(c, QuadMesh) for c in ax.collections):  # fills the axes
                     assert not box.overlaps(ax.get_window_extent(renderer)), name
                 for child in ax.child_axes:  # insets
                     assert not box.overlaps(child.get_window_extent(renderer)), name
