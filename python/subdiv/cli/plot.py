@@ -12,6 +12,7 @@ Examples
 
 from __future__ import annotations
 
+import sys
 from typing import Any
 
 import click
@@ -205,8 +206,12 @@ def register(main: click.Group) -> None:
             return
         _matplotlib()
         with progress_reporter("drawing figures", quiet) as bar:
+            # stdout on the bar's terminal: clear the bar's line first, so each name gets a
+            # line of its own and the bar is redrawn below it
+            clear = "\r\x1b[2K" if bar is not None and sys.stdout.isatty() else ""
+
             def written(path: Any, done: int, total: int) -> None:
-                click.echo(str(path))
+                click.echo(f"{clear}{path}")
                 if bar is not None:
                     bar(done, total)
 

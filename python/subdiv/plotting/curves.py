@@ -126,7 +126,8 @@ def legend_outside(ax: Any, handles: Sequence[Any] | None = None, side: str = "r
     side = check_choice(side, "side", ("right", "below"))
     where = ({"loc": "upper left", "bbox_to_anchor": (1.02, 1.0)} if side == "right" else
              {"loc": "upper center", "bbox_to_anchor": (0.5, -0.14), "ncols": 2})
-    style = {"fontsize": 8, "borderaxespad": 0.0, "frameon": False, **where, **kwargs}
+    style = {"fontsize": 8, "title_fontsize": 8.5, "borderaxespad": 0.0, "frameon": False,
+             **where, **kwargs}
     return ax.legend(**style) if handles is None else ax.legend(handles=list(handles),
                                                                 **style)
 
