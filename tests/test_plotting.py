@@ -69,10 +69,10 @@ def test_derivatives_the_scheme_lacks_are_refused_or_titled_unproven() -> None:
     _, ax = plt.subplots()
     lines = plotting.plot_basic_limit_function(four, levels=6, derivatives=3, ax=ax,
                                                force=True)
-    assert len(lines) == 4 and "not proven C^2" in ax.get_title()
+    assert len(lines) == 4 and "not proven $C^{2}$" in ax.get_title()
     _, ax = plt.subplots()
     plotting.plot_curvature(four, STAR, levels=3, comb=True, ax=ax, force=True)
-    assert "unproven: not proven C^2" in ax.get_title()
+    assert "unproven: not proven $C^{2}$" in ax.get_title()
 
 
 def test_curvature_plot_and_comb() -> None:

@@ -136,6 +136,7 @@ def register(main: click.Group) -> None:
         from subdiv.io.points import read_points
         from subdiv.plotting.curves import (
             legend_outside,
+            plain,
             plot_basic_limit_function,
             plot_curvature,
             plot_curve,
@@ -177,7 +178,7 @@ def register(main: click.Group) -> None:
         ax.set_title(f"{scheme.label}  [{unproven}]" if unproven else scheme.label,
                      fontsize=9, color="tab:red" if unproven else "black")
         save_figure(fig, output_path, dpi)
-        done = f"wrote {output_path}" + (f" ({unproven}, drawn because of --force)"
+        done = f"wrote {output_path}" + (f" ({plain(unproven)}, drawn because of --force)"
                                          if unproven else "")
         click.echo(with_note(done, default_note), err=True)
 

@@ -20,6 +20,7 @@ Examples
 from __future__ import annotations
 
 import itertools
+import re
 from collections.abc import Iterable, Sequence
 from typing import Any
 
@@ -175,9 +176,34 @@ def _real_array(values: Any, name: str, ndim: int = 1) -> np.ndarray:
     return arr
 
 
+def typeset(text: str) -> str:
+    r"""Plain-text orders such as ``C^3`` (analysis messages) as mathtext ``$C^{3}$``.
+
+    Examples
+    --------
+    >>> typeset("not C^1 (alpha = 0.7)")
+    'not $C^{1}$ ($\\alpha$ = 0.7)'
+    """
+    text = re.sub(r"C\^(\d+|k|n)", r"$C^{\1}$", check_text(text, "text"))
+    return re.sub(r"\balpha\b", r"$\\alpha$", text)
+
+
+def plain(text: str) -> str:
+    r"""The inverse of :func:`typeset`, for messages printed on a terminal.
+
+    Examples
+    --------
+    >>> plain("not proven $C^{2}$ ($\\alpha$ = 2)")
+    'not proven C^2 (alpha = 2)'
+    """
+    text = re.sub(r"\$C\^\{(\d+|k|n)\}\$", r"C^\1", check_text(text, "text"))
+    return text.replace("$\\alpha$", "alpha")
+
+
 def _unproven(ax: Any, note: str | None) -> None:
     """Title a forced plot of a derivative the scheme is not proven to have."""
     if note:
+        note = typeset(note)
         title = ax.get_title()
         ax.set_title(f"{title}  [unproven: {note}]" if title else f"unproven: {note}",
                      fontsize=9, color="tab:red")

@@ -31,7 +31,6 @@ Examples
 from __future__ import annotations
 
 import os
-import re
 from collections.abc import Callable, Iterable
 from dataclasses import replace
 from pathlib import Path
@@ -51,6 +50,7 @@ from subdiv.plotting.curves import (
     plot_family,
     plot_order_map,
     plot_regularity,
+    typeset,
 )
 
 __all__ = ["DEFAULT_DPI", "FIGURES", "MAX_DPI", "check_dpi", "make_figures"]
@@ -80,11 +80,6 @@ def check_dpi(dpi: Any) -> float:
             0 < float(dpi) <= MAX_DPI):  # NaN fails the comparison too
         raise PointsFileError(f"dpi must be a number in (0, {MAX_DPI}], got {dpi!r}")
     return float(dpi)
-
-
-def _math(text: str) -> str:
-    """``C^3`` typeset as mathtext ``$C^{3}$`` (analysis verdicts are plain text)."""
-    return re.sub(r"C\^(\d+|k|n)", r"$C^{\1}$", text)
 
 
 def _load(name: str) -> np.ndarray:
@@ -131,7 +126,7 @@ def wang_li_fig3() -> Any:
         dim = f", box dim. {report.box.dimension:.2f}" if report.box else ""
         inset = ("\ninset: the control polygon (the grey dot) at its own scale"
                  if "inset" in drawn else "")
-        ax.set_title(f"({tag}) t = {t}: {_math(report.verdict)}{dim}{inset}", fontsize=8)
+        ax.set_title(f"({tag}) t = {t}: {typeset(report.verdict)}{dim}{inset}", fontsize=8)
     return fig
 
 
@@ -144,7 +139,7 @@ def tws_fig1() -> Any:
             plot_curve(scheme("tan-wang-shi-2017", u=u, v=v), _load(polygon), levels=6,
                        closed=closed, ax=ax)
             tag = "abcdef"[3 * row + col]
-            ax.set_title(f"({tag}) u = {u}, v = {v} (paper: {_math(claim)})", fontsize=8)
+            ax.set_title(f"({tag}) u = {u}, v = {v} (paper: {typeset(claim)})", fontsize=8)
     return fig
 
 
