@@ -266,7 +266,7 @@ def _parameter_plot(scheme: Any, kind: str, over: str | None, interval: str | No
 
         sweep = regularity_sweep(scheme, names[0], [f"{v:.6g}" for v in grid])
         plot_regularity(grid, sweep.lower, sweep.upper, ax=ax)
-        legend_outside(ax)
+        legend_outside(ax, side="below", ncols=1)
         ax.set_xlabel(names[0])
         return
     from subdiv.analysis.ranges import two_parameter_regions

@@ -549,7 +549,8 @@ def plot_regularity(params: Sequence[float], lower: Sequence[float],
     interval ``(a, a)``); ``certified`` the same for what our analysis proves. Every kind of
     item is labelled once, so ``ax.legend()`` lists them all.
 
-    Returns ``{"alpha": Line2D, "band": PolyCollection or None, "upper": Line2D or None,
+    Returns ``{"alpha": Line2D, "band": PolyCollection or None (None also where the bounds
+    agree everywhere), "upper": Line2D or None,
     "levels": [Line2D], "claimed": [Line2D], "certified": [Line2D]}``.
 
     Examples
@@ -578,6 +579,10 @@ def plot_regularity(params: Sequence[float], lower: Sequence[float],
     if up is not None:
         with np.errstate(invalid="ignore"):
             apart = up - lo > BAND_TOLERANCE * np.maximum(1.0, np.abs(up))
+        if not apart.any() and "label" not in kwargs:
+            artists["alpha"].set_label(r"Hölder exponent $\alpha$ (lower and upper bound "
+                                       "agree)")
+    if up is not None and apart.any():  # no band (and no legend entry) where none shows
         artists["band"] = ax.fill_between(
             x, lo, up, where=apart, interpolate=False, color=style["color"], alpha=0.35,
             linewidth=0, label=r"up to the upper bound (where more than $10^{-6}$ above)")
