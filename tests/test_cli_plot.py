@@ -33,7 +33,8 @@ def test_plot_refuses_what_a_c1_scheme_lacks(tmp_path, extra) -> None:
     assert result.exit_code == 2
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: ")
-    assert "alpha = 2" in lines[0] and "--force" in lines[0]
+    assert "alpha = 2" in lines[0] and lines[0].count("--force") == 1
+    assert "force=True" not in lines[0]  # CLI words only
     assert not out.exists()  # no partial output
 
 

@@ -167,7 +167,7 @@ def _check_smooth(mask: Mask, n: int) -> None:
             f"alpha = {reg.alpha:.6g}"
         what = _WHAT[n] if n < 3 else f"derivative of order {n}"
         raise LimitError(f"the {what} needs a C^{n} limit (alpha > {n}); this scheme has {got}"
-                         " (force=True / --force draws it anyway, titled as unproven)")
+                         " (force=True draws it anyway, titled as unproven)")
 
 
 def check_smoothness(scheme: SchemeLike, order: int, force: bool = False) -> str | None:
