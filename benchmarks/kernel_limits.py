@@ -13,35 +13,11 @@ Run: ``PYTHONPATH=python python benchmarks/kernel_limits.py`` (about 15 s);
 from __future__ import annotations
 
 import argparse
-import json
-import os
-import subprocess
 import sys
-import textwrap
 from pathlib import Path
 
-PYTHON_DIR = Path(__file__).resolve().parents[1] / "python"
-
-CHILD = """
-import json, resource, time, warnings
-import numpy as np, subdiv
-from subdiv import _kernel
-warnings.simplefilter("ignore")
-subdiv.refine("chaikin", np.eye(4, 2))
-def rss():
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-before = rss()
-start = time.perf_counter()
-out = None
-try:
-{body}
-    outcome = "ok"
-except Exception as err:
-    outcome = type(err).__name__
-seconds = time.perf_counter() - start
-print(json.dumps({{"outcome": outcome, "seconds": seconds, "growth": rss() - before,
-                  "out_bytes": getattr(out, "nbytes", 0)}}))
-"""
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "reliability"))
+from isolated import run_isolated  # the one peak-memory helper
 
 QUICK = [
     ("arity 2^31, levels 0",
@@ -69,14 +45,12 @@ HEAVY = [
 
 
 def run(body: str) -> dict:
-    code = CHILD.format(body=textwrap.indent(body, "    "))
-    env = dict(os.environ, PYTHONPATH=str(PYTHON_DIR), RUST_BACKTRACE="0")
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          env=env, timeout=600)
-    if proc.returncode != 0:
-        return {"outcome": f"died ({proc.returncode})", "seconds": 0, "growth": 0,
-                "out_bytes": 0}
-    return json.loads(proc.stdout.strip().splitlines()[-1])
+    result = run_isolated("warnings.simplefilter('ignore')\nout = None\n" + body
+                          + "\nreport(out_bytes=getattr(out, 'nbytes', 0))",
+                          timeout=600, check=False)
+    if result["outcome"] != "ok":  # the snippet raised (report not reached) or the child died
+        result.update(outcome=result["outcome"].split()[0], out_bytes=0)
+    return result
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -87,8 +61,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'case':32} {'outcome':20} {'seconds':>8} {'peak MiB':>9} {'peak/output':>12}")
     for name, body in cases:
         r = run(body)
-        ratio = f"{r['growth'] / r['out_bytes']:.1f}" if r["out_bytes"] else "-"
-        print(f"{name:32} {r['outcome']:20} {r['seconds']:8.3f} {r['growth'] / 2**20:9.1f} "
+        ratio = f"{r['mib'] * 2**20 / r['out_bytes']:.1f}" if r["out_bytes"] else "-"
+        print(f"{name:32} {r['outcome']:20} {r['seconds']:8.3f} {r['mib']:9.1f} "
               f"{ratio:>12}", flush=True)
     return 0
 

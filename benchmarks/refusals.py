@@ -13,43 +13,11 @@ Run: ``PYTHONPATH=python python benchmarks/refusals.py`` (about a minute);
 from __future__ import annotations
 
 import argparse
-import json
-import os
-import subprocess
 import sys
-import textwrap
 from pathlib import Path
 
-PYTHON_DIR = Path(__file__).resolve().parents[1] / "python"
-
-CHILD = """
-import json, time
-def hwm():
-    with open('/proc/self/status') as f:
-        for line in f:
-            if line.startswith('VmHWM:'):
-                return int(line.split()[1]) * 1024
-import numpy as np, sympy, subdiv
-import subdiv.analysis.fractal
-{setup}
-before = hwm()
-start = time.process_time()
-try:
-{body}
-    outcome = 'ok'
-except Exception as err:
-    outcome = type(err).__name__
-cpu = time.process_time() - start
-growth = hwm() - before
-alternative = None
-if {smaller!r}:
-    expr = subdiv.parse_expression({smaller!r}, list('abcdefgh'))
-    start = time.process_time()
-    sympy.expand(expr)
-    alternative = time.process_time() - start
-print(json.dumps({{'outcome': outcome, 'cpu': cpu, 'growth': growth,
-                  'alternative': alternative}}))
-"""
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "reliability"))
+from isolated import run_isolated  # the one peak-memory helper
 
 CASES = [
     ("bind t=(sqrt2+sqrt3+sqrt5+sqrt7)^32",
@@ -81,11 +49,20 @@ SETUP = {
 
 
 def measure(body: str, smaller: str, setup: str = "") -> dict:
-    code = CHILD.format(body=textwrap.indent(body, "    "), smaller=smaller, setup=setup)
-    env = dict(os.environ, PYTHONPATH=str(PYTHON_DIR))
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          env=env, timeout=600, check=True)
-    return json.loads(proc.stdout.strip().splitlines()[-1])
+    """The refusal in one fresh interpreter, and sympy expanding ``smaller`` (unguarded)
+    in another, so that neither's memory or time counts in the other's."""
+    result = run_isolated(body, setup=setup, timeout=600)
+    result["alternative"] = None
+    if smaller:
+        timed = run_isolated(f"""
+            expr = subdiv.parse_expression({smaller!r}, list('abcdefgh'))
+            start = time.process_time()
+            sympy.expand(expr)
+            report(alternative=time.process_time() - start)
+        """, timeout=600)
+        result["alternative"] = timed["alternative"]
+    result["outcome"] = result["outcome"].split()[0]
+    return result
 
 
 def main() -> None:

@@ -12,7 +12,7 @@ import pytest
 from subdiv.analysis.jsr import DEFAULT_TIME_LIMIT, JSRError, joint_spectral_radius
 from subdiv.core.errors import SubdivError
 
-from ._peak import run_isolated
+from .isolated import run_isolated
 
 MiB = 2**20
 HEAVY = {
@@ -38,7 +38,7 @@ HEAVY = {
 
 @pytest.mark.parametrize("case", sorted(HEAVY))
 def test_heavy_exact_input_is_refused_within_memory(case: str) -> None:
-    out = run_isolated(HEAVY[case])
+    out = run_isolated(HEAVY[case], memory_limit_mib=3072)  # a runaway fails, never swaps
     assert "SubdivError" in out["outcome"].split(), out
     assert out["growth"] < 100 * MiB, f"{case}: peak RSS grew {out['growth'] / MiB:.0f} MiB"
 

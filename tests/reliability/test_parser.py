@@ -38,7 +38,7 @@ from subdiv.core.parse import (
 )
 from subdiv.core.scheme import Scheme
 
-from ._peak import run_isolated
+from .isolated import run_isolated
 
 CORPUS = Path(__file__).resolve().parents[2] / "fuzz" / "corpus" / "parsers"
 RADICALS_32 = "(sqrt(2)+sqrt(3)+sqrt(5)+sqrt(7))^32"

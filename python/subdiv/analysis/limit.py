@@ -45,6 +45,7 @@ from subdiv.analysis.errors import AnalysisError
 from subdiv.core._checks import check_bool, check_choice, check_int
 from subdiv.core.convert import SchemeLike, as_mask
 from subdiv.core.display import DISPLAY_ROWS, Display, Table
+from subdiv.core.errors import MemoryBudgetError
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
 from subdiv.refinement.stencil import StencilTable, refinement_table
@@ -59,6 +60,7 @@ __all__ = [
     "limit_stencil",
     "limit_table",
     "project_to_limit",
+    "projection_workspace_bytes",
 ]
 
 
@@ -272,46 +274,136 @@ def _reach(stencil: Stencil, n: int) -> tuple[int, int]:
     return max(0, -min(offs)), max(0, max(offs))
 
 
+PROJECTION_CHUNK_BYTES = 2**20
+"""Bytes of one chunk of rows that :func:`project_to_limit` accumulates at a time."""
+
+
+def _reach_bound(mask: Mask) -> tuple[int, int]:
+    """Upper bounds of :func:`_reach` for the position stencil of ``mask``, without computing
+    it: its offsets lie in ``r0 - K + 1 .. r0`` (see :func:`limit_stencil`)."""
+    m = mask.arity
+    size = max(1, math.ceil((mask.stop - mask.start) / (m - 1)))
+    r0 = math.floor(float(mask.grid_shift() - sympy.Rational(mask.start, m - 1)))
+    return max(0, size - 1 - r0), max(0, r0)
+
+
+def _chunk_rows(d: int) -> int:
+    return max(1, PROJECTION_CHUNK_BYTES // (8 * d))
+
+
+def _workspace_bytes(lo: int, hi: int, d: int) -> int:
+    # ghosts (lo + hi rows), the window (chunk + lo + hi), the sum and one tap (a chunk
+    # each), the carried rows (lo)
+    return 8 * d * (3 * _chunk_rows(d) + 3 * (lo + hi))
+
+
+def projection_workspace_bytes(scheme: SchemeLike, d: int) -> int:
+    """Bytes :func:`project_to_limit` allocates besides its output for points of dimension
+    ``d``, whatever their number: a few chunks of :data:`PROJECTION_CHUNK_BYTES` and the
+    stencil's reach.
+
+    Examples
+    --------
+    >>> projection_workspace_bytes("b-spline", 2) <= 4 * 2**20
+    True
+    """
+    d = check_int(d, "d", lo=1, error=LimitError)
+    return _workspace_bytes(*_reach_bound(as_mask(scheme)), d)
+
+
 def _apply(stencil: Stencil, points: np.ndarray, closed: bool, boundary: str,
-           unreached: float | None = None) -> np.ndarray:
-    """The stencil at every control point. For an open polygon with ``boundary="interior"``
-    the points whose stencil leaves the polygon keep their control point, or get
-    ``unreached`` (NaN for limit quantities) when it is given."""
-    n = points.shape[0]
-    w = stencil.as_float()
-    offs = np.array(stencil.offsets)
+           unreached: float | None = None, out: np.ndarray | None = None) -> np.ndarray:
+    """The stencil at every control point, into ``out`` (a new array by default; it may be
+    ``points`` itself: the rows a later chunk still needs are kept in the workspace). For an
+    open polygon with ``boundary="interior"`` the points whose stencil leaves the polygon
+    keep their control point, or get ``unreached`` (NaN for limit quantities) when it is
+    given.
+
+    Each chunk of rows is accumulated tap by tap into a preallocated sum
+    (``np.multiply(..., out=)`` and ``+=``), so the memory besides ``out`` is
+    :func:`_workspace_bytes`, independent of the number of points.
+    """
+    n, d = points.shape
+    if out is None:
+        out = np.empty_like(points, dtype=np.float64)
+    weights = stencil.as_float()
+    offs = list(stencil.offsets)
+    lo, hi = max(0, -min(offs)), max(0, max(offs))
+    first, stop = 0, n  # the rows computed
     if closed:
-        out = np.zeros_like(points)
-        for o, c in zip(offs, w, strict=True):
-            out += c * points[(np.arange(n) + o) % n]
-        return out
-    lo, hi = _reach(stencil, n)
-    if boundary == "interior":
-        out = points.copy() if unreached is None else np.full_like(points, unreached)
-        if n - hi > lo:
-            idx = np.arange(lo, n - hi)
-            out[idx] = sum(c * points[idx + o] for o, c in zip(offs, w, strict=True))
-        return out
-    if n < 2:
+        prefix = points[np.arange(-lo, 0) % n].copy()
+        suffix = points[np.arange(n, n + hi) % n].copy()
+    elif boundary == "interior":
+        first, stop = lo, max(lo, n - hi)
+        prefix = suffix = points[:0]
+    elif n < 2:
         if stencil.order == 0 or unreached is None:
-            return points.copy()
-        return np.full_like(points, unreached)
-    ext = np.empty((n + lo + hi, points.shape[1]))
-    ext[lo:lo + n] = points
-    for g in range(1, lo + 1):
-        gg = min(g, n - 1)
-        ext[lo - g] = 2 * points[0] - points[gg] if boundary == "reflect" else \
-            points[0] - g * (points[1] - points[0])
-    for g in range(1, hi + 1):
-        gg = min(g, n - 1)
-        ext[lo + n - 1 + g] = 2 * points[-1] - points[-1 - gg] if boundary == "reflect" \
-            else points[-1] + g * (points[-1] - points[-2])
-    idx = np.arange(n) + lo
-    return sum(c * ext[idx + o] for o, c in zip(offs, w, strict=True))
+            out[...] = points
+        else:
+            out.fill(unreached)
+        return out
+    else:
+        prefix = np.empty((lo, d))
+        suffix = np.empty((hi, d))
+        for g in range(1, lo + 1):
+            gg = min(g, n - 1)
+            prefix[lo - g] = 2 * points[0] - points[gg] if boundary == "reflect" else \
+                points[0] - g * (points[1] - points[0])
+        for g in range(1, hi + 1):
+            gg = min(g, n - 1)
+            suffix[g - 1] = 2 * points[-1] - points[-1 - gg] if boundary == "reflect" \
+                else points[-1] + g * (points[-1] - points[-2])
+
+    def rows(a: int, b: int, into: np.ndarray) -> None:
+        """Source rows a .. b-1 (ghosts below 0 and from n) into ``into``; rows of
+        ``points`` read here are not yet overwritten (every write is below ``a``)."""
+        k = 0
+        if a < 0:
+            take = min(b, 0) - a
+            into[:take] = prefix[lo + a:lo + a + take]
+            k, a = take, min(b, 0)
+        if a < min(b, n):
+            take = min(b, n) - a
+            into[k:k + take] = points[a:a + take]
+            k, a = k + take, a + take
+        if a < b:
+            into[k:k + b - a] = suffix[a - n:b - n]
+
+    chunk = _chunk_rows(d)
+    window = np.empty((chunk + lo + hi, d))
+    total = np.empty((chunk, d))
+    tap = np.empty((chunk, d))
+    carry = np.empty((lo, d))
+    if first < stop:
+        rows(first - lo, first, carry)  # before anything is written
+    for a in range(first, stop, chunk):
+        b = min(stop, a + chunk)
+        size = b - a
+        window[:lo] = carry
+        rows(a, b + hi, window[lo:lo + size + hi])
+        acc = total[:size]
+        for j, (o, c) in enumerate(zip(offs, weights, strict=True)):
+            src = window[lo + o:lo + o + size]
+            if j == 0:
+                np.multiply(src, c, out=acc)
+            else:
+                acc += np.multiply(src, c, out=tap[:size])
+        carry[...] = window[size:size + lo]  # source rows b - lo .. b - 1
+        out[a:b] = acc
+    if first > 0 or stop < n:  # "interior": the rows the stencil cannot reach
+        for part in (slice(0, first), slice(stop, n)):
+            if unreached is None:
+                if out is not points:
+                    out[part] = points[part]
+            else:
+                out[part] = unreached
+    return out
 
 
 def project_to_limit(scheme: Scheme | Mask | str, refined_points: Any, levels: int = 0,
-                     closed: bool = True, boundary: str = "reflect") -> np.ndarray:
+                     closed: bool = True, boundary: str = "reflect", *,
+                     out: np.ndarray | None = None,
+                     memory_limit: int | None = None) -> np.ndarray:
     """Move refined points onto the limit curve (the position stencil, at any level).
 
     Parameters
@@ -327,6 +419,15 @@ def project_to_limit(scheme: Scheme | Mask | str, refined_points: Any, levels: i
     boundary : {"reflect", "linear", "interior"}
         For open polygons: ghost points as in :mod:`subdiv.plan`; ``"interior"`` leaves
         the points whose stencil would leave the polygon unchanged.
+    out : ndarray, optional
+        A writeable float64 array of the points' shape to write into, and return. It may be
+        ``refined_points`` itself (projection in place); any other overlap is refused.
+    memory_limit : int, optional
+        Byte budget (default :data:`subdiv.refinement.refine.DEFAULT_MEMORY_LIMIT`) for what
+        the call allocates: the output (unless ``out`` is given), a float64 copy of input of
+        another dtype, and the workspace (:func:`projection_workspace_bytes`, a few MiB at
+        most). Checked before anything is allocated: over it, or over what the machine can
+        hold, :class:`~subdiv.core.errors.MemoryBudgetError`.
 
     Examples
     --------
@@ -334,17 +435,56 @@ def project_to_limit(scheme: Scheme | Mask | str, refined_points: Any, levels: i
     >>> sq = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
     >>> project_to_limit("b-spline", sq)[0].round(12).tolist()
     [0.166666666667, 0.166666666667]
+    >>> same = sq.copy()
+    >>> project_to_limit("b-spline", same, out=same) is same
+    True
     """
+    from subdiv.core.errors import OutputBufferError
     from subdiv.refinement.plan import BOUNDARY_MODES
+    from subdiv.refinement.refine import check_allocation, check_memory_limit
 
     boundary = check_choice(boundary, "boundary", BOUNDARY_MODES, LimitError)
     closed = check_bool(closed, "closed", LimitError)
     check_int(levels, "levels", lo=0, error=LimitError)
-    stencil = limit_stencil(scheme, 0)
-    arr = _points(refined_points, batch=True)
+    check_memory_limit(memory_limit)
+    mask = as_mask(scheme)
+    if out is not None:
+        if not isinstance(out, np.ndarray) or out.dtype != np.float64:
+            raise OutputBufferError(f"out must be a float64 numpy array, got {out!r:.60}")
+        if not out.flags.writeable:
+            raise OutputBufferError("out is read-only")
+    # An array's size is known before it is converted (a float64 copy of another dtype
+    # counts); other input (lists) is converted first, being larger than the array already.
+    given = refined_points if isinstance(refined_points, np.ndarray) else \
+        _points(refined_points, batch=True)
+    need = projection_workspace_bytes(mask, given.shape[-1] if given.ndim else 1)
+    if given.dtype != np.float64:
+        need += 8 * given.size
+    if out is None:
+        need += 8 * given.size
+    check_allocation(need, memory_limit, "projecting onto the limit curve")
+    stencil = limit_stencil(mask, 0)
+    arr = given if given is not refined_points else _points(refined_points, batch=True)
+    if out is not None:
+        if out.shape != arr.shape:
+            raise OutputBufferError(f"out has shape {out.shape}, the points have shape "
+                                    f"{arr.shape}")
+        same = (out.__array_interface__["data"][0] == arr.__array_interface__["data"][0]
+                and out.strides == arr.strides)
+        if not same and np.may_share_memory(out, arr):
+            raise OutputBufferError("out overlaps the points without being them; pass the "
+                                    "points themselves (in place) or a separate buffer")
+    else:
+        try:
+            out = np.empty(arr.shape)
+        except MemoryError:
+            raise MemoryBudgetError("cannot allocate the projected points: the machine "
+                                    "refused the memory") from None
     if arr.ndim == 3:
-        return np.stack([_apply(stencil, a, closed, boundary) for a in arr])
-    return _apply(stencil, arr, closed, boundary)
+        for k in range(arr.shape[0]):
+            _apply(stencil, arr[k], closed, boundary, out=out[k])
+        return out
+    return _apply(stencil, arr, closed, boundary, out=out)
 
 
 def _points(points: Any, batch: bool = False) -> np.ndarray:

@@ -198,14 +198,18 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
     limit = check_memory_limit(limit)
     if limit > WRITE_OVERHEAD_BYTES:
         limit -= WRITE_OVERHEAD_BYTES  # the budget covers the streamed write too
+    workspace = 0
+    if to_limit:
+        from subdiv.analysis.limit import project_to_limit, projection_workspace_bytes
+
+        workspace = projection_workspace_bytes(scheme, points.shape[-1])
     result = refine_points(refinable, points, levels=levels, closed=closed,
                            boundary=boundary, backend=backend,  # type: ignore[arg-type]
-                           return_parameters=True, memory_limit=limit)
+                           return_parameters=True, memory_limit=max(1, limit - workspace))
     refined, parameters = result
-    if to_limit:
-        from subdiv.analysis.limit import project_to_limit
-
-        refined = project_to_limit(scheme, refined, levels, closed, boundary)
+    if to_limit:  # in place: the budget keeps only the projection's small workspace
+        refined = project_to_limit(scheme, refined, levels, closed, boundary, out=refined,
+                                   memory_limit=max(1, workspace))
     with progress_reporter(f"writing {output_path}") as progress:
         write_points(output_path, refined, fmt, control=points, closed=closed,
                      parameters=parameters if with_parameters else None, precision=precision,

@@ -343,19 +343,101 @@ def check_memory_limit(limit: Any) -> int:
     return int(limit)
 
 
+def _meminfo_bytes(*keys: str) -> int | None:
+    """The sum of ``keys`` (kB lines) of ``/proc/meminfo``, or None where there is none."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as f:
+            fields = dict(line.split(":", 1) for line in f if ":" in line)
+        return sum(int(fields[k].split()[0]) * 1024 for k in keys)
+    except (OSError, KeyError, ValueError, IndexError):
+        return None
+
+
+def _status_bytes(key: str) -> int:
+    """A kB line of ``/proc/self/status`` (``VmSize``, ``VmData``) in bytes; 0 where absent."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as f:
+            for line in f:
+                if line.startswith(key + ":"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    return 0
+
+
+def machine_memory_bytes() -> int | None:
+    """The most this process could allocate now, whatever ``memory_limit`` says: the
+    machine's memory and swap, and what is left of the address-space and data limits
+    (``RLIMIT_AS``, ``RLIMIT_DATA``) above what the process already maps. None where none
+    of them is known.
+
+    A refinement needing more is refused up front, on every backend, so that a huge
+    ``memory_limit`` never lets a call grow until the machine refuses it part-way.
+
+    Examples
+    --------
+    >>> cap = machine_memory_bytes()
+    >>> cap is None or cap > 0
+    True
+    """
+    caps = []
+    physical = _meminfo_bytes("MemTotal", "SwapTotal")
+    if physical is None and hasattr(os, "sysconf"):
+        try:
+            physical = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+        except (OSError, ValueError):
+            physical = None
+    if physical:
+        caps.append(physical)
+    try:
+        import resource
+    except ImportError:  # pragma: no cover - not on POSIX
+        resource = None  # type: ignore[assignment]
+    if resource is not None:
+        for which, used in ((resource.RLIMIT_AS, "VmSize"), (resource.RLIMIT_DATA, "VmData")):
+            soft = resource.getrlimit(which)[0]
+            if soft != resource.RLIM_INFINITY and soft > 0:
+                caps.append(max(0, soft - _status_bytes(used)))
+    return min(caps) if caps else None
+
+
+def check_allocation(need: int, limit: int | None, what: str,
+                     hint: str = "use fewer levels or raise memory_limit") -> int:
+    """Refuse ``need`` bytes over the budget ``limit`` (:func:`check_memory_limit`) or over
+    what the machine can hold (:func:`machine_memory_bytes`), before anything is allocated;
+    return the bytes left of the budget.
+
+    Examples
+    --------
+    >>> check_allocation(2**20, 2**30, "a test")
+    1072693248
+    >>> check_allocation(2**31, 2**30, "the result")
+    Traceback (most recent call last):
+    ...
+    subdiv.core.errors.MemoryBudgetError: the result: about 2,048 MiB, over the memory budget \
+of 1,024 MiB; use fewer levels or raise memory_limit
+    """
+    budget = check_memory_limit(limit)
+    if need > budget:
+        raise MemoryBudgetError(f"{what}: about {need / 2**20:,.0f} MiB, over the memory "
+                                f"budget of {budget / 2**20:,.0f} MiB; {hint}")
+    machine = machine_memory_bytes()
+    if machine is not None and need > machine:
+        raise MemoryBudgetError(
+            f"{what}: about {need / 2**20:,.0f} MiB, more than this process can "
+            f"allocate (about {machine / 2**20:,.0f} MiB: the machine's memory and the "
+            "address-space limit), whatever memory_limit allows; use fewer levels")
+    return min(budget, machine) - need if machine is not None else budget - need
+
+
 def _check_budget(plan: RefinementPlan, columns: int, limit: int | None, itemsize: int = 8,
                   fused: bool = False, extra: int = 0) -> int:
-    """Refuse a refinement over the budget; return the bytes left for the kernel's tables."""
-    budget = check_memory_limit(limit)
+    """Refuse a refinement over the budget or over what the machine can hold; return the
+    bytes left for the kernel's tables."""
     need = estimate_bytes(plan, columns, itemsize, fused) + extra
-    if need > budget:
-        raise MemoryBudgetError(
-            f"{len(plan.sizes) - 1} level(s) would produce {plan.sizes[-1]:,} points x "
-            f"{columns} coordinates, about {need / 2**20:,.0f} MiB with what the call "
-            f"allocates besides, over the memory budget of {budget / 2**20:,.0f} MiB; use "
-            "fewer levels or raise memory_limit"
-        )
-    return budget - need
+    return check_allocation(
+        need, limit, f"{len(plan.sizes) - 1} level(s) would produce {plan.sizes[-1]:,} points x "
+        f"{columns} coordinates, with what the call allocates besides")
 
 
 def refine(
@@ -482,7 +564,7 @@ def refine(
             left = _check_budget(plan, b * d if fresh else 0, memory_limit, kind.itemsize,
                                  fused=True, extra=extra)
         else:  # into the caller's buffer: only the kernel's workspace, checked by the kernel
-            left = check_memory_limit(memory_limit)
+            left = check_allocation(0, memory_limit, "the kernel's workspace")
         if fresh:
             out = _allocate(shape, kind)
         # A subclass (np.matrix, a memmap) is written through a plain view of its memory.
@@ -499,8 +581,13 @@ def refine(
         if kind.itemsize == 4 and np.abs(mask.to_numpy()).max() > np.finfo(np.float32).max:
             raise FloatOverflowError(
                 "a mask coefficient is beyond the float32 range; compute in float64")
-        with np.errstate(over="ignore", invalid="ignore"):  # overflow is refused below
-            result = run(mask, flat, plan, "numpy")
+        try:
+            with np.errstate(over="ignore", invalid="ignore"):  # overflow is refused below
+                result = run(mask, flat, plan, "numpy")
+        except MemoryError:  # the estimate fitted, the machine still refused a level
+            raise MemoryBudgetError(
+                f"the numpy backend could not allocate a level of {plan.sizes[-1]:,} points; "
+                "the machine refused the memory: use fewer levels") from None
         if batched:
             result = result.reshape(result.shape[0], b, d).transpose(1, 0, 2)
         _check_finite_result(result, kind)
