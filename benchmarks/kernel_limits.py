@@ -2,9 +2,12 @@
 
 Each case runs in a fresh interpreter: import subdiv, warm up, note the peak RSS, run the
 call, and report the outcome, the wall seconds and the growth of the peak RSS over that
-baseline. For the calls that run (long masks on wide data), the ratio of that growth to the
-output's size says how close the kernel stays to "memory in proportion to the output"
-(before the column chunks, 4000 taps on 10^5 columns took more than 4 GiB for 3 MiB).
+baseline. For the calls that run (long masks on wide data, projections onto the limit
+curve), the ratio of that growth to the output's size says how close the call stays to
+"memory in proportion to the output" (before the column chunks, 4000 taps on 10^5 columns
+took more than 4 GiB for 3 MiB). The projection is compared with the naive whole-array sum
+of rolled copies, what ``project_to_limit`` did before (an in-place projection has a
+ratio near 0: it allocates only its workspace).
 
 Run: ``PYTHONPATH=python python benchmarks/kernel_limits.py`` (about 15 s);
 ``--smoke`` runs the quick refusals only, in seconds.
@@ -35,18 +38,33 @@ QUICK = [
     ("return_parameters over 40 MiB",
      "subdiv.refine('chaikin', np.zeros((1000, 1)), 12, return_parameters=True,"
      " memory_limit=40 * 2**20)"),
+    ("numpy backend, 2^80 budget, k=40",
+     "subdiv.refine('chaikin', np.zeros((4, 2)), 40, closed=False, memory_limit=2**80,"
+     " backend='numpy')"),
+    ("to_limit over its budget",
+     "subdiv.project_to_limit('chaikin', P, memory_limit=P.nbytes)"),
 ]
 HEAVY = [
     ("4000 taps on (2, 10^5)",
      "out = subdiv.refine(subdiv.Mask([1 / 2000] * 4000, start=-2000), np.zeros((2, 100000)))"),
     ("1000 taps on (4, 10^5)",
      "out = subdiv.refine(subdiv.Mask([1 / 500] * 1000, start=-500), np.zeros((4, 100000)))"),
+    ("to_limit of 4.1M points (2-D)", "out = subdiv.project_to_limit('chaikin', P)"),
+    ("to_limit in place", "out = subdiv.project_to_limit('chaikin', P, out=P)"),
+    ("naive sum of rolls (old to_limit)",
+     "st = subdiv.limit_stencil('chaikin')\n"
+     "out = sum(w * np.roll(P, -o, axis=0) for o, w in zip(st.offsets, st.as_float()))"),
 ]
+# Built before the baseline, so that the peak counts only what the call allocates.
+SETUP = ("import subdiv.analysis.limit\n"
+         "P = subdiv.refine('chaikin', np.random.default_rng(0).random((1000, 2)), 12)")
+
 
 
 def run(body: str) -> dict:
     result = run_isolated("warnings.simplefilter('ignore')\nout = None\n" + body
                           + "\nreport(out_bytes=getattr(out, 'nbytes', 0))",
+                          setup=SETUP if " P" in body or "(P" in body else "",
                           timeout=600, check=False)
     if result["outcome"] != "ok":  # the snippet raised (report not reached) or the child died
         result.update(outcome=result["outcome"].split()[0], out_bytes=0)

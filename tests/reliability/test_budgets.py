@@ -90,3 +90,128 @@ def test_an_allocation_the_machine_refuses_is_a_budget_error() -> None:
     """, memory_limit_mib=2048)
     assert got["error"] == "MemoryBudgetError" and got["subdiv"], got
     assert got["mib"] < 20, got
+
+
+# to_limit: project_to_limit allocated output-sized temporaries outside any budget (the audit
+# measured 2.1-2.3x); it now accumulates chunk by chunk into its output -------------------
+
+PROJECT = """
+    from subdiv.analysis.limit import limit_stencil, project_to_limit, projection_workspace_bytes
+    P = subdiv.refine("chaikin", np.random.default_rng(0).random((1000, 2)), 12)  # 62.5 MiB
+    workspace = projection_workspace_bytes("chaikin", 2)
+    stencil = limit_stencil("chaikin", 0)
+    def reference(points):  # the position stencil by whole-array rolls (independent)
+        return sum(w * np.roll(points, -o, axis=0)
+                   for o, w in zip(stencil.offsets, stencil.as_float()))
+"""
+
+
+def test_to_limit_stays_within_its_budget() -> None:
+    got = run_isolated("""
+        before = _rss_mib() - BASE
+        limit = P.nbytes + workspace
+        Q = project_to_limit("chaikin", P, 12, memory_limit=limit)
+        report(before=before, limit_mib=limit / 2**20, out_mib=P.nbytes / 2**20)
+        assert np.allclose(Q, reference(P), rtol=0, atol=1e-12)
+    """, setup=PROJECT)
+    assert got["outcome"] == "ok", got
+    assert got["mib"] - got["before"] <= got["limit_mib"] + SLACK_MIB, got
+    assert got["limit_mib"] - got["out_mib"] < 8, got  # the workspace is a few MiB
+
+
+def test_to_limit_in_place_needs_only_the_workspace() -> None:
+    got = run_isolated("""
+        expected = reference(P)[:5000].copy()
+        before = _rss_mib() - BASE
+        Q = project_to_limit("chaikin", P, 12, out=P, memory_limit=workspace)
+        report(before=before, limit_mib=workspace / 2**20, same=Q is P)
+        assert np.allclose(P[:5000], expected, rtol=0, atol=1e-12)
+    """, setup=PROJECT)
+    assert got["outcome"] == "ok" and got["same"], got
+    assert got["mib"] - got["before"] <= got["limit_mib"] + SLACK_MIB, got
+
+
+def test_to_limit_of_a_batch_stays_within_its_budget() -> None:
+    # a batch was projected curve by curve and stacked: twice the output
+    got = run_isolated("""
+        B = P.reshape(4, -1, 2)
+        before = _rss_mib() - BASE
+        limit = B.nbytes + workspace
+        Q = project_to_limit("chaikin", B, memory_limit=limit, closed=False)
+        report(before=before, limit_mib=limit / 2**20)
+    """, setup=PROJECT)
+    assert got["outcome"] == "ok", got
+    assert got["mib"] - got["before"] <= got["limit_mib"] + SLACK_MIB, got
+
+
+def test_to_limit_over_its_budget_is_refused_before_allocating() -> None:
+    got = run_isolated("""
+        before = _rss_mib() - BASE
+        outcome(lambda: project_to_limit("chaikin", P, memory_limit=P.nbytes // 2))
+        _FIELDS["before"] = before
+    """, setup=PROJECT)
+    assert got["error"] == "MemoryBudgetError" and got["subdiv"], got
+    assert "projecting onto the limit curve" in got["message"], got
+    assert got["mib"] - got["before"] < 2, got
+
+
+def test_to_limit_refusal_in_process_names_the_budget() -> None:
+    from subdiv.analysis.limit import project_to_limit
+
+    P = np.zeros((1000, 2))
+    with pytest.raises(MemoryBudgetError, match="over the memory budget"):
+        project_to_limit("chaikin", P, memory_limit=P.nbytes)  # output fits, workspace not
+    project_to_limit("chaikin", P, out=P.copy(), memory_limit=2**23)  # in a given buffer
+
+
+def test_cli_to_limit_stays_within_memory_limit(tmp_path) -> None:
+    # subdiv refine --to-limit: refine's output and parameters, the projection and the write
+    # together within --memory-limit (before: the output three times besides)
+    src = tmp_path / "in.npy"
+    np.save(src, np.random.default_rng(1).random((100, 2)))
+    got = run_isolated(f"""
+        from subdiv.cli.main import main
+        try:
+            main(["refine", "chaikin", "-k", "16", "-i", {str(src)!r}, "-o",
+                  {str(tmp_path / "out.npy")!r}, "--to-limit", "--memory-limit", "200"],
+                 standalone_mode=False)
+        except SystemExit as err:
+            assert not err.code, err.code
+        report(points=np.load({str(tmp_path / "out.npy")!r}, mmap_mode="r").shape[0])
+    """)
+    assert got["outcome"] == "ok" and got["points"] >= 99 * 2**16, got  # open: 99 segments
+    assert got["mib"] <= 200 + SLACK_MIB, got
+
+
+# numpy backend with a huge memory_limit: it grew level by level past 5 GiB; now every
+# backend refuses what the machine (memory, RLIMIT_AS) cannot hold, before the first level --
+
+@pytest.mark.parametrize("closed", [True, False])
+@pytest.mark.parametrize("backend", ["numpy", "rust"])
+def test_a_huge_memory_limit_is_capped_by_the_machine(backend: str, closed: bool) -> None:
+    got = run_isolated(f"""
+        outcome(lambda: subdiv.refine("chaikin", np.zeros((4, 2)), 40, closed={closed},
+                                      memory_limit=2**80, backend={backend!r}))
+    """, memory_limit_mib=2048)
+    assert got["error"] == "MemoryBudgetError" and got["subdiv"], got
+    assert "more than this process can allocate" in got["message"], got
+    assert got["mib"] < 20, got
+
+
+@pytest.mark.parametrize("backend", ["numpy", "rust"])
+def test_the_address_space_limit_caps_the_budget(backend: str) -> None:
+    # 1.5-2.5 GiB needed, 1 GiB of address space: refused up front, not part-way
+    got = run_isolated(f"""
+        outcome(lambda: subdiv.refine("chaikin", np.zeros((1000, 2)), 16, closed=False,
+                                      memory_limit=2**40, backend={backend!r}))
+    """, memory_limit_mib=1024)
+    assert got["error"] == "MemoryBudgetError", got
+    assert "address-space limit" in got["message"], got
+    assert got["mib"] < 20, got
+
+
+def test_machine_memory_is_known_and_positive() -> None:
+    from subdiv.refinement.refine import machine_memory_bytes
+
+    cap = machine_memory_bytes()
+    assert cap is not None and cap > 2**26
