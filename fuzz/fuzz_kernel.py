@@ -14,39 +14,41 @@ Each input (a byte string) drives two checks:
 
 Run with atheris (``pip install atheris``), for N seconds::
 
-    python fuzz/fuzz_kernel.py -max_total_time=20 fuzz/corpus/kernel
+    python fuzz/fuzz_kernel.py -max_total_time=20 -seed=1
 
 or without atheris, driven by hypothesis (``--hypothesis`` examples; without atheris
 installed, the first form also runs under hypothesis for the given time)::
 
     python fuzz/fuzz_kernel.py --hypothesis 2000
 
-Every file in ``fuzz/corpus/kernel`` is replayed by ``tests/reliability/test_kernel.py``: put
-any crashing input atheris finds there.
+A crash input is written to ``fuzz/corpus/kernel/crash-<sha1>``; every file there is
+replayed by ``tests/reliability/test_kernel.py`` (the command line and both modes:
+``fuzz/_harness.py``).
 """
 
 from __future__ import annotations
 
 import sys
 import warnings
+from pathlib import Path
+from typing import Any
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np
+from _harness import instrumented, main  # the shared harness
 
-try:
-    import atheris
-except ImportError:  # the hypothesis fallback below runs the same target
-    atheris = None
-if atheris is not None and __name__ == "__main__" and "--hypothesis" not in sys.argv:
-    # Coverage of subdiv's Python layer (its public API imports lazily: name the modules).
-    with atheris.instrument_imports(include=["subdiv"]):
-        import subdiv.core.mask
-        import subdiv.refinement.numpy_backend
-        import subdiv.refinement.plan
-        import subdiv.refinement.refine
-        import subdiv.refinement.stencil
-import subdiv
-from subdiv import _kernel
-from subdiv.core.errors import SubdivError, SubdivWarning
+CORPUS = Path(__file__).resolve().parent / "corpus" / "kernel"
+
+# Coverage of subdiv's Python layer (its public API imports lazily: name the modules).
+with instrumented(__name__ == "__main__", ["subdiv"]):
+    import subdiv.core.mask
+    import subdiv.refinement.numpy_backend
+    import subdiv.refinement.plan
+    import subdiv.refinement.refine
+    import subdiv.refinement.stencil
+import subdiv  # noqa: E402
+from subdiv import _kernel  # noqa: E402
+from subdiv.core.errors import SubdivError, SubdivWarning  # noqa: E402
 
 EXTREME_INTS = [0, 1, -1, 2, 3, 7, 2**31, 2**31 - 1, -(2**31), 2**62, 2**63 - 1, -(2**63),
                 2**16, 2**16 + 1, 2**20 + 1]
@@ -177,41 +179,16 @@ def one_input(data: bytes) -> None:
         crash_hunt(draw)
 
 
-def run_hypothesis(examples: int, seconds: float | None = None) -> None:
-    """The target driven by hypothesis: ``examples`` inputs, or batches of them until
-    ``seconds`` have passed."""
-    import time
+check_one = one_input  # the name every target's check has (fuzz/_harness.py)
 
-    from hypothesis import HealthCheck, given, settings
+
+def inputs() -> Any:
+    """Hypothesis inputs: random byte strings, read by :class:`Draw`."""
     from hypothesis import strategies as st
 
-    @settings(max_examples=examples, deadline=None, database=None,
-              suppress_health_check=list(HealthCheck))
-    @given(st.binary(min_size=0, max_size=200))
-    def fuzz(data: bytes) -> None:
-        one_input(data)
-
-    end = time.monotonic() + (seconds or 0)
-    fuzz()
-    while seconds is not None and time.monotonic() < end:
-        fuzz()
-
-
-def main(argv: list[str]) -> int:
-    warnings.simplefilter("ignore")  # overflow casts of hostile values are expected
-    if argv[1:2] == ["--hypothesis"]:
-        run_hypothesis(int(argv[2]) if len(argv) > 2 else 500)
-        return 0
-    if atheris is None:
-        seconds = next((float(a.split("=", 1)[1]) for a in argv
-                        if a.startswith("-max_total_time=")), 20.0)
-        print(f"atheris is not installed: running the target under hypothesis for {seconds} s")
-        run_hypothesis(200, seconds)
-        return 0
-    atheris.Setup(argv, one_input)
-    atheris.Fuzz()
-    return 0
+    return st.binary(min_size=0, max_size=200)
 
 
 if __name__ == "__main__":
-    raise SystemExit(main(sys.argv))
+    warnings.simplefilter("ignore")  # overflow casts of hostile values are expected
+    raise SystemExit(main(sys.argv, check_one, inputs, CORPUS))

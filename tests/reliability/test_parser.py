@@ -5,9 +5,8 @@ coefficients stay real and finite, and expansion work is capped before it starts
 from __future__ import annotations
 
 import math
-import signal
-from collections.abc import Iterator
-from contextlib import contextmanager, suppress
+import sys
+from contextlib import AbstractContextManager, suppress
 from fractions import Fraction
 from pathlib import Path
 
@@ -40,24 +39,16 @@ from subdiv.core.scheme import Scheme
 
 from .isolated import run_isolated
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "fuzz"))
+from _harness import time_cap
+
+
+def hang_guard(seconds: int = 20) -> AbstractContextManager[None]:
+    """Fail (a HangError, instead of hanging the suite) when a call runs far past any cap."""
+    return time_cap(seconds)
+
 CORPUS = Path(__file__).resolve().parents[2] / "fuzz" / "corpus" / "parsers"
 RADICALS_32 = "(sqrt(2)+sqrt(3)+sqrt(5)+sqrt(7))^32"
-
-
-@contextmanager
-def hang_guard(seconds: int = 20) -> Iterator[None]:
-    """Fail (instead of hanging the suite) when a call runs far past any cap."""
-
-    def on_alarm(signum: int, frame: object) -> None:
-        raise AssertionError(f"no answer within {seconds} s: work is not bounded")
-
-    previous = signal.signal(signal.SIGALRM, on_alarm)
-    signal.alarm(seconds)
-    try:
-        yield
-    finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, previous)
 
 
 @pytest.fixture
