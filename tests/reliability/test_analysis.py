@@ -83,3 +83,12 @@ def test_undecided_curves_are_kept(expr: sympy.Expr) -> None:
 def test_a_curve_of_constants_is_kept() -> None:
     assert _special_curve([("u", sympy.Rational(1, 2)), ("v", sympy.Integer(0))],
                           ("u", "v")) == (True, None)
+
+
+@pytest.mark.parametrize("order", [1.5, "1", True, -1])
+def test_limit_stencil_order_must_be_an_integer(order: object) -> None:
+    """Wrong error type: `limit_stencil("chaikin", order=1.5)` raised TypeError."""
+    from subdiv.analysis.limit import LimitError, limit_stencil
+
+    with pytest.raises(LimitError, match="order"):
+        limit_stencil("chaikin", order=order)

@@ -152,3 +152,29 @@ def test_non_finite_budgets_are_option_errors(args, tmp_path) -> None:
     assert "positive finite number" in result.output
     assert len(result.output.strip().splitlines()) == 1
     assert not out.exists()
+
+
+def test_refine_with_a_huge_arity_is_one_line(tmp_path: Path) -> None:
+    """Crash: `refine --arity 2147483648` aborted with a Rust backtrace (exit 134). In a
+    subprocess, so that a regression fails this test instead of killing pytest."""
+    out = tmp_path / "x.csv"
+    env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[2] / "python"),
+               RUST_BACKTRACE="0")
+    proc = subprocess.run([sys.executable, "-m", "subdiv", "refine", "--mask", "[1,1]",
+                           "--arity", "2147483648", "-k", "0", "-i", STAR, "-o", str(out)],
+                          capture_output=True, text=True, env=env, timeout=120)
+    assert proc.returncode == 2, (proc.returncode, proc.stderr[-2000:])
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: ") and "arity" in lines[0], lines
+    assert not out.exists()
+
+
+def test_refine_of_a_complex_mask_is_one_line(tmp_path: Path) -> None:
+    """Wrong result: a mask made complex by its binding reached refine, which failed with
+    `TypeError: Cannot convert complex to float` (traceback, exit 1)."""
+    out = tmp_path / "x.csv"
+    assert_one_line_error(run("refine", "--mask", "[sqrt(w),1,1]", "--mask-params", "w",
+                              "-p", "w=-1", "-i", STAR, "-o", str(out)), "not real")
+    assert_one_line_error(run("refine", "--mask", "[1/w,1,1]", "--mask-params", "w",
+                              "-p", "w=0", "-i", STAR, "-o", str(out)), "not finite")
+    assert not out.exists()
