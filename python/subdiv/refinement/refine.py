@@ -365,6 +365,23 @@ def _status_bytes(key: str) -> int:
     return 0
 
 
+@functools.lru_cache(maxsize=1)
+def _physical_memory_bytes() -> int | None:
+    """Memory plus swap of the machine (read once: it does not change under a process)."""
+    physical = _meminfo_bytes("MemTotal", "SwapTotal")
+    if physical is None and hasattr(os, "sysconf"):
+        try:
+            physical = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+        except (OSError, ValueError):
+            physical = None
+    return physical
+
+
+SMALL_ALLOCATION = 64 * 2**20
+"""Requests up to this many bytes skip :func:`machine_memory_bytes` (it reads ``/proc``):
+an allocation the machine still refuses is a :class:`MemoryBudgetError` all the same."""
+
+
 def machine_memory_bytes() -> int | None:
     """The most this process could allocate now, whatever ``memory_limit`` says: the
     machine's memory and swap, and what is left of the address-space and data limits
@@ -381,12 +398,7 @@ def machine_memory_bytes() -> int | None:
     True
     """
     caps = []
-    physical = _meminfo_bytes("MemTotal", "SwapTotal")
-    if physical is None and hasattr(os, "sysconf"):
-        try:
-            physical = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
-        except (OSError, ValueError):
-            physical = None
+    physical = _physical_memory_bytes()
     if physical:
         caps.append(physical)
     try:
@@ -421,7 +433,7 @@ of 1,024 MiB; use fewer levels or raise memory_limit
     if need > budget:
         raise MemoryBudgetError(f"{what}: about {need / 2**20:,.0f} MiB, over the memory "
                                 f"budget of {budget / 2**20:,.0f} MiB; {hint}")
-    machine = machine_memory_bytes()
+    machine = machine_memory_bytes() if need > SMALL_ALLOCATION else None
     if machine is not None and need > machine:
         raise MemoryBudgetError(
             f"{what}: about {need / 2**20:,.0f} MiB, more than this process can "
