@@ -297,18 +297,18 @@ def _workspace_bytes(lo: int, hi: int, d: int) -> int:
     return 8 * d * (3 * _chunk_rows(d) + 3 * (lo + hi))
 
 
-def projection_workspace_bytes(scheme: SchemeLike, d: int) -> int:
-    """Bytes :func:`project_to_limit` allocates besides its output for points of dimension
-    ``d``, whatever their number: a few chunks of :data:`PROJECTION_CHUNK_BYTES` and the
-    stencil's reach.
+def projection_workspace_bytes(scheme: SchemeLike, dimension: int) -> int:
+    """Bytes :func:`project_to_limit` allocates besides its output for points with
+    ``dimension`` coordinates, whatever their number: a few chunks of
+    :data:`PROJECTION_CHUNK_BYTES` and the stencil's reach.
 
     Examples
     --------
     >>> projection_workspace_bytes("b-spline", 2) <= 4 * 2**20
     True
     """
-    d = check_int(d, "d", lo=1, error=LimitError)
-    return _workspace_bytes(*_reach_bound(as_mask(scheme)), d)
+    dimension = check_int(dimension, "dimension", lo=1, error=LimitError)
+    return _workspace_bytes(*_reach_bound(as_mask(scheme)), dimension)
 
 
 def _apply(stencil: Stencil, points: np.ndarray, closed: bool, boundary: str,
