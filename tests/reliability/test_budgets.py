@@ -151,7 +151,7 @@ def test_to_limit_over_its_budget_is_refused_before_allocating() -> None:
         _FIELDS["before"] = before
     """, setup=PROJECT)
     assert got["error"] == "MemoryBudgetError" and got["subdiv"], got
-    assert "projecting onto the limit curve" in got["message"], got
+    assert "projection onto the limit curve" in got["message"], got
     assert got["mib"] - got["before"] < 2, got
 
 

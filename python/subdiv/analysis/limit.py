@@ -462,7 +462,8 @@ def project_to_limit(scheme: Scheme | Mask | str, refined_points: Any, levels: i
         need += 8 * given.size
     if out is None:
         need += 8 * given.size
-    check_allocation(need, memory_limit, "projecting onto the limit curve")
+    check_allocation(need, memory_limit,
+                     "the projection onto the limit curve (output and workspace)")
     stencil = limit_stencil(mask, 0)
     arr = given if given is not refined_points else _points(refined_points, batch=True)
     if out is not None:

@@ -414,7 +414,8 @@ def machine_memory_bytes() -> int | None:
 
 
 def check_allocation(need: int, limit: int | None, what: str,
-                     hint: str = "use fewer levels or raise memory_limit") -> int:
+                     hint: str = "use fewer levels or raise memory_limit",
+                     detail: str = "") -> int:
     """Refuse ``need`` bytes over the budget ``limit`` (:func:`check_memory_limit`) or over
     what the machine can hold (:func:`machine_memory_bytes`), before anything is allocated;
     return the bytes left of the budget.
@@ -426,17 +427,17 @@ def check_allocation(need: int, limit: int | None, what: str,
     >>> check_allocation(2**31, 2**30, "the result")
     Traceback (most recent call last):
     ...
-    subdiv.core.errors.MemoryBudgetError: the result: about 2,048 MiB, over the memory budget \
+    subdiv.core.errors.MemoryBudgetError: the result, about 2,048 MiB, over the memory budget \
 of 1,024 MiB; use fewer levels or raise memory_limit
     """
     budget = check_memory_limit(limit)
     if need > budget:
-        raise MemoryBudgetError(f"{what}: about {need / 2**20:,.0f} MiB, over the memory "
-                                f"budget of {budget / 2**20:,.0f} MiB; {hint}")
+        raise MemoryBudgetError(f"{what}, about {need / 2**20:,.0f} MiB{detail}, over the "
+                                f"memory budget of {budget / 2**20:,.0f} MiB; {hint}")
     machine = machine_memory_bytes() if need > SMALL_ALLOCATION else None
     if machine is not None and need > machine:
         raise MemoryBudgetError(
-            f"{what}: about {need / 2**20:,.0f} MiB, more than this process can "
+            f"{what}, about {need / 2**20:,.0f} MiB{detail}, more than this process can "
             f"allocate (about {machine / 2**20:,.0f} MiB: the machine's memory and the "
             "address-space limit), whatever memory_limit allows; use fewer levels")
     return min(budget, machine) - need if machine is not None else budget - need
@@ -449,7 +450,7 @@ def _check_budget(plan: RefinementPlan, columns: int, limit: int | None, itemsiz
     need = estimate_bytes(plan, columns, itemsize, fused) + extra
     return check_allocation(
         need, limit, f"{len(plan.sizes) - 1} level(s) would produce {plan.sizes[-1]:,} points x "
-        f"{columns} coordinates, with what the call allocates besides")
+        f"{columns} coordinates", detail=" with what the call allocates besides")
 
 
 def refine(
