@@ -51,6 +51,13 @@ HEAVY = [
      "out = subdiv.refine(subdiv.Mask([1 / 500] * 1000, start=-500), np.zeros((4, 100000)))"),
     ("to_limit of 4.1M points (2-D)", "out = subdiv.project_to_limit('chaikin', P)"),
     ("to_limit in place", "out = subdiv.project_to_limit('chaikin', P, out=P)"),
+    ("CLI --to-limit -k 16, 200 MiB",
+     "import tempfile, pathlib\nfrom subdiv.cli.main import main\n"
+     "tmp = pathlib.Path(tempfile.mkdtemp())\n"
+     "np.save(tmp / 'in.npy', np.random.default_rng(1).random((100, 2)))\n"
+     "main(['refine', 'chaikin', '-k', '16', '-i', str(tmp / 'in.npy'), '-o',"
+     " str(tmp / 'out.npy'), '--to-limit', '--memory-limit', '200'], standalone_mode=False)\n"
+     "out = np.load(tmp / 'out.npy', mmap_mode='r')"),
     ("naive sum of rolls (old to_limit)",
      "st = subdiv.limit_stencil('chaikin')\n"
      "out = sum(w * np.roll(P, -o, axis=0) for o, w in zip(st.offsets, st.as_float()))"),
