@@ -215,3 +215,21 @@ def test_machine_memory_is_known_and_positive() -> None:
 
     cap = machine_memory_bytes()
     assert cap is not None and cap > 2**26
+
+
+@pytest.mark.parametrize("text, capped", [("1073741824\n", True), ("max\n", False),
+                                          ("9223372036854771712\n", False)])
+def test_a_container_memory_limit_caps_the_machine(tmp_path, monkeypatch, text: str,
+                                                   capped: bool) -> None:
+    # a cgroup limit kills the process past it instead of refusing an allocation
+    from subdiv.refinement import refine as refine_module
+
+    limit_file = tmp_path / "memory.max"
+    limit_file.write_text(text)
+    refine_module._physical_memory_bytes.cache_clear()
+    monkeypatch.setattr(refine_module, "CGROUP_LIMIT_FILES", (str(limit_file),))
+    try:
+        physical = refine_module._physical_memory_bytes()
+    finally:
+        refine_module._physical_memory_bytes.cache_clear()
+    assert (physical == 2**30) == capped and physical >= 2**30

@@ -365,15 +365,29 @@ def _status_bytes(key: str) -> int:
     return 0
 
 
+CGROUP_LIMIT_FILES = ("/sys/fs/cgroup/memory.max",  # cgroup v2
+                      "/sys/fs/cgroup/memory/memory.limit_in_bytes")  # cgroup v1
+
+
 @functools.lru_cache(maxsize=1)
 def _physical_memory_bytes() -> int | None:
-    """Memory plus swap of the machine (read once: it does not change under a process)."""
+    """Memory plus swap of the machine, or the container's memory limit (cgroup) where that
+    is smaller: the kernel kills a process past it instead of refusing an allocation. Read
+    once: it does not change under a process."""
     physical = _meminfo_bytes("MemTotal", "SwapTotal")
     if physical is None and hasattr(os, "sysconf"):
         try:
             physical = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
         except (OSError, ValueError):
             physical = None
+    for name in CGROUP_LIMIT_FILES:
+        try:
+            with open(name, encoding="ascii") as f:
+                text = f.read().strip()
+        except OSError:
+            continue
+        if text.isdigit() and int(text) < 2**60:  # "max" or a huge number: no limit
+            physical = min(physical, int(text)) if physical else int(text)
     return physical
 
 
@@ -384,9 +398,9 @@ an allocation the machine still refuses is a :class:`MemoryBudgetError` all the 
 
 def machine_memory_bytes() -> int | None:
     """The most this process could allocate now, whatever ``memory_limit`` says: the
-    machine's memory and swap, and what is left of the address-space and data limits
-    (``RLIMIT_AS``, ``RLIMIT_DATA``) above what the process already maps. None where none
-    of them is known.
+    machine's memory and swap (or the container's cgroup memory limit, if smaller), and
+    what is left of the address-space and data limits (``RLIMIT_AS``, ``RLIMIT_DATA``) above
+    what the process already maps. None where none of them is known.
 
     A refinement needing more is refused up front, on every backend, so that a huge
     ``memory_limit`` never lets a call grow until the machine refuses it part-way.
