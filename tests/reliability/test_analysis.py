@@ -9,8 +9,8 @@ import pytest
 import sympy
 
 import subdiv
-from subdiv.analysis.ranges import _real_where, _special_curve, two_parameter_regions
-from subdiv.analysis.symbols import analyse_symbol
+from subdiv.analysis.ranges import two_parameter_regions
+from subdiv.analysis.symbols import _real_where, _special_curve, analyse_symbol
 
 U, V = sympy.symbols("u v")
 
@@ -28,7 +28,7 @@ def _multiplicity_at(scheme: subdiv.Scheme, u: object, v: object) -> int:
 
 def test_w5_a_curve_without_real_points_is_not_reported() -> None:
     scheme = _family("u^2+v^2+3")  # w = 1/16 needs u^2 + v^2 = -47/16: no real (u, v)
-    assert len(analyse_symbol(scheme.mask).higher) == 2  # sympy's two complex branches
+    assert analyse_symbol(scheme.mask).higher == ()  # sympy's two branches, both unreal
     regions = two_parameter_regions(scheme.mask, lmax=1, grid=(5, 5))
     assert regions.special == ()
     assert "S_4" not in str(regions)
@@ -92,3 +92,19 @@ def test_limit_stencil_order_must_be_an_integer(order: object) -> None:
 
     with pytest.raises(LimitError, match="order"):
         limit_stencil("chaikin", order=order)
+
+
+def test_analyze_lists_no_unreal_curve_and_states_the_domain_of_a_partial_one() -> None:
+    from click.testing import CliRunner
+
+    from subdiv.cli.main import main
+
+    w = "u^2+v^2+3"
+    mask = f"[-({w}), 0, 1/2+({w}), 1, 1/2+({w}), 0, -({w})]"
+    result = CliRunner().invoke(main, ["analyze", "--mask", mask, "--mask-params", "u,v"])
+    assert result.exit_code == 0 and "higher at" not in result.output
+    assert "sqrt(-16*v^2 - 47)" not in result.output
+    info = analyse_symbol(_family("u^2+v^2-15/16").mask)
+    assert len(info.higher) == 2 and all(s.domain == "v in [-1, 1]" for s in info.higher)
+    assert all("(v in [-1, 1])" in str(s) for s in info.higher)
+    assert all(s.to_dict()["domain"] == "v in [-1, 1]" for s in info.higher)

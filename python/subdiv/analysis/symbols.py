@@ -30,6 +30,7 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -167,6 +168,9 @@ class SpecialValue:
 
     values: tuple[tuple[str, sympy.Expr], ...]
     multiplicity: int
+    domain: str | None = None
+    """Where a curve of values is real when that is not the whole line, e.g.
+    ``"v in [-1, 1]"`` for ``u = sqrt(1 - v^2)``; None otherwise."""
 
     def as_dict(self) -> dict[str, sympy.Expr]:
         """The substitution as a dict."""
@@ -178,11 +182,13 @@ class SpecialValue:
             "values": {k: exact_text(v) for k, v in self.values},
             "values_float": {k: (float(v) if v.is_number else None) for k, v in self.values},
             "multiplicity": self.multiplicity,
+            "domain": self.domain,
         }
 
     def __str__(self) -> str:
         vals = ", ".join(f"{k} = {exact_text(v)}" for k, v in self.values)
-        return f"{vals}: multiplicity {self.multiplicity}"
+        where = f" ({self.domain})" if self.domain else ""
+        return f"{vals}{where}: multiplicity {self.multiplicity}"
 
 
 def _solve(conditions: list[sympy.Expr], params: tuple[str, ...]) -> list[dict[str, sympy.Expr]]:
@@ -197,6 +203,104 @@ def _solve(conditions: list[sympy.Expr], params: tuple[str, ...]) -> list[dict[s
             continue  # only real parameter values matter for curves
         out.append({k.name: sympy.nsimplify(v) if v.is_Float else v for k, v in sol.items()})
     return out
+
+
+def _set_text(domain: sympy.Set) -> str:
+    """A real set as a person reads it: ``[-1, 1]``, ``(0, oo)``, ``{0}``, joined by "or"."""
+    if isinstance(domain, sympy.Union):
+        return " or ".join(_set_text(part) for part in domain.args)
+    if isinstance(domain, sympy.Interval):
+        left = "(" if domain.left_open else "["
+        right = ")" if domain.right_open else "]"
+        return f"{left}{exact_text(domain.start)}, {exact_text(domain.end)}{right}"
+    if isinstance(domain, sympy.FiniteSet):
+        return "{" + ", ".join(exact_text(x) for x in domain.args) + "}"
+    return str(domain)
+
+
+def _real_where(expr: sympy.Expr, t: sympy.Symbol) -> sympy.Set | None:
+    """The real t at which ``expr`` is real, decided exactly; None where undecided.
+
+    Decided for ``expr = A(t) + B(t) sqrt(g(t))`` (what solving a quadratic gives): A, B
+    rational functions and g a polynomial, all with real coefficients (rationals or real
+    radicals of positive numbers). It is real exactly where ``g >= 0`` or ``B = 0``, and
+    defined where no denominator vanishes.
+    Anything else (I, other roots, several radicands, nested radicals) is undecided.
+    """
+    if expr.has(sympy.I) or not expr.free_symbols <= {t}:
+        return None
+    radicals = [a for a in expr.atoms(sympy.Pow)
+                if not a.exp.is_Integer and not (a.base.is_number and a.base.is_positive)]
+    if any(not (a.exp.is_Rational and a.exp.q == 2) for a in radicals):
+        return None
+    bases = {a.base for a in radicals}
+    if len(bases) > 1:
+        return None
+    root = sympy.Dummy("R")
+    if bases:
+        g = bases.pop()
+        if not g.is_polynomial(t):  # coefficients are checked rational below
+            return None
+        expr = expr.xreplace({a: root ** a.exp.p for a in radicals})
+    else:
+        g = sympy.Integer(1)
+    num, den = sympy.fraction(sympy.together(expr))
+
+    def linear(x: sympy.Expr) -> tuple[sympy.Expr, sympy.Expr]:
+        """(c0, c1) with x = c0 + c1 R modulo R^2 = g."""
+        low = sympy.Poly(x, root).rem(sympy.Poly(root**2 - g, root)).all_coeffs()[::-1]
+        return (low[0], low[1] if len(low) > 1 else sympy.Integer(0))
+
+    try:
+        (n0, n1), (d0, d1) = linear(num), linear(den)
+    except sympy.PolynomialError:
+        return None
+    # (n0 + n1 R) / (d0 + d1 R) = A + B R with B = (n1 d0 - n0 d1) / (d0^2 - d1^2 g)
+    imaginary = sympy.numer(sympy.together(sympy.expand(n1 * d0 - n0 * d1)))
+    poles = sympy.numer(sympy.together(sympy.expand(d0**2 - d1**2 * g)))
+    parts = [imaginary, poles, g]
+    if not all(sympy.sympify(x).is_polynomial(t) and all(
+            c.is_number and c.is_real for c in sympy.Poly(x, t).coeffs()) for x in parts):
+        return None
+    reals = sympy.S.Reals
+    nonnegative = sympy.solveset(g >= 0, t, reals) if radicals else reals
+    vanish = reals if imaginary == 0 else sympy.solveset(imaginary, t, reals)
+    undefined = sympy.solveset(poles, t, reals) if poles != 0 else reals
+    return sympy.Union(nonnegative, vanish) - undefined
+
+
+def _special_curve(values: Sequence[tuple[str, sympy.Expr]], names: Sequence[str]
+                   ) -> tuple[bool, str | None]:
+    """Whether a special-value curve (``u = f(v)``) has real points, and where.
+
+    Returns ``(False, None)`` when it provably has none (W5 of the reliability audit:
+    ``u = -sqrt(-16*v^2 - 47)/4``), ``(True, "v in [-1, 1]")`` when it is real on part of
+    the line only, and ``(True, None)`` when it is real everywhere or undecided (a curve is
+    dropped only when the empty real locus is proven).
+
+    Examples
+    --------
+    >>> u, v = sympy.symbols("u v")
+    >>> _special_curve([("u", sympy.sqrt(-16 * v**2 - 47) / 4)], ("u", "v"))
+    (False, None)
+    >>> _special_curve([("u", sympy.sqrt(1 - v**2))], ("u", "v"))
+    (True, 'v in [-1, 1]')
+    """
+    free = sorted({s for _, e in values for s in e.free_symbols} & {
+        sympy.Symbol(n) for n in names}, key=str)
+    if len(free) != 1:
+        return True, None
+    where: sympy.Set = sympy.S.Reals
+    for _, expr in values:
+        real = _real_where(expr, free[0])
+        if real is None:
+            return True, None
+        where = sympy.Intersection(where, real)
+    if where is sympy.S.EmptySet:
+        return False, None
+    if where == sympy.S.Reals:
+        return True, None
+    return True, f"{free[0]} in {_set_text(where)}"
 
 
 def _special_values(mask: Mask, multiplicity: int, depth: int = 0,
@@ -362,9 +466,13 @@ def analyse_symbol(mask: SchemeLike) -> SymbolAnalysis:
         for sol in _solve(conds, mask.parameters):
             solutions.append(tuple(sorted(sol.items())))
     k = mask.sum_factor_multiplicity(MAX_MULTIPLICITY)
-    higher = tuple(
-        SpecialValue(tuple(sorted(sol.items())), kk) for sol, kk in _special_values(mask, k)
-    )
+    higher_values = []
+    for sol, kk in _special_values(mask, k):
+        values = tuple(sorted(sol.items()))
+        real, domain = _special_curve(values, mask.parameters)
+        if real:  # a curve with no real points is no parameter value (audit W5)
+            higher_values.append(SpecialValue(values, kk, domain))
+    higher = tuple(higher_values)
     diffs = tuple(difference_mask(mask, n) for n in range(1, k + 1)) if holds else ()
     quotient = mask
     for _ in range(k):

@@ -54,7 +54,8 @@ def refine_closed(
     levels = check_int(levels, "levels", lo=0, hi=MAX_LEVELS)
     if points.shape[0] * points.shape[1] * arity ** levels > 2**31:
         raise InvalidArgumentError(f"{levels} levels of {points.shape[0]} points is more than "
-                                   "the reference backend computes (use subdiv.refine)")
+                                   "the numpy reference backend computes (2^31 values); "
+                                   "use backend='rust' or 'auto', the compiled kernel")
     current = np.array(points, dtype=np.float64, copy=True)
     for _ in range(levels):
         n = current.shape[0]
