@@ -104,3 +104,14 @@ def test_refusals_benchmark_smoke() -> None:
                          text=True, timeout=300, check=True).stdout
     assert re.search(r"bind t=.*WorkLimitError\s+[\d.]+\s+[\d.]+\s+[\d.]+\s+\d+x", out), out
     assert "ParseError" in out and "MemoryBudgetError" in out
+
+
+def test_fractal_report_budget_is_capped_by_what_the_machine_holds() -> None:
+    from subdiv.analysis import fractal
+    from subdiv.core.errors import MemoryBudgetError
+    from subdiv.refinement.refine import machine_memory_bytes
+
+    if machine_memory_bytes() is None:
+        pytest.skip("the machine's memory is not known here")
+    with pytest.raises(MemoryBudgetError, match="what this process can allocate"):
+        fractal.fractal_report("chaikin", np.eye(5, 2), levels=60, memory_limit=2**80)

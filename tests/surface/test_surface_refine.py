@@ -155,3 +155,11 @@ def test_checks_happen_before_work_and_name_the_problem() -> None:
         refine("chaikin", net, levels=8, memory_limit=10**6)
     with pytest.raises(InvalidArgumentError, match="dtype"):
         refine("chaikin", net, dtype=np.int32)
+
+
+def test_a_huge_memory_limit_is_capped_by_what_the_machine_holds() -> None:
+    from subdiv.core.errors import MemoryBudgetError
+    from subdiv.surface import torus_net
+
+    with pytest.raises(MemoryBudgetError, match="more than this process can allocate"):
+        refine("b-spline", torus_net(8, 6), levels=20, memory_limit=2**80)

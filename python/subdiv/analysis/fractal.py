@@ -36,7 +36,12 @@ from subdiv.core.errors import (
 )
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
-from subdiv.refinement.refine import check_memory_limit, validate_points
+from subdiv.refinement.refine import (
+    SMALL_ALLOCATION,
+    check_memory_limit,
+    machine_memory_bytes,
+    validate_points,
+)
 from subdiv.refinement.refine import refine as subdiv_refine
 
 __all__ = ["BoxCounting", "FractalReport", "box_counting_dimension", "fractal_report",
@@ -51,6 +56,10 @@ def _check_fractal_budget(n: int, d: int, taps: int, arity: int, levels: int,
                           memory_limit: int | None) -> None:
     """Refuse, before refining anything, a report whose last level would not fit."""
     budget = check_memory_limit(memory_limit)
+    # whatever memory_limit says, never more than this process can allocate
+    machine = machine_memory_bytes() if budget > SMALL_ALLOCATION else None
+    if machine is not None and machine < budget:
+        budget = machine
     points = n + taps  # an upper bound on the points of each level, divided by m^level
     for level in range(1, levels + 1):
         points *= arity
@@ -59,8 +68,9 @@ def _check_fractal_budget(n: int, d: int, taps: int, arity: int, levels: int,
             raise MemoryBudgetError(
                 f"fractal_report at level {level} of {levels} would hold about "
                 f"{_size(need)} ({WORKING_COPIES} arrays of {points:,} points x {d}), over "
-                f"the memory budget of {_size(budget)}; use fewer levels (9 is plenty for "
-                "box counting) or raise memory_limit"
+                f"the memory budget of {_size(budget)}"
+                + (" (what this process can allocate)" if budget == machine else "")
+                + "; use fewer levels (9 is plenty for box counting) or raise memory_limit"
             )
 
 

@@ -36,11 +36,11 @@ from typing import Any
 import numpy as np
 
 from subdiv.core.convert import SchemeLike, as_mask
-from subdiv.core.errors import InvalidArgumentError, MemoryBudgetError, OutputBufferError
+from subdiv.core.errors import InvalidArgumentError, OutputBufferError
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
 from subdiv.refinement.plan import RefinementPlan, make_plan
-from subdiv.refinement.refine import check_memory_limit
+from subdiv.refinement.refine import check_allocation, check_memory_limit
 from subdiv.refinement.refine import refine as refine_curves
 from subdiv.surface.errors import NetError
 
@@ -280,12 +280,12 @@ def refine(
         _check_out(out, shape, kind, arr)
     temporary = b * big_m * n * d * kind.itemsize if lu > 0 else 0
     result = 0 if out is not None else b * big_m * big_n * d * kind.itemsize
-    if temporary + result > budget:
-        raise MemoryBudgetError(
-            f"refining a {m} x {n} net by ({lu}, {lv}) level(s) gives {big_m:,} x {big_n:,} "
-            f"points x {d * b} coordinates: about {(temporary + result) / 2**20:,.0f} MiB "
-            f"(output plus the u-refined temporary), over the memory budget of "
-            f"{budget / 2**20:,.0f} MiB; use fewer levels, pass out=, or raise memory_limit")
+    # the budget, and what the machine can hold whatever the budget says, before allocating
+    check_allocation(
+        temporary + result, budget,
+        f"refining a {m} x {n} net by ({lu}, {lv}) level(s) gives {big_m:,} x {big_n:,} "
+        f"points x {d * b} coordinates", hint="use fewer levels, pass out=, or raise "
+        "memory_limit", detail=" (output plus the u-refined temporary)")
     if out is None:
         out = np.empty(shape, dtype=kind)
     # Along u: each net of the batch is one curve of m points with n * d coordinates.
