@@ -161,3 +161,38 @@ def test_svg_of_3d_points_says_what_it_leaves_out() -> None:
     plain = render_svg(helix[:, :2], closed=False)
     assert "<desc>" not in plain and "<text" not in plain
     assert svg_projection_note(2) is None and svg_projection_note(1) is None
+
+
+def test_column_names_come_from_a_header_row_only(tmp_path: Path) -> None:
+    from subdiv.io import column_names
+
+    (tmp_path / "h.csv").write_text("# measured\ntime,\"height\"\n0,1\n1,3\n")
+    (tmp_path / "n.csv").write_text("0,1\n1,3\n")
+    (tmp_path / "h.tsv").write_text("a\tb\tc\n1\t2\t3\n")
+    assert column_names(tmp_path / "h.csv") == ["time", "height"]
+    assert column_names(tmp_path / "n.csv") is None
+    assert column_names(tmp_path / "h.tsv") == ["a", "b", "c"]
+    np.save(tmp_path / "p.npy", P)
+    assert column_names(tmp_path / "p.npy") is None and column_names("-") is None
+    with pytest.raises(PointsFileError, match="cannot read"):
+        column_names(tmp_path / "missing.csv")
+
+
+def test_refine_keeps_the_input_header(tmp_path: Path) -> None:
+    from click.testing import CliRunner
+
+    from subdiv.cli.main import main
+
+    source = tmp_path / "four.csv"
+    source.write_text("a,b,c,d\n0,0,0,0\n1,0,1,2\n1,1,0,3\n0,1,1,1\n")
+    runner = CliRunner()
+    result = runner.invoke(main, ["refine", "four-point", "-i", str(source), "-k", "1",
+                                  "--parameters", "-o", str(tmp_path / "out.csv")])
+    assert result.exit_code == 0, result.output
+    lines = (tmp_path / "out.csv").read_text().splitlines()
+    assert lines[0] == "t,a,b,c,d" and len(lines) == 8
+    plain = tmp_path / "plain.csv"
+    plain.write_text("0,0,0,0\n1,0,1,2\n1,1,0,3\n0,1,1,1\n")
+    result = runner.invoke(main, ["refine", "four-point", "-i", str(plain), "-k", "1",
+                                  "-o", str(tmp_path / "out2.csv")])
+    assert (tmp_path / "out2.csv").read_text().splitlines()[0] == "x0,x1,x2,x3"

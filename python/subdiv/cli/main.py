@@ -182,7 +182,7 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
 
     Without -p a catalogue family uses its default member (say `subdiv schemes`).
     """
-    from subdiv.io.points import WRITE_OVERHEAD_BYTES, read_points, write_points
+    from subdiv.io.points import WRITE_OVERHEAD_BYTES, column_names, read_points, write_points
     from subdiv.refinement.refine import check_memory_limit
     from subdiv.refinement.refine import refine as refine_points
 
@@ -210,10 +210,12 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
     if to_limit:  # in place: the budget keeps only the projection's small workspace
         refined = project_to_limit(scheme, refined, levels, closed, boundary, out=refined,
                                    memory_limit=max(1, workspace))
+    names = column_names(input_path, input_format)  # a CSV's own header comes back out
+    columns = names if names is not None and len(names) == refined.shape[-1] else None
     with progress_reporter(f"writing {output_path}") as progress:
         write_points(output_path, refined, fmt, control=points, closed=closed,
                      parameters=parameters if with_parameters else None, precision=precision,
-                     progress=progress)
+                     progress=progress, columns=columns)
     from subdiv.cli.options import say_projection
 
     say_projection(output_path, fmt, refined.shape[-1])

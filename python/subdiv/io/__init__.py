@@ -23,8 +23,8 @@ from typing import TYPE_CHECKING, Any
 # public name -> the module under subdiv.io that defines it
 _PUBLIC: dict[str, str] = {
     **dict.fromkeys(("FORMATS", "READ_FORMATS"), "formats"),
-    **dict.fromkeys(("WRITE_OVERHEAD_BYTES", "detect_format", "read_points", "render_svg",
-                     "write_points"), "points"),
+    **dict.fromkeys(("WRITE_OVERHEAD_BYTES", "column_names", "detect_format", "read_points",
+                     "render_svg", "write_points"), "points"),
 }
 
 __all__ = sorted(_PUBLIC)
@@ -48,6 +48,7 @@ if TYPE_CHECKING:  # static checkers see the names the lazy loader gives
     from subdiv.io.formats import FORMATS, READ_FORMATS
     from subdiv.io.points import (
         WRITE_OVERHEAD_BYTES,
+        column_names,
         detect_format,
         read_points,
         render_svg,

@@ -78,8 +78,8 @@ def _numeric(values: Any, name: str, ndims: tuple[int, ...] = (2, 3),
         raise InvalidPointsError(f"{name} contain NaN or infinite values")
     return arr
 
-__all__ = ["FORMATS", "READ_FORMATS", "WRITE_OVERHEAD_BYTES", "detect_format", "read_points",
-           "render_svg", "svg_projection_note", "write_points"]
+__all__ = ["FORMATS", "READ_FORMATS", "WRITE_OVERHEAD_BYTES", "column_names", "detect_format",
+           "read_points", "render_svg", "svg_projection_note", "write_points"]
 
 MAX_INPUT_BYTES = 1024**3
 """Largest input accepted (1 GiB), a file or standard input."""
@@ -310,6 +310,37 @@ def _newline_bound(source: str) -> int:
         while block := handle.read(16 * 2**20):
             count += block.count(b"\n") + block.count(b"\r")
     return count
+
+
+def column_names(path: str | os.PathLike[str], fmt: str | None = None) -> list[str] | None:
+    """The names in the header row of a CSV/TSV file, or None (no header, another format,
+    or standard input, which cannot be read twice).
+
+    Writers take them back (``write_points(..., columns=...)``), so a table with columns
+    ``a,b,c,d`` is refined into a table with the same header, not ``x0,x1,x2,x3``.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> path = os.path.join(tempfile.mkdtemp(), "p.csv")
+    >>> _ = open(path, "w").write("time,height\\n0,1\\n1,3\\n")
+    >>> column_names(path)
+    ['time', 'height']
+    """
+    source = _path(path)
+    fmt = _format(fmt)
+    if source == "-":
+        return None
+    kind = detect_format(source, fmt, READ_FORMATS)
+    if kind not in ("csv", "tsv"):
+        return None
+    try:
+        with open(source, encoding="utf-8-sig") as handle:
+            return TableReader(handle, "\t" if kind == "tsv" else "auto", source).read_header()
+    except OSError as err:
+        raise PointsFileError(f"cannot read {source!r}: {err.strerror or err}") from None
+    except UnicodeDecodeError as err:
+        raise PointsFileError(f"{source!r} is not UTF-8 text ({err.reason})") from None
 
 
 def _read_text(stream: IO[str], kind: str, source: str, rows: int | None = None) -> np.ndarray:

@@ -93,6 +93,7 @@ class TableReader:
         self.source = source
         self.max_rows = max_rows
         self.lineno = 0  # lines consumed so far
+        self.header: list[str] | None = None  # the names of a header row, once read
 
     def _blocks(self) -> Iterator[list[str]]:
         while True:
@@ -152,6 +153,7 @@ class TableReader:
                 return index, len(fields)
             lineno = first_line + index
             if not any(numbers) and all(_NAME.fullmatch(f) for f in fields):
+                self.header = [f.strip().strip("\"'") for f in fields]
                 return index + 1, len(fields)  # a header
             bad = next(f for f, ok in zip(fields, numbers, strict=True) if not ok)
             raise PointsFileError(
@@ -159,6 +161,24 @@ class TableReader:
                 f"nor a header of names ({bad[:20]!r} is not a number); fix the row, or "
                 "give a header whose fields are all names")
         return len(lines), None
+
+    def read_header(self) -> list[str] | None:
+        """The header row's names, reading only up to the first row; None without one.
+
+        Examples
+        --------
+        >>> import io
+        >>> table = io.StringIO("# made by hand\\na,b,c\\n1,2,3\\n")
+        >>> TableReader(table, "auto", "<t>").read_header()
+        ['a', 'b', 'c']
+        """
+        for lines in self._blocks():
+            first_line = self.lineno + 1
+            self.lineno += len(lines)
+            _, width = self._first_row(lines, first_line)
+            if width is not None:
+                break
+        return self.header
 
     def _parse_block(self, lines: list[str], first_line: int, width: int) -> np.ndarray:
         if not lines:
