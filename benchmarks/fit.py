@@ -20,25 +20,14 @@ from __future__ import annotations
 
 import os
 import sys
-import time
-from collections.abc import Callable
 
 import numpy as np
 import scipy.fft
 import scipy.interpolate as si
+from _timing import best_time
 
 import subdiv
 from subdiv.fit import evaluate, interpolate, least_squares, limit_basis
-
-
-def best_time(func: Callable[[], object], repeat: int) -> float:
-    """Best wall time of ``repeat`` calls, seconds."""
-    best = float("inf")
-    for _ in range(repeat):
-        start = time.perf_counter()
-        func()
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def _rms(a: np.ndarray, b: np.ndarray) -> float:

@@ -25,11 +25,10 @@ import argparse
 import os
 import sys
 import tempfile
-import time
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
+from _timing import best_time
 
 from subdiv.io import read_points, write_points
 from subdiv.io.text import _kernel_format_table
@@ -61,14 +60,6 @@ def old_read_csv(path: str) -> np.ndarray:
     return np.array(rows)
 
 
-def best(func: Callable[[], object], repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        func()
-        times.append(time.perf_counter() - start)
-    return min(times)
-
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
@@ -82,23 +73,23 @@ def main(argv: list[str] | None = None) -> int:
     path = lambda name: os.path.join(folder, name)  # noqa: E731
 
     results = []  # (what, ours, baseline name, baseline, target ratio or None)
-    ours = best(lambda: write_points(path("a.csv"), points), repeat)
-    base = best(lambda: old_write_csv(path("b.csv"), points), repeat)
+    ours = best_time(lambda: write_points(path("a.csv"), points), repeat)
+    base = best_time(lambda: old_write_csv(path("b.csv"), points), repeat)
     assert np.array_equal(read_points(path("a.csv")), read_points(path("b.csv")))
     results.append(("CSV write (shortest)", ours, "old io writer", base, 10.0))
-    ours = best(lambda: write_points(path("c.csv"), points, precision=17), repeat)
-    base = best(lambda: np.savetxt(path("d.csv"), points, fmt="%.17g", delimiter=",",
+    ours = best_time(lambda: write_points(path("c.csv"), points, precision=17), repeat)
+    base = best_time(lambda: np.savetxt(path("d.csv"), points, fmt="%.17g", delimiter=",",
                                    header="x,y,z", comments=""), repeat)
     assert Path(path("c.csv")).read_bytes() == Path(path("d.csv")).read_bytes()
     results.append(("CSV write (17 digits)", ours, "numpy.savetxt %.17g", base, 2.0))
     quick = max(repeat, 15)  # a few ms each: more runs to see past a loaded machine's noise
-    ours = best(lambda: write_points(path("e.npy"), points), quick)
-    base = best(lambda: np.save(path("f.npy"), points), quick)
+    ours = best_time(lambda: write_points(path("e.npy"), points), quick)
+    base = best_time(lambda: np.save(path("f.npy"), points), quick)
     results.append((".npy write", ours, "np.save", base, 0.5))
-    ours = best(lambda: read_points(path("a.csv")), repeat)
-    base = best(lambda: old_read_csv(path("a.csv")), repeat)
+    ours = best_time(lambda: read_points(path("a.csv")), repeat)
+    base = best_time(lambda: old_read_csv(path("a.csv")), repeat)
     results.append(("CSV read", ours, "old io reader", base, None))
-    base = best(lambda: np.loadtxt(path("a.csv"), delimiter=",", skiprows=1), repeat)
+    base = best_time(lambda: np.loadtxt(path("a.csv"), delimiter=",", skiprows=1), repeat)
     results.append(("CSV read", ours, "numpy.loadtxt", base, None))
 
     size = os.path.getsize(path("a.csv")) / 2**20

@@ -20,24 +20,14 @@ from __future__ import annotations
 import argparse
 import os
 import tempfile
-import time
-from collections.abc import Callable
 
 import meshio
 import numpy as np
 import trimesh
+from _timing import best_time
 
 from subdiv.surface import refine, torus_net
 from subdiv.surface.mesh import grid_faces, vertex_normals, write_mesh
-
-
-def best(func: Callable[[], object], repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        func()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -55,13 +45,13 @@ def main(argv: list[str] | None = None) -> int:
     folder = tempfile.mkdtemp(prefix="subdiv-mesh-bench-")
     path = lambda name: os.path.join(folder, name)  # noqa: E731
 
-    ours = best(lambda: write_mesh(path("ours.obj"), grid, closed=closed), repeat)
+    ours = best_time(lambda: write_mesh(path("ours.obj"), grid, closed=closed), repeat)
     mesh = trimesh.Trimesh(vertices=vertices, faces=faces, vertex_normals=normals,
                            process=False)
-    with_trimesh = best(lambda: mesh.export(path("trimesh.obj"), file_type="obj",
+    with_trimesh = best_time(lambda: mesh.export(path("trimesh.obj"), file_type="obj",
                                             include_normals=True), repeat)
     cells = meshio.Mesh(vertices, [("triangle", faces)], point_data={"obj:vn": normals})
-    with_meshio = best(lambda: meshio.write(path("meshio.obj"), cells), repeat)
+    with_meshio = best_time(lambda: meshio.write(path("meshio.obj"), cells), repeat)
     back = meshio.read(path("ours.obj"))
     assert np.array_equal(back.points, vertices)  # exact coordinates
     assert np.array_equal(back.cells_dict["triangle"], faces)

@@ -30,27 +30,18 @@ import argparse
 import math
 import os
 import sys
-import time
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import scipy.signal
+from _timing import best_time
 
 import subdiv
 from subdiv.core.convert import as_mask
 
 BIG = 1 << 62  # memory_limit: the benchmark sizes its own runs
 
-
-def best_time(fn: Callable[[], object], repeat: int) -> float:
-    fn()  # warm: page cache, thread pool, allocator
-    best = math.inf
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t)
-    return best
 
 
 def call_overhead(scheme: subdiv.Scheme, calls: int) -> float:
@@ -63,7 +54,7 @@ def call_overhead(scheme: subdiv.Scheme, calls: int) -> float:
         for _ in range(calls):
             subdiv.refine(scheme, P, 3, out=buf)
 
-    return best_time(loop, 5) / calls * 1e6
+    return best_time(loop, 5, warm=True) / calls * 1e6
 
 
 _FILL_POOL: dict[int, ThreadPoolExecutor] = {}
@@ -116,7 +107,7 @@ def run_case(name: str, scheme: subdiv.Scheme, total: int, d: int, batch: int, c
     buf = np.empty_like(out)
 
     def timed(label: str, fn: Callable[[], object]) -> None:
-        res[label] = pts / best_time(fn, args.repeat)
+        res[label] = pts / best_time(fn, args.repeat, warm=True)
 
     timed("ours-1t-out", lambda: subdiv.refine(scheme, P, levels, out=buf, threads=1, **kw))
     timed("ours-out", lambda: subdiv.refine(scheme, P, levels, out=buf, **kw))

@@ -16,8 +16,9 @@ Examples
 
 from __future__ import annotations
 
-import importlib
 from typing import TYPE_CHECKING, Any
+
+from subdiv.core.lazy import lazy_exports
 
 __version__ = "0.1.0"
 
@@ -64,19 +65,7 @@ for _name in ("BoundaryError", "InvalidArgumentError", "InvalidPointsError", "Ma
 __all__ = sorted([*_PUBLIC, "__version__"])
 
 
-def __getattr__(name: str) -> Any:
-    try:
-        module_name, attribute = _PUBLIC[name]
-    except KeyError:
-        raise AttributeError(f"module 'subdiv' has no attribute {name!r}") from None
-    module = importlib.import_module(module_name)
-    value = module if attribute is None else getattr(module, attribute)
-    globals()[name] = value  # later look-ups skip this function
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_PUBLIC))
+__getattr__, __dir__ = lazy_exports("subdiv", globals(), _PUBLIC)
 
 
 if TYPE_CHECKING:  # static checkers see the names the lazy loader gives

@@ -19,8 +19,9 @@ The names below are loaded on first use (PEP 562), so importing a light module s
 
 from __future__ import annotations
 
-import importlib
 from typing import TYPE_CHECKING, Any
+
+from subdiv.core.lazy import lazy_exports
 
 # public name -> the module under subdiv.analysis that defines it
 _PUBLIC: dict[str, str] = {
@@ -39,18 +40,9 @@ _PUBLIC: dict[str, str] = {
 __all__ = sorted(_PUBLIC)
 
 
-def __getattr__(name: str) -> Any:
-    try:
-        module_name = _PUBLIC[name]
-    except KeyError:
-        raise AttributeError(f"module 'subdiv.analysis' has no attribute {name!r}") from None
-    value = getattr(importlib.import_module(f"subdiv.analysis.{module_name}"), name)
-    globals()[name] = value  # later look-ups skip this function
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_PUBLIC))
+__getattr__, __dir__ = lazy_exports(
+    "subdiv.analysis", globals(),
+    {name: (f"subdiv.analysis.{module}", name) for name, module in _PUBLIC.items()})
 
 
 if TYPE_CHECKING:  # static checkers see the names the lazy loader gives

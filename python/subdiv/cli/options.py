@@ -297,15 +297,22 @@ def sweep_interval_default(scheme: Scheme, names: Sequence[str]) -> str:
 
 
 class PositiveFinite(click.ParamType):
-    """A number > 0 that is finite: ``nan`` and ``inf`` are refused as the option's error.
+    """A number > 0 that is finite (and at most ``maximum``, when given): ``nan`` and
+    ``inf`` are refused as the option's error. ``what`` names the quantity in the message.
 
     Examples
     --------
     >>> PositiveFinite().convert("2.5", None, None)
     2.5
+    >>> PositiveFinite(1200, "dots per inch").convert("300", None, None)
+    300.0
     """
 
     name = "number"
+
+    def __init__(self, maximum: float | None = None, what: str = "") -> None:
+        self.maximum = maximum
+        self.what = what
 
     def convert(self, value: Any, param: click.Parameter | None,
                 ctx: click.Context | None) -> float:
@@ -313,8 +320,12 @@ class PositiveFinite(click.ParamType):
             number = float(value)
         except (TypeError, ValueError):
             self.fail(f"{value!r} is not a number", param, ctx)
-        if not math.isfinite(number) or number <= 0:
-            self.fail(f"{value!r} must be a positive finite number", param, ctx)
+        too_big = self.maximum is not None and number > self.maximum
+        if not math.isfinite(number) or number <= 0 or too_big:
+            if self.maximum is None:
+                self.fail(f"{value!r} must be a positive finite number", param, ctx)
+            self.fail(f"{value!r} must be a number of {self.what or 'units'} in "
+                      f"(0, {self.maximum:g}]", param, ctx)
         return number
 
 

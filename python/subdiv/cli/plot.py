@@ -17,6 +17,7 @@ from typing import Any
 
 import click
 
+from subdiv.cli.options import PositiveFinite
 from subdiv.core.errors import SubdivError
 
 __all__ = ["register"]
@@ -33,31 +34,11 @@ class PlotUnavailableError(SubdivError):
     """matplotlib is not installed."""
 
 
-class Dpi(click.ParamType):
-    """``--dpi``: a finite number of dots per inch, 0 < dpi <= :data:`MAX_DPI`.
-
-    Examples
-    --------
-    >>> Dpi().convert("300", None, None)
-    300.0
-    """
-
-    name = "number"
-
-    def convert(self, value: Any, param: click.Parameter | None,
-                ctx: click.Context | None) -> float:
-        try:
-            number = float(value)
-        except (TypeError, ValueError):
-            self.fail(f"{value!r} is not a number", param, ctx)
-        if not 0 < number <= MAX_DPI:  # NaN fails too
-            self.fail(f"{value!r} must be a number of dots per inch in (0, {MAX_DPI}]",
-                      param, ctx)
-        return number
 
 
 def _dpi_option(func: Any) -> Any:
-    return click.option("--dpi", type=Dpi(), default=DEFAULT_DPI, show_default=True,
+    return click.option("--dpi", type=PositiveFinite(MAX_DPI, "dots per inch"),
+                        default=DEFAULT_DPI, show_default=True,
                         help="Resolution in dots per inch: a PNG's pixel size (a one-panel "
                              f"figure is about 6 x DPI pixels wide); at most {MAX_DPI}."
                         )(func)

@@ -17,8 +17,9 @@ line's ``--format`` choices) does not import numpy.
 
 from __future__ import annotations
 
-import importlib
 from typing import TYPE_CHECKING, Any
+
+from subdiv.core.lazy import lazy_exports
 
 # public name -> the module under subdiv.io that defines it
 _PUBLIC: dict[str, str] = {
@@ -30,18 +31,9 @@ _PUBLIC: dict[str, str] = {
 __all__ = sorted(_PUBLIC)
 
 
-def __getattr__(name: str) -> Any:
-    try:
-        module_name = _PUBLIC[name]
-    except KeyError:
-        raise AttributeError(f"module 'subdiv.io' has no attribute {name!r}") from None
-    value = getattr(importlib.import_module(f"subdiv.io.{module_name}"), name)
-    globals()[name] = value  # later look-ups skip this function
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_PUBLIC))
+__getattr__, __dir__ = lazy_exports(
+    "subdiv.io", globals(),
+    {name: (f"subdiv.io.{module}", name) for name, module in _PUBLIC.items()})
 
 
 if TYPE_CHECKING:  # static checkers see the names the lazy loader gives

@@ -1,21 +1,14 @@
-"""Text tables, streamed: fast float formatting for writing, chunked parsing for reading.
-
-Writing formats each value as Python's ``repr`` (the shortest text that reads back to the
-same float) or, with ``precision=n``, as ``"%.{n}g" % value``. The compiled kernel does it
-(Ryu digits, byte-identical to Python); without the kernel a pure-Python path gives the same
-bytes, only slower. Tables are formatted in chunks of about :data:`CHUNK_BYTES`, so a write
-needs the array plus a few MiB.
+"""Text tables, streamed: chunked parsing for reading; the writers' formatter is
+:mod:`subdiv.core.floattext` (its names are re-exported here for the writers).
 
 Reading parses blocks of lines with :func:`numpy.loadtxt` (numpy's C parser) into one
 preallocated array; a block that fails is parsed again line by line to name the line.
 
 Examples
 --------
->>> import numpy as np
->>> b"".join(table_chunks(np.array([[0.1, 2.0], [1e-7, -3.5]]), ",")).decode()
-'0.1,2.0\\n1e-07,-3.5\\n'
->>> b"".join(table_chunks(np.array([[0.1, 2.0]]), ",", precision=3)).decode()
-'0.1,2\\n'
+>>> import io
+>>> TableReader(io.StringIO("x,y\\n0.5,1\\n2,3\\n"), "auto", "<t>").read().tolist()
+[[0.5, 1.0], [2.0, 3.0]]
 """
 
 from __future__ import annotations
