@@ -47,6 +47,7 @@ from subdiv.core.parse import (
     parse_number,
     to_text,
 )
+from subdiv.core.rational_mask import MaskLayout
 
 __all__ = ["MAX_MASK_ARITY", "MAX_MASK_SPAN", "MAX_MASK_START", "Mask", "bound_value",
            "exact_value", "to_coefficient"]
@@ -228,7 +229,7 @@ def to_coefficient(value: Any, params: Sequence[str]) -> sympy.Expr:
     return exact_value(value)
 
 
-class Mask:
+class Mask(MaskLayout):
     """An exact mask of arity ``m`` (immutable, hashable, exact ``==``).
 
     Parameters
@@ -380,26 +381,6 @@ class Mask:
     def coefficients(self) -> tuple[sympy.Expr, ...]:
         """The coefficients ``a_start .. a_stop`` (no leading or trailing zeros)."""
         return self._coefficients
-
-    @property
-    def start(self) -> int:
-        """Lowest exponent with a non-zero coefficient."""
-        return self._start
-
-    @property
-    def stop(self) -> int:
-        """Highest exponent with a non-zero coefficient."""
-        return self._start + len(self._coefficients) - 1
-
-    @property
-    def support(self) -> tuple[int, int]:
-        """``(start, stop)``: the exponents of the first and last non-zero coefficient."""
-        return self._start, self.stop
-
-    @property
-    def arity(self) -> int:
-        """The dilation factor m."""
-        return self._arity
 
     @property
     def parameters(self) -> tuple[str, ...]:

@@ -64,7 +64,39 @@ def exact_literal(text: str) -> Fraction | None:
     return Fraction(text)
 
 
-class RationalMask:
+class MaskLayout:
+    """Where a mask's coefficients sit: ``start``, ``stop``, ``support`` and ``arity``, from
+    the ``_start``, ``_coefficients`` and ``_arity`` of :class:`~subdiv.core.mask.Mask` and
+    :class:`RationalMask` (one definition for both; this module imports no sympy).
+    """
+
+    __slots__ = ()
+    _arity: int
+    _coefficients: tuple[Any, ...]
+    _start: int
+
+    @property
+    def start(self) -> int:
+        """Lowest exponent with a non-zero coefficient."""
+        return self._start
+
+    @property
+    def stop(self) -> int:
+        """Highest exponent with a non-zero coefficient."""
+        return self._start + len(self._coefficients) - 1
+
+    @property
+    def support(self) -> tuple[int, int]:
+        """``(start, stop)``: the exponents of the first and last non-zero coefficient."""
+        return self._start, self.stop
+
+    @property
+    def arity(self) -> int:
+        """The dilation factor m."""
+        return self._arity
+
+
+class RationalMask(MaskLayout):
     """A bound mask with Fraction coefficients: the numeric interface of
     :class:`~subdiv.core.mask.Mask` that refinement uses, without sympy.
 
@@ -99,26 +131,6 @@ class RationalMask:
     def coefficients(self) -> tuple[Fraction, ...]:
         """The coefficients ``a_start .. a_stop``."""
         return self._coefficients
-
-    @property
-    def start(self) -> int:
-        """Lowest exponent with a non-zero coefficient."""
-        return self._start
-
-    @property
-    def stop(self) -> int:
-        """Highest exponent with a non-zero coefficient."""
-        return self._start + len(self._coefficients) - 1
-
-    @property
-    def support(self) -> tuple[int, int]:
-        """``(start, stop)``."""
-        return self._start, self.stop
-
-    @property
-    def arity(self) -> int:
-        """The dilation factor m."""
-        return self._arity
 
     @property
     def parameters(self) -> tuple[str, ...]:
