@@ -159,3 +159,14 @@ def test_usage_errors_are_one_line_too(tmp_path: Path) -> None:
         assert "see --help" in line
         assert not out.exists()
     assert run("--help").exit_code == 0 and run("--version").exit_code == 0
+
+
+def test_refine_write_progress_on_a_terminal_only(tmp_path) -> None:
+    from _terminal import run_on_a_terminal
+
+    out = tmp_path / "r.csv"
+    args = ["refine", "four-point", "-i", "star", "-k", "3", "-o", str(out)]
+    _, term = run_on_a_terminal(args)
+    assert f"writing {out}" in term and out.exists()
+    _, quiet = run_on_a_terminal([*args, "--quiet"])
+    assert f"writing {out}" not in quiet and "wrote" in quiet  # the result line stays

@@ -171,13 +171,14 @@ def show_command(name: str | None, mask_text: str | None, params: tuple[str, ...
               help="Refinement kernel: rust (compiled), numpy, or auto (rust when built).")
 @click.option("--to-limit", is_flag=True,
               help="Move the refined points onto the limit curve (limit stencils).")
+@quiet_option
 @_one_line_errors
 def refine_command(name: str | None, mask_text: str | None, params: tuple[str, ...],
                    offset: int | None, arity: int, mask_params: str | None,
                    input_path: str, output_path: str, levels: int, is_open: bool | None,
                    boundary: str, fmt: str | None, input_format: str | None,
                    with_parameters: bool, precision: int | None, memory_limit: float | None,
-                   backend: str, to_limit: bool) -> None:
+                   backend: str, to_limit: bool, quiet: bool) -> None:
     """Refine a control polygon with a scheme and write the result.
 
     Without -p a catalogue family uses its default member (say `subdiv schemes`).
@@ -212,7 +213,7 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
                                    memory_limit=max(1, workspace))
     names = column_names(input_path, input_format)  # a CSV's own header comes back out
     columns = names if names is not None and len(names) == refined.shape[-1] else None
-    with progress_reporter(f"writing {output_path}") as progress:
+    with progress_reporter(f"writing {output_path}", quiet) as progress:
         write_points(output_path, refined, fmt, control=points, closed=closed,
                      parameters=parameters if with_parameters else None, precision=precision,
                      progress=progress, columns=columns)
