@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import sympy
 
+import subdiv
 from subdiv.analysis import (
     BRACKET,
     LmaxError,
@@ -233,3 +234,21 @@ def test_range_progress_counts_every_scan() -> None:
     assert calls[0][0] == 0 and calls[-1][0] == calls[-1][1] and len(calls) == calls[-1][1] + 1
     with pytest.raises(RangeError, match="progress must be a function"):
         one_parameter_ranges(scheme("four-point").mask, "w", lmax=2, progress=3)
+
+
+def test_a_line_that_leaves_no_parameter_is_a_range_error() -> None:
+    mask = "[-(u+v)/16, 0, 1/2+(u+v)/16, 1, 1/2+(u+v)/16, 0, -(u+v)/16]"
+    family = subdiv.Scheme.from_mask(mask, params=["u", "v"]).mask
+    with pytest.raises(RangeError, match=r"depends on no parameter.*\[-1/16, 0, 9/16, 1"):
+        restrict_to_line(family, "u=1-v")
+
+
+def test_ranges_line_without_parameter_left_is_one_line_in_the_cli() -> None:
+    from click.testing import CliRunner
+
+    from subdiv.cli.main import main
+
+    mask = "[-(u+v)/16, 0, 1/2+(u+v)/16, 1, 1/2+(u+v)/16, 0, -(u+v)/16]"
+    result = CliRunner().invoke(main, ["ranges", "--mask", mask, "--mask-params", "u,v",
+                                       "--over", "u,v", "--line", "u=1-v"])
+    assert result.exit_code == 2 and result.output.startswith("error: on the line u = 1 - v")

@@ -44,11 +44,11 @@ def test_a_curve_real_on_part_of_the_line_is_kept_with_its_domain() -> None:
     assert _multiplicity_at(scheme, Fraction(3, 5), Fraction(1, 5)) == 2
 
 
-def test_a_curve_real_at_one_point_only_is_kept() -> None:
+def test_a_curve_real_at_one_point_only_is_kept_as_that_point() -> None:
     scheme = _family("u^2+v^2+v^4+1/16")  # w = 1/16 only at (0, 0)
     regions = two_parameter_regions(scheme.mask, lmax=1, grid=(5, 5))
     notes = [note for _, note in regions.special]
-    assert len(notes) == 2 and all("v in {0}" in note for note in notes), notes
+    assert len(notes) == 1 and "where u = 0, v = 0 " in notes[0], notes  # two branches meet
     assert _multiplicity_at(scheme, 0, 0) == 4
 
 
@@ -77,12 +77,12 @@ def test_the_real_domain_matches_evaluation(expr: sympy.Expr) -> None:
                                   sympy.sqrt(1 + sympy.sqrt(V))])
 def test_undecided_curves_are_kept(expr: sympy.Expr) -> None:
     assert _real_where(expr, V) is None
-    assert _special_curve([("u", expr)], ("u", "v")) == (True, None)
+    assert _special_curve([("u", expr)], ("u", "v")) == (True, None, None)
 
 
 def test_a_curve_of_constants_is_kept() -> None:
     assert _special_curve([("u", sympy.Rational(1, 2)), ("v", sympy.Integer(0))],
-                          ("u", "v")) == (True, None)
+                          ("u", "v")) == (True, None, None)
 
 
 @pytest.mark.parametrize("order", [1.5, "1", True, -1])
@@ -108,3 +108,18 @@ def test_analyze_lists_no_unreal_curve_and_states_the_domain_of_a_partial_one() 
     assert len(info.higher) == 2 and all(s.domain == "v in [-1, 1]" for s in info.higher)
     assert all("(v in [-1, 1])" in str(s) for s in info.higher)
     assert all(s.to_dict()["domain"] == "v in [-1, 1]" for s in info.higher)
+
+
+@pytest.mark.parametrize(("w", "domains"), [
+    ("(u-v)^2+1+1/16", []),           # u = v -+ I: no real point
+    ("u^2*v^2+1+1/16", []),           # u = -+ I/v: no real point
+    ("u^2+v^2+1/16", ["u = 0, v = 0: multiplicity 4"]),  # u = -+ I v: real at (0, 0) only
+])
+def test_curves_with_i_are_real_only_where_the_imaginary_part_vanishes(w, domains) -> None:
+    scheme = _family(w)  # w = 1/16, the multiplicity-4 member, on the curve e = 0
+    info = analyse_symbol(scheme.mask)
+    assert [str(s) for s in info.higher] == domains
+    if domains:  # independent: the point (0, 0) does give multiplicity 4, (1, 0) does not
+        assert _multiplicity_at(scheme, 0, 0) == 4 and _multiplicity_at(scheme, 1, 0) == 2
+    regions = two_parameter_regions(scheme.mask, lmax=1, grid=(5, 5))
+    assert "I" not in " ".join(note for _, note in regions.special)

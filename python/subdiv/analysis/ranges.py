@@ -752,7 +752,15 @@ def restrict_to_line(mask: SchemeLike, line: str) -> tuple[Mask, str]:
     mapping = {sympy.Symbol(name): expr}
     coeffs = [sympy.expand(c.xreplace(mapping)) for c in mask.coefficients]
     remaining = sorted({s.name for s in expr.free_symbols} | set(others))
-    return Mask(coeffs, mask.start, mask.arity, remaining), f"{name} = {exact_text(expr)}"
+    restricted = Mask(coeffs, mask.start, mask.arity, remaining)
+    relation = f"{name} = {exact_text(expr)}"
+    if not restricted.parameters:
+        text = "[" + ", ".join(exact_text(c) for c in restricted.coefficients) + "]"
+        raise RangeError(f"on the line {relation} the mask depends on no parameter: it is the "
+                         f"one scheme {text[:200]} (offset {restricted.start}), not a family; "
+                         "analyse it with `subdiv analyze --mask` or `subdiv regularity "
+                         "--mask` instead of a range")
+    return restricted, relation
 
 
 @dataclass(frozen=True)
@@ -986,9 +994,11 @@ def two_parameter_regions(mask: SchemeLike, names: tuple[str, str] | None = None
     for s in info.higher:  # curves without real points are already left out there
         where = ", ".join(f"{k} = {exact_text(v)}" for k, v in s.values)
         where += f", {s.domain}" if s.domain else ""
+        how = "bind it with -p" if all(v.is_number for _, v in s.values) else \
+            "restrict with --line"
         special.append((s.multiplicity - 1,
                         f"S_{s.multiplicity} exists where {where}"
-                        f" (C^{s.multiplicity - 1} can be tested there; restrict with --line)"))
+                        f" (C^{s.multiplicity - 1} can be tested there; {how})"))
     if win is None:
         p0 = polygons[0][1] if polygons else None
         if p0 is not None and p0.bounded and not p0.empty:

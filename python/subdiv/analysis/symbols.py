@@ -227,8 +227,10 @@ def _real_where(expr: sympy.Expr, t: sympy.Symbol) -> sympy.Set | None:
     defined where no denominator vanishes.
     Anything else (I, other roots, several radicands, nested radicals) is undecided.
     """
-    if expr.has(sympy.I) or not expr.free_symbols <= {t}:
+    if not expr.free_symbols <= {t}:
         return None
+    if expr.has(sympy.I):
+        return _real_where_complex(expr, t)
     radicals = [a for a in expr.atoms(sympy.Pow)
                 if not a.exp.is_Integer and not (a.base.is_number and a.base.is_positive)]
     if any(not (a.exp.is_Rational and a.exp.q == 2) for a in radicals):
@@ -269,38 +271,80 @@ def _real_where(expr: sympy.Expr, t: sympy.Symbol) -> sympy.Set | None:
     return sympy.Union(nonnegative, vanish) - undefined
 
 
+def _real_where_complex(expr: sympy.Expr, t: sympy.Symbol) -> sympy.Set | None:
+    """:func:`_real_where` for an expression with ``I``: ``A(t) + I B(t)`` with A and B
+    real for real t is real exactly where A is defined and B = 0 (``u = v - I``: nowhere,
+    ``u = I v``: at v = 0 only). None where the split or the zeros are not found exactly.
+    """
+    r = sympy.Dummy("r", real=True)
+    try:
+        real_part, imag_part = (sympy.simplify(x) for x in expr.xreplace({t: r}).as_real_imag())
+    except (TypeError, ValueError, NotImplementedError):  # pragma: no cover - sympy gives up
+        return None
+    if real_part.has(sympy.I, sympy.re, sympy.im) or imag_part.has(sympy.I, sympy.re, sympy.im):
+        return None
+    where = _real_where(real_part.xreplace({r: t}), t)
+    if where is None:
+        return None
+    zeros = sympy.solveset(imag_part.xreplace({r: t}), t, sympy.S.Reals)
+    if not isinstance(zeros, sympy.Interval | sympy.FiniteSet | sympy.Union) \
+            and zeros is not sympy.S.EmptySet and zeros != sympy.S.Reals:
+        return None  # a ConditionSet or worse: undecided
+    return sympy.Intersection(where, zeros)
+
+
 def _special_curve(values: Sequence[tuple[str, sympy.Expr]], names: Sequence[str]
-                   ) -> tuple[bool, str | None]:
+                   ) -> tuple[bool, sympy.Set | None, sympy.Symbol | None]:
     """Whether a special-value curve (``u = f(v)``) has real points, and where.
 
-    Returns ``(False, None)`` when it provably has none (W5 of the reliability audit:
-    ``u = -sqrt(-16*v^2 - 47)/4``), ``(True, "v in [-1, 1]")`` when it is real on part of
-    the line only, and ``(True, None)`` when it is real everywhere or undecided (a curve is
-    dropped only when the empty real locus is proven).
+    Returns ``(False, None, None)`` when it provably has none (W5 of the reliability audit:
+    ``u = -sqrt(-16*v^2 - 47)/4``), ``(True, set, v)`` when it is real on the real set
+    ``set`` of the free parameter ``v`` only, and ``(True, None, None)`` when it is real
+    everywhere or undecided (a curve is dropped only when the empty real locus is proven).
 
     Examples
     --------
     >>> u, v = sympy.symbols("u v")
     >>> _special_curve([("u", sympy.sqrt(-16 * v**2 - 47) / 4)], ("u", "v"))
-    (False, None)
+    (False, None, None)
     >>> _special_curve([("u", sympy.sqrt(1 - v**2))], ("u", "v"))
-    (True, 'v in [-1, 1]')
+    (True, Interval(-1, 1), v)
     """
     free = sorted({s for _, e in values for s in e.free_symbols} & {
         sympy.Symbol(n) for n in names}, key=str)
     if len(free) != 1:
-        return True, None
+        return True, None, None
     where: sympy.Set = sympy.S.Reals
     for _, expr in values:
         real = _real_where(expr, free[0])
         if real is None:
-            return True, None
+            return True, None, None
         where = sympy.Intersection(where, real)
     if where is sympy.S.EmptySet:
-        return False, None
+        return False, None, None
     if where == sympy.S.Reals:
-        return True, None
-    return True, f"{free[0]} in {_set_text(where)}"
+        return True, None, None
+    return True, where, free[0]
+
+
+def _real_special_values(values: tuple[tuple[str, sympy.Expr], ...], multiplicity: int,
+                         names: Sequence[str]) -> list[SpecialValue]:
+    """The real part of one special value: none, the curve with its real domain, or, where
+    the curve is real at finitely many points only, those points (``u = I v`` is real only
+    at u = v = 0)."""
+    real, where, free = _special_curve(values, names)
+    if not real:
+        return []
+    if where is None or free is None:
+        return [SpecialValue(values, multiplicity)]
+    if isinstance(where, sympy.FiniteSet):
+        points = []
+        for x in where.args:
+            point = {k: sympy.simplify(e.xreplace({free: x})) for k, e in values}
+            point[free.name] = x
+            points.append(SpecialValue(tuple(sorted(point.items())), multiplicity))
+        return points
+    return [SpecialValue(values, multiplicity, f"{free} in {_set_text(where)}")]
 
 
 def _special_values(mask: Mask, multiplicity: int, depth: int = 0,
@@ -466,12 +510,12 @@ def analyse_symbol(mask: SchemeLike) -> SymbolAnalysis:
         for sol in _solve(conds, mask.parameters):
             solutions.append(tuple(sorted(sol.items())))
     k = mask.sum_factor_multiplicity(MAX_MULTIPLICITY)
-    higher_values = []
+    higher_values: list[SpecialValue] = []
     for sol, kk in _special_values(mask, k):
-        values = tuple(sorted(sol.items()))
-        real, domain = _special_curve(values, mask.parameters)
-        if real:  # a curve with no real points is no parameter value (audit W5)
-            higher_values.append(SpecialValue(values, kk, domain))
+        # a curve with no real points is no parameter value (audit W5)
+        for value in _real_special_values(tuple(sorted(sol.items())), kk, mask.parameters):
+            if value not in higher_values:  # two branches can meet in one real point
+                higher_values.append(value)
     higher = tuple(higher_values)
     diffs = tuple(difference_mask(mask, n) for n in range(1, k + 1)) if holds else ()
     quotient = mask
