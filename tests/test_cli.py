@@ -170,3 +170,20 @@ def test_refine_write_progress_on_a_terminal_only(tmp_path) -> None:
     assert f"writing {out}" in term and out.exists()
     _, quiet = run_on_a_terminal([*args, "--quiet"])
     assert f"writing {out}" not in quiet and "wrote" in quiet  # the result line stays
+
+
+def test_a_reader_that_goes_away_ends_the_command_quietly() -> None:
+    """``subdiv ... | head -1``: no 'error: Broken pipe', the status of SIGPIPE (141)."""
+    import os
+
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    for args in (["refine", "four-point", "-i", "star", "-k", "14", "-o", "-"],
+                 ["refine", "four-point", "-i", "star", "-k", "14", "-o", "-", "--format",
+                  "npy"]):
+        proc = subprocess.Popen([sys.executable, "-m", "subdiv", *args], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, env=env)
+        assert proc.stdout is not None and proc.stdout.read(10)
+        proc.stdout.close()  # as `head -c 10` does
+        _, err = proc.communicate(timeout=120)
+        assert proc.returncode == 141, err
+        assert b"error" not in err and b"Traceback" not in err, err

@@ -427,3 +427,42 @@ def test_figures_and_meshes_write_like_every_other_output(tmp_path) -> None:
     assert mesh_locked.read_text() == "keep"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["link.png", "locked.png",
                                                           "mesh.obj", "real.png"]
+
+
+def test_unbuffered_stdout_gets_every_byte_of_a_partial_writer() -> None:
+    """``PYTHONUNBUFFERED``: ``sys.stdout.buffer`` is a raw stream whose ``write`` may write
+    part of a chunk and return the count; nothing of a chunk may be dropped."""
+    import io
+
+    import numpy as np
+
+    from subdiv.io import write_points
+
+    class Trickle(io.RawIOBase):
+        def __init__(self) -> None:
+            self.data = bytearray()
+
+        def writable(self) -> bool:
+            return True
+
+        def write(self, b) -> int:  # at most 7 bytes a call, like a full pipe
+            chunk = bytes(b[:7])
+            self.data += chunk
+            return len(chunk)
+
+    raw = Trickle()
+
+    class Stdout:  # a text stdout whose binary layer is the raw stream
+        buffer = raw
+
+        def write(self, text: str) -> int:
+            return len(text)
+
+        def flush(self) -> None:
+            pass
+
+    points = np.random.default_rng(0).normal(size=(300, 2))
+    write_points("-", points, stdout=Stdout())
+    assert raw.data.decode().splitlines()[0] == "x,y"
+    back = np.array([[float(v) for v in ln.split(",")] for ln in raw.data.decode().split()[1:]])
+    np.testing.assert_array_equal(back, points)

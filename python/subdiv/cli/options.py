@@ -140,6 +140,16 @@ def _one_line_warning(message: Any, category: Any, *args: Any, **kwargs: Any) ->
     click.echo(f"warning: {' '.join(str(message).split())}", err=True)
 
 
+def _reader_went_away() -> None:
+    """The reader of stdout closed it (``subdiv schemes | head -1``): stop quietly, as
+    ``cat`` does, with the status of SIGPIPE (141) and no message. stdout is pointed at
+    /dev/null first, so the interpreter's final flush does not complain either."""
+    with contextlib.suppress(OSError, ValueError):
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    sys.exit(141)
+
+
 def _one_line_errors(func: F) -> F:
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
@@ -148,6 +158,8 @@ def _one_line_errors(func: F) -> F:
                 warnings.simplefilter("once", SubdivWarning)
                 warnings.showwarning = _one_line_warning
                 return func(*args, **kwargs)
+        except BrokenPipeError:
+            _reader_went_away()
         except SubdivError as err:
             ctx = click.get_current_context(silent=True)
             command = ctx.info_name if ctx is not None and ctx.info_name else ""

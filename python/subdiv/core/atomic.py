@@ -125,6 +125,8 @@ def open_output(path: str | os.PathLike[str],
         else:
             with _replace(target) as handle:
                 yield handle
+    except BrokenPipeError:
+        raise  # the reader went away (`| head`): not an error of the output's name
     except OSError as err:
         raise PointsFileError(f"cannot write {target!r}: {err.strerror or err}") from None
 
@@ -143,12 +145,39 @@ class _TextSink:
         self.stream.flush()
 
 
+class _WholeWrites:
+    """An unbuffered binary stream (``python -u``, ``PYTHONUNBUFFERED``) whose ``write``
+    writes everything: a raw ``FileIO.write`` on a pipe may write only part of a chunk and
+    return the count, which would drop the rest without a word."""
+
+    def __init__(self, raw: Any) -> None:
+        self.raw = raw
+
+    def write(self, data: Any) -> int:
+        view = memoryview(data).cast("B")
+        done = 0
+        while done < len(view):
+            written = self.raw.write(view[done:])
+            if written is None:  # a non-blocking descriptor that is full: wait and retry
+                import select
+
+                select.select([], [self.raw], [])
+                continue
+            done += written
+        return done
+
+    def flush(self) -> None:
+        self.raw.flush()
+
+
 def _stdout_handle(stdout: IO[Any] | None) -> Any:
     stream = stdout if stdout is not None else sys.stdout
     buffer = getattr(stream, "buffer", None)
     if buffer is not None:
         stream.flush()  # text already printed must come first
-        return buffer
+        import io
+
+        return _WholeWrites(buffer) if isinstance(buffer, io.RawIOBase) else buffer
     if isinstance(stream, _io_text_types()):
         return _TextSink(stream)
     return stream

@@ -723,7 +723,9 @@ def write_points(
         _refuse_binary_to_terminal(target, kind, stdout)
     chunks = _chunks(kind, points, control, closed, parameters, columns, precision)
     with open_output(target, stdout) as handle:
-        if checked_while_written:
+        if kind == "npy" and points.flags.c_contiguous:
+            # chunked writes, also to a pipe: np.save's tofile turns a closed pipe into an
+            # OSError without errno ("N requested and M written"), not a BrokenPipeError
             _write_npy_checked(handle, points, allow_nan, target)
         elif kind == "npy":
             np.save(handle, points, allow_pickle=False)
