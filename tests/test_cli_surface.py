@@ -106,9 +106,9 @@ def test_mesh_write_progress_on_a_terminal_only(net_file, tmp_path) -> None:
     out = tmp_path / "t.obj"
     args = ["surface", "b-spline", "-i", str(net_file), "-k", "3", "-o", str(out)]
     stdout, term = run_on_a_terminal(args)
-    assert f"writing {out} (bytes)" in term and "wrote" in stdout
+    assert f"writing {out}" in term and "wrote" in stdout
     _, quiet = run_on_a_terminal([*args, "--quiet"])
-    assert "(bytes)" not in quiet
+    assert f"writing {out}" not in quiet
 
 
 def test_obj_progress_counts_the_bytes_written(tmp_path, monkeypatch) -> None:

@@ -249,3 +249,14 @@ def test_missing_libraries_say_how_to_install(tmp_path, monkeypatch) -> None:
     assert os.listdir(tmp_path) == []
     write_mesh(str(tmp_path / "a.obj"), grid("patch"))  # OBJ needs no library
     assert os.listdir(tmp_path) == ["a.obj"]
+
+
+@pytest.mark.parametrize("scale", [1.7e308 / 3, 1e-300])
+def test_normals_of_huge_or_tiny_grids_are_those_of_the_unit_grid(scale) -> None:
+    g = grid("torus")
+    unit = vertex_normals(g, CLOSED["torus"])
+    g_scaled = g / np.max(np.abs(g)) * scale
+    with np.errstate(all="raise"):  # no overflow, no invalid value on the way
+        scaled = vertex_normals(g_scaled, CLOSED["torus"])
+    np.testing.assert_allclose(scaled, unit, atol=1e-12)
+    assert np.allclose(np.linalg.norm(scaled, axis=-1), 1.0)

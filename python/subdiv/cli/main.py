@@ -213,7 +213,7 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
                                    memory_limit=max(1, workspace))
     names = column_names(input_path, input_format)  # a CSV's own header comes back out
     columns = names if names is not None and len(names) == refined.shape[-1] else None
-    with progress_reporter(f"writing {output_path}", quiet) as progress:
+    with progress_reporter(f"writing {output_path}", quiet, unit="bytes") as progress:
         write_points(output_path, refined, fmt, control=points, closed=closed,
                      parameters=parameters if with_parameters else None, precision=precision,
                      progress=progress, columns=columns)

@@ -463,13 +463,13 @@ def ends_word(closed: bool) -> str:
     return "closed" if closed else "open"
 
 @contextlib.contextmanager
-def progress_reporter(what: str, quiet: bool = False
+def progress_reporter(what: str, quiet: bool = False, unit: str = "items"
                       ) -> Iterator[Callable[[int, int], None] | None]:
     """A ``progress(done, total)`` callback drawing a bar on stderr, or None.
 
-    The bar (rich) shows points done of the total, the rate and an estimate of the time
-    left; it is drawn only when stderr is a terminal and ``--quiet`` is not given, so
-    piped output and logs get nothing extra.
+    The bar (rich) shows what is done of the total (``unit="bytes"``: in kB/MB), the time
+    elapsed and an estimate of the time left; it is drawn only when stderr is a terminal
+    and ``--quiet`` is not given, so piped output and logs get nothing extra.
     """
     if quiet or not sys.stderr.isatty():
         yield None
@@ -477,6 +477,7 @@ def progress_reporter(what: str, quiet: bool = False
     from rich.console import Console
     from rich.progress import (
         BarColumn,
+        DownloadColumn,
         MofNCompleteColumn,
         Progress,
         TextColumn,
@@ -484,8 +485,9 @@ def progress_reporter(what: str, quiet: bool = False
         TimeRemainingColumn,
     )
 
-    bar = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                   TimeElapsedColumn(), TextColumn("left"), TimeRemainingColumn(),
+    count = DownloadColumn() if unit == "bytes" else MofNCompleteColumn()
+    bar = Progress(TextColumn("{task.description}"), BarColumn(), count, TimeElapsedColumn(),
+                   TextColumn("elapsed,"), TimeRemainingColumn(), TextColumn("left"),
                    console=Console(stderr=True), transient=True)
     task = bar.add_task(what, total=None)
 

@@ -166,7 +166,7 @@ def register(main: click.Group) -> None:
                 write_net(output_path, grid, fmt)
                 report["output"] = {"path": output_path, "format": "grid"}
             else:
-                with progress_reporter(f"writing {output_path} (bytes)", quiet) as progress:
+                with progress_reporter(f"writing {output_path}", quiet, unit="bytes") as progress:
                     report["output"] = write_mesh(output_path, grid, closed, faces,
                                                   format=fmt, progress=progress)
         if regularity is not None:

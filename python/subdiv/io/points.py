@@ -742,6 +742,8 @@ def write_points(
                 written += len(chunk)
                 if progress is not None:
                     progress(written, max(estimate, written))
+            if progress is not None:  # the estimate was only that: end the bar at 100 %
+                progress(written, written)
 
 
 def _writable_values(values: np.ndarray, allow_nan: bool) -> bool:

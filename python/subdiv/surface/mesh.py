@@ -156,6 +156,11 @@ def vertex_normals(points: np.ndarray, closed: Any = (False, False)) -> np.ndarr
                        f"{points.shape}")
     big_m, big_n, _ = points.shape
     flat = points.reshape(-1, 3)
+    # Normals do not change under a positive scale: work at unit size, so that neither the
+    # differences nor the cross products overflow (coordinates near 1e308) or underflow.
+    scale = float(np.max(np.abs(flat))) if flat.size else 0.0
+    if scale > 0 and np.isfinite(scale):
+        flat = flat / scale
     quads = grid_faces((big_m, big_n), closed, "quad")
     p = flat[quads]
     area = 0.5 * np.cross(p[:, 2] - p[:, 0], p[:, 3] - p[:, 1])
@@ -262,6 +267,8 @@ def write_mesh(path: str | os.PathLike[str], points: Any, closed: Any = (False, 
                 written += len(chunk)
                 if progress is not None:
                     progress(written, max(written, estimate))
+            if progress is not None:  # the estimate was only that: end the bar at 100 %
+                progress(written, written)
         return {"path": os.fspath(path), "format": fmt, "face_kind": faces,
                 "vertices": int(vertices.shape[0]), "faces": int(cells.shape[0])}
     library = _meshio() if faces == "quad" else _trimesh()
