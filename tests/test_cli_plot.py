@@ -105,7 +105,7 @@ def test_dpi_sets_the_png_pixel_size(tmp_path) -> None:
     assert width == round(2 * 4.2 * 40)  # two panels 4.2 inches wide
 
 
-@pytest.mark.parametrize("bad", ["0", "-3", "nan", "inf", "5000", "lots"])
+@pytest.mark.parametrize("bad", ["0", "0.5", "9", "-3", "nan", "inf", "5000", "lots"])
 def test_bad_dpi_is_one_cli_error_and_writes_nothing(tmp_path, bad) -> None:
     for args in (["plot", "chaikin", "-i", STAR, "-o", str(tmp_path / "p.png")],
                  ["figures", "--out", str(tmp_path / "figs"), "--only", "tws-fig2"]):
@@ -120,7 +120,8 @@ def test_dpi_defaults_agree_between_cli_and_library() -> None:
     from subdiv.cli import plot as cli_plot
     from subdiv.plotting import figures
 
-    assert (cli_plot.DEFAULT_DPI, cli_plot.MAX_DPI) == (figures.DEFAULT_DPI, figures.MAX_DPI)
+    assert (cli_plot.DEFAULT_DPI, cli_plot.MAX_DPI, cli_plot.MIN_DPI) == (
+        figures.DEFAULT_DPI, figures.MAX_DPI, figures.MIN_DPI)
 
 
 @pytest.fixture

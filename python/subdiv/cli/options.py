@@ -322,8 +322,10 @@ class PositiveFinite(click.ParamType):
 
     name = "number"
 
-    def __init__(self, maximum: float | None = None, what: str = "") -> None:
+    def __init__(self, maximum: float | None = None, what: str = "",
+                 minimum: float | None = None) -> None:
         self.maximum = maximum
+        self.minimum = minimum
         self.what = what
 
     def convert(self, value: Any, param: click.Parameter | None,
@@ -332,12 +334,15 @@ class PositiveFinite(click.ParamType):
             number = float(value)
         except (TypeError, ValueError):
             self.fail(f"{value!r} is not a number", param, ctx)
-        too_big = self.maximum is not None and number > self.maximum
-        if not math.isfinite(number) or number <= 0 or too_big:
-            if self.maximum is None:
+        outside = (self.maximum is not None and number > self.maximum) or (
+            self.minimum is not None and number < self.minimum)
+        if not math.isfinite(number) or number <= 0 or outside:
+            if self.maximum is None and self.minimum is None:
                 self.fail(f"{value!r} must be a positive finite number", param, ctx)
+            low = f"[{self.minimum:g}" if self.minimum is not None else "(0"
+            high = f"{self.maximum:g}]" if self.maximum is not None else "inf)"
             self.fail(f"{value!r} must be a number of {self.what or 'units'} in "
-                      f"(0, {self.maximum:g}]", param, ctx)
+                      f"{low}, {high}", param, ctx)
         return number
 
 

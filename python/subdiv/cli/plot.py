@@ -28,6 +28,8 @@ DEFAULT_DPI = 150
 that module is not imported here, so ``--help`` stays fast)."""
 MAX_DPI = 1200
 """``--dpi`` cap: :data:`subdiv.plotting.figures.MAX_DPI`."""
+MIN_DPI = 10
+"""``--dpi`` floor: :data:`subdiv.plotting.figures.MIN_DPI`."""
 
 
 class PlotUnavailableError(SubdivError):
@@ -37,7 +39,7 @@ class PlotUnavailableError(SubdivError):
 
 
 def _dpi_option(func: Any) -> Any:
-    return click.option("--dpi", type=PositiveFinite(MAX_DPI, "dots per inch"),
+    return click.option("--dpi", type=PositiveFinite(MAX_DPI, "dots per inch", MIN_DPI),
                         default=DEFAULT_DPI, show_default=True,
                         help="Resolution in dots per inch: a PNG's pixel size (a one-panel "
                              f"figure is about 6 x DPI pixels wide); at most {MAX_DPI}."

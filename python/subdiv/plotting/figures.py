@@ -53,7 +53,7 @@ from subdiv.plotting.curves import (
     typeset,
 )
 
-__all__ = ["DEFAULT_DPI", "FIGURES", "MAX_DPI", "check_dpi", "make_figures"]
+__all__ = ["DEFAULT_DPI", "FIGURES", "MAX_DPI", "MIN_DPI", "check_dpi", "make_figures"]
 
 FORMATS = ("png", "svg", "pdf")
 NONE_CERTIFIED_LEVEL = -0.5
@@ -62,10 +62,13 @@ DEFAULT_DPI = 150
 """Resolution of written figures: a one-panel figure is about 900 pixels wide."""
 MAX_DPI = 1200
 """The most dots per inch a figure is written at (a 3 x 2 panel figure: 15,000 pixels)."""
+MIN_DPI = 10
+"""The fewest dots per inch: below, a one-panel figure is a few dozen pixels and matplotlib
+cannot lay it out."""
 
 
 def check_dpi(dpi: Any) -> float:
-    """A resolution in dots per inch: a finite number, 0 < dpi <= :data:`MAX_DPI`.
+    """A resolution in dots per inch: a finite number, :data:`MIN_DPI` <= dpi <= :data:`MAX_DPI`.
 
     Examples
     --------
@@ -74,11 +77,11 @@ def check_dpi(dpi: Any) -> float:
     >>> check_dpi(0)
     Traceback (most recent call last):
     ...
-    subdiv.core.errors.PointsFileError: dpi must be a number in (0, 1200], got 0
+    subdiv.core.errors.PointsFileError: dpi must be a number in [10, 1200], got 0
     """
     if isinstance(dpi, bool) or not isinstance(dpi, int | float) or not (
-            0 < float(dpi) <= MAX_DPI):  # NaN fails the comparison too
-        raise PointsFileError(f"dpi must be a number in (0, {MAX_DPI}], got {dpi!r}")
+            MIN_DPI <= float(dpi) <= MAX_DPI):  # NaN fails the comparison too
+        raise PointsFileError(f"dpi must be a number in [{MIN_DPI}, {MAX_DPI}], got {dpi!r}")
     return float(dpi)
 
 
