@@ -217,3 +217,18 @@ def test_refine_to_svg_states_the_projection_of_3d_points(tmp_path) -> None:
     csv = tmp_path / "h.csv"
     result = run("refine", "b-spline", "-i", str(data), "--open", "-k", "2", "-o", str(csv))
     assert "note:" not in result.stderr and csv.read_text().startswith("x,y,z\n")
+
+
+def test_figures_output_errors_name_out(tmp_path) -> None:
+    not_a_folder = tmp_path / "notdir"
+    not_a_folder.write_text("x")
+    result = run("figures", "--out", str(not_a_folder), "--only", "tws-fig2")
+    assert result.exit_code == 2 and result.stderr.rstrip().endswith("give a folder with --out")
+    folder = tmp_path / "figs"
+    folder.mkdir()
+    locked = folder / "tws-fig2.png"
+    locked.write_bytes(b"keep")
+    locked.chmod(0o444)
+    result = run("figures", "--out", str(folder), "--only", "tws-fig2")
+    assert result.exit_code == 2 and "choose another --out DIR" in result.stderr
+    assert locked.read_bytes() == b"keep"

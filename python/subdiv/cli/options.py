@@ -130,6 +130,9 @@ def cli_wording(err: SubdivError, command: str = "",
         message = message.replace("give the window explicitly",
                                   "give the window with --grid LO:HI:N (regularity) or "
                                   "--interval LO,HI (plot, ranges)")
+    if command == "figures":  # figures are written into --out DIR, not to -o FILE
+        message = message.replace("choose another -o", "choose another --out DIR")
+        message = message.replace("give a folder for the figures", "give a folder with --out")
     if "pass force=True" in message or "force=True" in message:
         message = message.replace("pass force=True", "pass --force").replace(
             "force=True", "--force")

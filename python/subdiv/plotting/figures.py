@@ -395,7 +395,14 @@ def make_figures(out: str | os.PathLike[str], fmt: str = "png",
     if progress is not None and not callable(progress):
         raise PointsFileError(f"progress must be callable, got {progress!r}")
     folder = Path(out)
-    folder.mkdir(parents=True, exist_ok=True)
+    if folder.exists() and not folder.is_dir():
+        raise PointsFileError(f"{os.fspath(out)!r} is a file, not a folder; give a folder for "
+                              "the figures")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise PointsFileError(f"cannot create the folder {os.fspath(out)!r}: "
+                              f"{err.strerror or err}") from None
     written = []
     for name in names:
         written.append(save_figure(FIGURES[name](), folder / f"{name}.{fmt}", dpi))
