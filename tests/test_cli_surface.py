@@ -124,3 +124,12 @@ def test_obj_progress_counts_the_bytes_written(tmp_path, monkeypatch) -> None:
     done = [d for d, _ in calls]
     assert len(calls) > 3 and done == sorted(done) and done[-1] == path.stat().st_size
     assert all(total >= d for d, total in calls)
+
+
+def test_output_that_is_not_a_file_is_one_line(net_file, tmp_path) -> None:
+    for target, words in ((str(tmp_path), "is a folder"), ("-", "is standard output")):
+        result = run("b-spline", "-i", str(net_file), "-o", target)
+        assert result.exit_code == 2 and words in result.output and ".npy" in result.output
+    result = run("b-spline", "-i", str(net_file), "-o", str(tmp_path / "x.xyz"))
+    assert result.exit_code == 2 and "npy/csv for the refined grid" in result.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["torus.npy"]

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import os
 from collections.abc import Iterator
 from typing import Any
 
@@ -93,7 +94,7 @@ def register(main: click.Group) -> None:
         NAME (or --mask) is the scheme of direction u, and of v unless --v-scheme is given.
         Nothing is written when anything fails.
         """
-        from subdiv.core.errors import InvalidArgumentError
+        from subdiv.core.errors import InvalidArgumentError, SubdivError
         from subdiv.surface import (
             as_mask_pair,
             net_plans,
@@ -121,6 +122,11 @@ def register(main: click.Group) -> None:
         closed = (closed_u, closed_v)
         kind = None
         if output_path is not None:  # decide the writer before any work
+            if output_path == "-" or os.path.isdir(output_path):
+                what = "standard output" if output_path == "-" else "a folder"
+                raise InvalidArgumentError(
+                    f"-o {output_path} is {what}; give a file: a mesh (.obj, .ply, .stl, "
+                    ".glb) or the refined grid (.npy, .csv)")
             given = (fmt or "").lower().lstrip(".") or None
             suffix = output_path.rsplit(".", 1)[-1].lower() if "." in output_path else ""
             choice = given or suffix
@@ -129,8 +135,12 @@ def register(main: click.Group) -> None:
                 net_format(output_path, choice)
             else:
                 kind = "mesh"
-                with _for_flag("-o/--output (suffix) or --format"):
+                try:
                     mesh_format(output_path, given)
+                except SubdivError as err:
+                    raise InvalidArgumentError(
+                        f"-o/--output (suffix) or --format: {err}, or npy/csv for the refined "
+                        "grid") from None
                 require_mesh_libraries(faces, mesh_format(output_path, given))
                 if faces == "quad" and mesh_format(output_path, given) not in ("obj", "ply"):
                     raise InvalidArgumentError(
