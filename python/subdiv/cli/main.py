@@ -221,8 +221,10 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
 
     say_projection(output_path, fmt, refined.shape[-1])
     if output_path != "-":
-        click.echo(with_note(f"wrote {refined.shape[-2]} points ({label}, {levels} "
-                             f"levels, {ends_word(closed)}) to {output_path}", note), err=True)
+        count = refined.shape[-2]
+        click.echo(with_note(f"wrote {count} point{'s' * (count != 1)} ({label}, {levels} "
+                             f"level{'s' * (levels != 1)}, {ends_word(closed)}) to "
+                             f"{output_path}", note), err=True)
     elif note:
         click.echo(f"note: {note}", err=True)
 

@@ -208,7 +208,7 @@ def _plan(mask: Mask, n: int, levels: int, closed: bool, boundary: str) -> Refin
         need = minimum_points(mask, levels, boundary)
         need_text = f"at least {need}" if need else "more"
         raise BoundaryError(
-            f"an open polygon of {n} points is too short for this scheme (support "
+            f"an open polygon of {n} point{'s' * (n != 1)} is too short for this scheme (support "
             f"{mask.support}) with boundary {boundary!r} over {levels} level(s); it needs "
             f"{need_text} points"
         )
