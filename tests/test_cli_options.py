@@ -281,3 +281,21 @@ def test_plot_without_p_uses_the_default_and_says_so(tmp_path: Path) -> None:
     result = run("plot", "four-point", "-i", "star", "-k", "3", "-o", str(tmp_path / "s.png"))
     assert result.exit_code == 0, result.output
     assert "using the default w=1/16; -p w=... to change" in result.output
+
+
+@pytest.mark.parametrize(("args", "start"), [
+    (["refine", "four-point", "-i", "star", "-k", "99", "-o", "{tmp}/a.csv"], "-k/--levels: "),
+    (["ranges", "four-point", "--over", "w", "--lmax", "0"], "--lmax: "),
+    (["ranges", "tan-wang-shi-2017", "--over", "u,v", "--grid", "0x0"], "--grid: "),
+    (["ranges", "four-point", "--over", "w", "--interval", "2,1"], "--interval: "),
+    (["refine", "four-point", "-i", "star", "-o", "{tmp}/no/such/x.csv"], "-o: "),
+    (["refine", "four-point", "-p", "w=abc", "-i", "star", "-o", "{tmp}/a.csv"],
+     "-p w=abc: unknown name 'abc'"),
+    (["refine", "four-point", "-p", "q=1", "-i", "star", "-o", "{tmp}/a.csv"], "-p: "),
+])
+def test_errors_without_a_flag_get_the_flag_that_fixes_them(tmp_path, args, start) -> None:
+    result = CliRunner().invoke(main, [a.replace("{tmp}", str(tmp_path)) for a in args])
+    assert result.exit_code == 2, result.output
+    assert result.output.startswith(f"error: {start}"), result.output
+    assert "no parameters are declared" not in result.output
+    assert not any(tmp_path.iterdir())  # nothing written

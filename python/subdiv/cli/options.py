@@ -95,6 +95,18 @@ def _unknown_name(err: SubdivError, command: str, ctx_params: dict[str, Any]) ->
             f"{flag} (column {getattr(err, 'column', 0)} of the mask text)")
 
 
+_FLAG_OF_MESSAGE = (
+    (r"levels", "-k/--levels"),
+    (r"Lmax", "--lmax"),
+    (r"grid must", "--grid"),
+    (r"the interval", "--interval"),
+    (r"output folder", "-o"),
+    (r"unknown figure format", "-o (its suffix)"),
+    (r"\S+ has no parameter\(s\)", "-p"),
+)
+"""Library messages that name no flag, by how they start, and the flag that fixes them."""
+
+
 def cli_wording(err: SubdivError, command: str = "",
                 ctx_params: dict[str, Any] | None = None) -> str:
     """The one-line message the command line prints for a library error.
@@ -130,6 +142,11 @@ def cli_wording(err: SubdivError, command: str = "",
         message = message.replace("give the window explicitly",
                                   "give the window with --grid LO:HI:N (regularity) or "
                                   "--interval LO,HI (plot, ranges)")
+    if not re.search(r"(^|[\s(`'])--?[a-zA-Z]", message):  # no flag named yet: name it
+        for pattern, flag in _FLAG_OF_MESSAGE:
+            if re.match(pattern, message):
+                message = f"{flag}: {message}"
+                break
     if command == "figures":  # figures are written into --out DIR, not to -o FILE
         message = message.replace("choose another -o", "choose another --out DIR")
         message = message.replace("give a folder for the figures", "give a folder with --out")
@@ -183,7 +200,13 @@ def _parameter_values(pairs: Sequence[str]) -> dict[str, str]:
 
     values: dict[str, str] = {}
     for pair in pairs:
-        name, _ = parse_assignment(pair)  # validates the name and the value's grammar
+        try:
+            name, _ = parse_assignment(pair)  # validates the name and the value's grammar
+        except ParseError as err:
+            message = str(err).replace(
+                " (no parameters are declared)",
+                "; a -p value is a number or an expression of numbers, e.g. 1/16 or sqrt(2)/20")
+            raise ParseError(f"-p {pair.strip()[:60]}: {message}") from None
         if name in values:
             raise ParameterError(f"parameter {name!r} is given twice (-p {name}=...)")
         values[name] = pair.split("=", 1)[1].strip()
