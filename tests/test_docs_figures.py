@@ -78,6 +78,6 @@ def test_fig3_titles_show_the_numbers_docs_quote(rendered: dict) -> None:
     titles = rendered["wang-li-fig3"][1]
     for t in ("-1", "2.35"):
         (title,) = [x for x in titles if f"t = {t}:" in x]
-        dim = re.search(r"box dim\. ([\d.]+)", title).group(1)
+        dim = re.search(r"box-counting est\. ([\d.]+)", title).group(1)
         row = next(line for line in papers.splitlines() if line.startswith(f"| {t} |"))
         assert row.split("|")[5].strip().startswith(dim), (title, row)

@@ -267,3 +267,21 @@ def test_plot_alpha_and_region_kinds(tmp_path: Path) -> None:
                                     str(tmp_path / "x.png")])
     assert bad.exit_code == 2 and "--over" in bad.output
     assert not (tmp_path / "x.png").exists()
+
+
+def test_fig3_states_the_proven_dimension_bound_beside_the_estimate() -> None:
+    """An alpha-Hoelder plane curve has box dimension <= 1/alpha: the t = -1 panel's
+    8-level box count (1.40) is above 1/alpha = 1.387, and the title must say so."""
+    import re
+
+    import subdiv
+    from subdiv.plotting import figures
+
+    fig = figures.wang_li_fig3()
+    title = fig.axes[0].get_title()
+    est = float(re.search(r"box-counting est\. ([0-9.]+)", title).group(1))
+    bound = float(re.search(r"1/\\alpha\$ = ([0-9.]+)", title).group(1))
+    alpha = subdiv.hoelder_regularity(subdiv.scheme("wang-li-2018", t="-1"))
+    assert alpha.exact and abs(bound - 1 / alpha.lower) < 5e-4
+    assert est > bound  # why the bound is shown
+    assert "1/\\alpha" not in fig.axes[1].get_title()  # at t = 2.35 the bound exceeds 2

@@ -30,6 +30,7 @@ Examples
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Callable, Iterable
 from dataclasses import replace
@@ -119,6 +120,7 @@ def wang_li_fig2() -> Any:
 
 def wang_li_fig3() -> Any:
     from subdiv.analysis.fractal import fractal_report
+    from subdiv.analysis.regularity import hoelder_regularity
 
     fig, axes = _figure(2)
     star = _load("star.csv")
@@ -126,10 +128,19 @@ def wang_li_fig3() -> Any:
         s = scheme("wang-li-2018", t=t)
         drawn = plot_curve(s, star, levels=6, ax=ax, linewidth=0.7)
         report = fractal_report(s, star)  # default 8 levels, as docs/papers.md quotes
-        dim = f", box dim. {report.box.dimension:.2f}" if report.box else ""
+        dim = f", box-counting est. {report.box.dimension:.2f}" if report.box else ""
+        # An alpha-Hoelder plane curve has box dimension at most min(2, 1/alpha): with the
+        # proven lower bound on alpha this caps the estimate, which at 8 levels can exceed it.
+        regularity = hoelder_regularity(s)
+        lower = regularity.lower
+        cap = 1 / lower if lower > 0 else math.inf
+        which = "exact" if regularity.exact else "lower bound on"
+        bound = (f"\nproven: dimension $\\leq 1/\\alpha$ = {cap:.3f} ({which} $\\alpha$ = "
+                 f"{lower:.4f})" if cap < 2 else "")
         inset = ("\ninset: the control polygon (the grey dot) at its own scale"
                  if "inset" in drawn else "")
-        ax.set_title(f"({tag}) t = {t}: {typeset(report.verdict)}{dim}{inset}", fontsize=8)
+        ax.set_title(f"({tag}) t = {t}: {typeset(report.verdict)}{dim}{bound}{inset}",
+                     fontsize=8)
     return fig
 
 
