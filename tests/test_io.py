@@ -196,3 +196,12 @@ def test_refine_keeps_the_input_header(tmp_path: Path) -> None:
     result = runner.invoke(main, ["refine", "four-point", "-i", str(plain), "-k", "1",
                                   "-o", str(tmp_path / "out2.csv")])
     assert (tmp_path / "out2.csv").read_text().splitlines()[0] == "x0,x1,x2,x3"
+
+
+def test_the_parameter_column_does_not_repeat_a_coordinate_name() -> None:
+    out = io.StringIO()
+    write_points("-", P[:2], stdout=out, columns=["t", "x"], parameters=[0.0, 0.5])
+    assert out.getvalue().splitlines()[0] == "parameter,t,x"
+    out = io.StringIO()
+    write_points("-", P[:2], stdout=out, parameters=[0.0, 0.5])
+    assert out.getvalue().splitlines()[0] == "t,x,y"

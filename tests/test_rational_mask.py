@@ -176,3 +176,13 @@ def test_the_catalogue_entry_and_the_table_agree_on_names() -> None:
             for exponents, value in terms:
                 assert len(exponents) == len(names)
                 assert sympy.Rational(value) == Fraction(value)
+
+
+def test_only_ascii_digits_take_the_fast_path() -> None:
+    """The parser refuses full-width or other Unicode digits; the fast path must too, or
+    `-p w=１/16` would refine where `-p "w=(１/16)"` is an error."""
+    from subdiv.core.rational_mask import exact_literal
+
+    for text in ("１/16", "٠.5", "1/１6"):
+        assert exact_literal(text) is None
+    assert exact_literal("1/16") == Fraction(1, 16)

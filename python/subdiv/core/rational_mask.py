@@ -37,7 +37,7 @@ from subdiv.core.errors import MaskError
 # which take the masks it builds. Users build schemes with subdiv.scheme and subdiv.Mask.
 __all__: list[str] = []
 
-_LITERAL = re.compile(r"-?\d{1,15}(?:/\d{1,15}|\.\d{1,15})?")
+_LITERAL = re.compile(r"-?\d{1,15}(?:/\d{1,15}|\.\d{1,15})?", re.ASCII)
 """The parameter values taken here: integers, fractions and decimals of at most 15 digits
 a part (the grammar of :func:`subdiv.parse_expression` reads them the same way, exactly)."""
 

@@ -791,7 +791,9 @@ def _chunks(kind: str, points: np.ndarray, control: np.ndarray | None, closed: b
     names = columns or (["x", "y", "z"][:d] if d <= 3 else [f"x{i}" for i in range(d)])
     if kind in ("csv", "tsv"):
         delimiter = "," if kind == "csv" else "\t"
-        header = names if parameters is None else ["t", *names]
+        # the parameter column is "t", unless a coordinate already has that name
+        lead = "t" if "t" not in names else "parameter"
+        header = names if parameters is None else [lead, *names]
         yield (delimiter.join(header) + "\n").encode("utf-8")
         yield from table_chunks(points, delimiter, precision=precision, leading=parameters)
     elif kind == "json":
