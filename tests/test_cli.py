@@ -187,3 +187,11 @@ def test_a_reader_that_goes_away_ends_the_command_quietly() -> None:
         _, err = proc.communicate(timeout=120)
         assert proc.returncode == 141, err
         assert b"error" not in err and b"Traceback" not in err, err
+
+
+def test_schemes_table_lists_names_and_puts_every_default_under_default() -> None:
+    lines = CliRunner().invoke(main, ["schemes"]).output.splitlines()
+    row = next(line for line in lines if line.startswith("dubuc-deslauriers "))
+    assert row.split()[1:6] == ["any", "n,", "arity", "n=2,", "arity=2"], row
+    row = next(line for line in lines if line.startswith("four-point "))
+    assert row.split()[1:4] == ["2", "w", "w=1/16"], row

@@ -75,9 +75,16 @@ def schemes_command(as_json: bool) -> None:
         click.echo(json.dumps(rows, indent=2))
         return
     header = ("name", "arity", "parameters", "default", "citation")
-    table = [(r["name"], str(r["arity"]), ", ".join(r["parameters"]) or "-",
-              ", ".join(f"{k}={v}" for k, v in r["default"].items()) or "-",
-              _short_citation(r["citation"])) for r in rows]
+    def split(row: dict[str, Any]) -> tuple[str, str]:
+        """Names under "parameters", every default value (integer options' too) under
+        "default": `dubuc-deslauriers  n, arity  n=2, arity=2`."""
+        names = [p.split("=", 1)[0] for p in row["parameters"]]
+        options = [p for p in row["parameters"] if "=" in p]
+        values = [f"{k}={v}" for k, v in row["default"].items()] + options
+        return ", ".join(names) or "-", ", ".join(values) or "-"
+
+    table = [(r["name"], str(r["arity"]), *split(r), _short_citation(r["citation"]))
+             for r in rows]
     widths = [max(len(h), *(len(t[i]) for t in table)) for i, h in enumerate(header)]
     click.echo("  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True)).rstrip())
     for t in table:
