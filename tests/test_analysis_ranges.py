@@ -252,3 +252,11 @@ def test_ranges_line_without_parameter_left_is_one_line_in_the_cli() -> None:
     result = CliRunner().invoke(main, ["ranges", "--mask", mask, "--mask-params", "u,v",
                                        "--over", "u,v", "--line", "u=1-v"])
     assert result.exit_code == 2 and result.output.startswith("error: on the line u = 1 - v")
+
+
+def test_a_non_affine_region_says_why_it_has_no_polygon() -> None:
+    w = "u^2+v^2+3"
+    family = subdiv.Scheme.from_mask(f"[-({w}), 0, 1/2+({w}), 1, 1/2+({w}), 0, -({w})]",
+                                     params=["u", "v"]).mask
+    text = str(two_parameter_regions(family, lmax=1, grid=(5, 5)))
+    assert "not affine in the parameters" in text and "not polygonal" not in text

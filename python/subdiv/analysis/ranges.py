@@ -891,7 +891,10 @@ class TwoParameterRegions(Display):
         lines = [f"{self.label}: regions of ({self.names[0]}, {self.names[1]}) where the "
                  "norm criterion proves C^n (sufficient condition)"]
         for n, p in self.polygons:
-            lines.append(f"C^{n}, L=1 (exact): {p if p is not None else 'not polygonal'}")
+            exact = p if p is not None else (
+                "not computed: the coefficients are not affine in the parameters, so the "
+                "region is not a polygon; see the grid map")
+            lines.append(f"C^{n}, L=1 (exact): {exact}")
         for n, s in self.special:
             lines.append(f"C^{n}: {s}")
         (u0, u1), (v0, v1) = self.window
