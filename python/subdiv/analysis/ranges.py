@@ -892,8 +892,8 @@ class TwoParameterRegions(Display):
                  "norm criterion proves C^n (sufficient condition)"]
         for n, p in self.polygons:
             exact = p if p is not None else (
-                "not computed: the coefficients are not affine in the parameters, so the "
-                "region is not a polygon; see the grid map")
+                "not computed: the coefficients are not affine in the parameters, so no "
+                "exact polygon is given; see the grid map")
             lines.append(f"C^{n}, L=1 (exact): {exact}")
         for n, s in self.special:
             lines.append(f"C^{n}: {s}")
