@@ -165,10 +165,9 @@ class TableReader:
         >>> TableReader(table, "auto", "<t>").read_header()
         ['a', 'b', 'c']
         """
-        for lines in self._blocks():
-            first_line = self.lineno + 1
-            self.lineno += len(lines)
-            _, width = self._first_row(lines, first_line)
+        for raw in self.stream:  # line by line: only the lines up to the first row are read
+            self.lineno += 1
+            _, width = self._first_row([raw.removeprefix("\ufeff")], self.lineno)
             if width is not None:
                 break
         return self.header
