@@ -172,7 +172,49 @@ def test_region_plot_has_a_discrete_legend(tmp_path, saved) -> None:
     mesh = next(c for c in ax.collections if isinstance(c, QuadMesh))
     orders = sorted({int(k) for k in np.asarray(mesh.get_array()).reshape(-1)})
     texts = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert texts == ["none certified" if k < 0 else f"$C^{{{k}}}$" for k in orders]
+    assert texts == ["none certified (may still be smooth)" if k < 0 else
+                     f"$C^{{{k}}}$ certified" for k in orders]
+    # an --interval is both axes' window, as given
+    assert ax.get_xlim() == pytest.approx((-1, 2)) and ax.get_ylim() == pytest.approx((-1, 2))
+
+
+def test_plot_alpha_samples_and_marks_the_exact_special_values(tmp_path, saved) -> None:
+    """The default 41-point grid misses t = 1/2 and t = 1 (alpha = 4); the plot does not."""
+    out = tmp_path / "alpha.png"
+    result = run("plot", "wang-li-2018", "--kind", "alpha", "--over", "t", "-o", str(out))
+    assert result.exit_code == 0, result.output
+    ax = saved[-1].axes[0]
+    alpha = next(ln for ln in ax.lines if ln.get_label().startswith("Hölder"))
+    xs = np.asarray(alpha.get_xdata(), dtype=float)
+    ys = np.asarray(alpha.get_ydata(), dtype=float)
+    assert 0.5 in xs and 1.0 in xs
+    assert float(np.nanmax(ys)) == pytest.approx(4.0, abs=1e-9)
+    for end in (0.0, (-3 + 57 ** 0.5) / 4, (1 + 89 ** 0.5) / 8):  # exact range ends
+        assert np.isclose(xs, end, rtol=0, atol=1e-12).any()
+    notes = [t.get_text() for t in ax.texts]
+    assert "t = 1/2\n$\\alpha$ = 4" in notes and "t = 1\n$\\alpha$ = 4" in notes
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert any("special member" in t for t in legend)
+    assert ax.get_title() == "wang-li-2018: Hölder exponent $\\alpha$ over t"
+
+
+def test_plot_region_window_fits_the_region(tmp_path, saved) -> None:
+    from matplotlib.collections import QuadMesh
+
+    out = tmp_path / "region.png"
+    result = run("plot", "tan-wang-shi-2017", "--kind", "region", "--over", "u,v",
+                 "--points", "31", "-o", str(out))
+    assert result.exit_code == 0, result.output
+    ax = saved[-1].axes[0]
+    assert ax.get_title() == ("tan-wang-shi-2017: $C^k$ by the L-step norm criterion, "
+                              "$L \\leq 2$")
+    assert ax.get_legend().get_title().get_text().startswith("certified: ")
+    mesh = next(c for c in ax.collections if isinstance(c, QuadMesh))
+    ok = np.asarray(mesh.get_array()).reshape(31, 31) >= 0
+    # certified cells reach neither edge (the margin) but span most of each axis
+    assert not (ok[0].any() or ok[-1].any() or ok[:, 0].any() or ok[:, -1].any())
+    assert ok.any(axis=0).sum() > 0.7 * 31 and ok.any(axis=1).sum() > 0.7 * 31
+    assert ax.get_xlim() != ax.get_ylim()  # fitted per axis, not one square
 
 
 def test_figures_prints_each_file_as_it_is_written(tmp_path, monkeypatch) -> None:

@@ -285,3 +285,23 @@ def test_fig3_states_the_proven_dimension_bound_beside_the_estimate() -> None:
     assert alpha.exact and abs(bound - 1 / alpha.lower) < 5e-4
     assert est > bound  # why the bound is shown
     assert "1/\\alpha" not in fig.axes[1].get_title()  # at t = 2.35 the bound exceeds 2
+
+
+def test_fig3_says_in_the_figure_that_the_box_count_is_an_estimate() -> None:
+    from subdiv.plotting import figures
+
+    fig = figures.wang_li_fig3()
+    note = fig.get_supxlabel()
+    assert "an estimate and not a bound" in note and "8 refinement levels" in note
+    assert all("box-counting est." in ax.get_title() for ax in fig.axes[:2])
+
+
+def test_uv_map_title_names_the_criterion_and_the_zoom() -> None:
+    from subdiv.plotting import figures
+
+    ax = figures.tws_uv_map().axes[0]
+    assert "by the L-step norm criterion, $L \\leq 2$" in ax.get_title()
+    assert "continue beyond" in ax.get_title()  # the fixed window cuts the C^0 region
+    titles = [a.get_title().get_text() for a in ax.get_children()
+              if type(a).__name__ == "Legend"]
+    assert "certified ($L \\leq 2$,\nsufficient only)" in titles

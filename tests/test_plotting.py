@@ -207,3 +207,28 @@ def test_plotting_module_does_not_import_matplotlib_at_import_time() -> None:
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_inset_with_no_free_corner_is_inside_the_axes_and_the_figure() -> None:
+    """A starburst leaves no free box inside the curve's bounding box: the view is widened
+    and the polygon drawn right of the curve, inside the axes (an inset beside the axes is
+    outside the constrained layout and was cut off at the figure's edge)."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(6, 5), layout="constrained")
+    ax = fig.add_subplot()
+    wild = subdiv.scheme("four-point", w="5")
+    with pytest.warns(subdiv.SubdivWarning):
+        drawn = plotting.plot_curve(wild, STAR[:-1], levels=3, ax=ax)  # closed, 10 points
+    curve = np.column_stack(drawn["curve"].get_data())
+    assert all(plotting.curves._free_box(curve, s) is None for s in (0.3, 0.25, 0.2))
+    fig.canvas.draw()
+    box = drawn["inset"].get_tightbbox()  # with its tick labels and title
+    frame, page = ax.get_window_extent(), fig.bbox
+    assert frame.x0 <= box.x0 and box.x1 <= frame.x1 and frame.y0 <= box.y0 \
+        and box.y1 <= frame.y1
+    assert page.x1 >= box.x1
+    shown = ax.transData.transform(curve)
+    inset = drawn["inset"].get_window_extent()
+    assert not ((shown[:, 0] > inset.x0) & (shown[:, 0] < inset.x1)
+                & (shown[:, 1] > inset.y0) & (shown[:, 1] < inset.y1)).any()

@@ -20,6 +20,7 @@ Examples
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import sympy
@@ -30,7 +31,7 @@ from subdiv.core.convert import as_scheme
 from subdiv.core.errors import UnknownSchemeError
 from subdiv.core.mask import exact_value
 
-__all__ = ["ROUNDING", "sweep_window"]
+__all__ = ["ROUNDING", "special_values", "sweep_window"]
 
 ROUNDING = 64
 """Irrational window ends are rounded outward to multiples of 1/ROUNDING."""
@@ -104,3 +105,62 @@ def sweep_window(scheme: Any, parameter: str) -> tuple[sympy.Expr, sympy.Expr]:
     if stored is not None and parameter in found.parameters:
         return stored
     return _c0_window(found, parameter)
+
+
+@dataclass(frozen=True)
+class SpecialPoint:
+    """A parameter value where something changes exactly, and why (in words)."""
+
+    value: sympy.Expr
+    reasons: tuple[str, ...]
+    member: bool
+    """True for a special member (a higher difference order holds only there)."""
+
+
+def special_values(scheme: Any, parameter: str) -> tuple[SpecialPoint, ...]:
+    """The exact special values of one parameter, in increasing order.
+
+    These are the values a plot over the parameter must sample, since a grid misses them:
+    the members where the symbol has a higher factor multiplicity (a higher difference
+    scheme exists only there, and alpha often peaks there), and the finite ends of the
+    exact L = 1 ranges of :func:`subdiv.analysis.ranges.one_parameter_ranges` (where a
+    certified order begins or ends). A family with other free parameters gets only the
+    members that fix this parameter alone.
+
+    Examples
+    --------
+    >>> [str(p.value) for p in special_values("four-point", "w") if p.member]
+    ['1/16']
+    >>> [str(p.value) for p in special_values("wang-li-2018", "t") if p.member]
+    ['1/2', '1']
+    """
+    from subdiv.analysis.ranges import one_parameter_ranges
+    from subdiv.analysis.symbols import analyse_symbol
+
+    found = as_scheme(scheme)
+    mask = found.mask
+    if parameter not in mask.parameters:
+        raise RangeError(f"{found.label} has no free parameter {parameter!r}; its free "
+                         f"parameters are {list(mask.parameters) or 'none'}")
+    why: dict[sympy.Expr, list[str]] = {}
+    members: set[sympy.Expr] = set()
+    for s in analyse_symbol(mask).higher:
+        values = dict(s.values)
+        if set(values) == {parameter} and values[parameter].is_number:
+            value = values[parameter]
+            members.add(value)
+            why.setdefault(value, []).append(
+                f"difference order {s.multiplicity} (higher than elsewhere)")
+    if len(mask.parameters) == 1:
+        try:
+            ranges = one_parameter_ranges(mask, parameter, lmax=1)
+        except RangeError:  # e.g. coefficients not polynomial: no exact ranges
+            ranges = None
+        for order in ranges.orders if ranges is not None else ():
+            for interval in order.exact:
+                for end in (interval.lo, interval.hi):
+                    if end.is_finite:
+                        why.setdefault(end, []).append(
+                            f"end of the exact L = 1 C^{order.n} range")
+    ordered = sorted(why, key=lambda v: float(v))
+    return tuple(SpecialPoint(v, tuple(why[v]), v in members) for v in ordered)

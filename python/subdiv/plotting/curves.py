@@ -304,10 +304,14 @@ def _control_inset(ax: Any, ctrl: np.ndarray, path: np.ndarray, style: dict[str,
                    ) -> Any:
     """The control polygon at its own scale, in an inset that covers none of the curve."""
     box = next(filter(None, (_free_box(path, size) for size in (0.3, 0.25, 0.2))), None)
-    if box is None:  # the curve is everywhere: beside the axes instead
-        inset = ax.inset_axes((1.04, 0.62, 0.36, 0.36))
-    else:
-        inset = ax.inset_axes(box, transform=ax.transData)
+    if box is None:  # the curve is everywhere: widen the view and put it right of the curve
+        # (inside the axes: an inset beside them is outside the layout and gets cut off)
+        lo, hi = path.min(axis=0), path.max(axis=0)
+        side = 0.3 * float(np.max(hi - lo))
+        box = (float(hi[0]) + 0.3 * side, float(hi[1]) - side, side, side)
+        ax.update_datalim([(box[0] + 1.1 * side, box[1])])
+        ax.autoscale_view()
+    inset = ax.inset_axes(box, transform=ax.transData)
     inset_style = {**style, "label": "_control polygon (own scale)"}
     _draw(inset, ctrl, **inset_style)
     inset.set_aspect("equal", adjustable="datalim")

@@ -141,6 +141,9 @@ def wang_li_fig3() -> Any:
                  if "inset" in drawn else "")
         ax.set_title(f"({tag}) t = {t}: {typeset(report.verdict)}{dim}{bound}{inset}",
                      fontsize=8)
+    fig.supxlabel("box-counting est.: a slope fitted over 8 refinement levels, an estimate "
+                  "and not a bound (in (a) it exceeds the proven bound)", fontsize=7.5,
+                  color="0.3")
     return fig
 
 
@@ -269,7 +272,8 @@ def tws_uv_map() -> Any:
     rows, cols = regions.grid_shape  # rows follow v, columns follow u
     us, vs = np.linspace(-1, 3, cols), np.linspace(-1, 2, rows)
     grid = np.array(regions.order_map, dtype=float)
-    drawn = plot_order_map(us, vs, grid, ax=ax, title="certified ($L \\leq 2$)")
+    drawn = plot_order_map(us, vs, grid, ax=ax,
+                           title="certified ($L \\leq 2$,\nsufficient only)")
     colours = {0: "tab:red", 1: "tab:orange", 2: "white", 3: "black"}
     outlines = []
     for n, poly in regions.polygons:
@@ -290,7 +294,8 @@ def tws_uv_map() -> Any:
     ax.set_ylim(-1, 2)
     ax.set_xlabel("$u$")
     ax.set_ylabel("$v$")
-    ax.set_title("Tan-Wang-Shi (4): certified smoothness over $(u, v)$", fontsize=9)
+    ax.set_title("Tan-Wang-Shi (4): $C^k$ by the L-step norm criterion, $L \\leq 2$ (zoom: "
+                 "the $C^0$ and $C^1$ regions continue beyond)", fontsize=8.5)
     return fig
 
 
