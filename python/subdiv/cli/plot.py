@@ -95,8 +95,10 @@ def register(main: click.Group) -> None:
     @click.option("--over", default=None, metavar="NAME[,NAME]",
                   help="--kind alpha: the parameter; --kind region: the two parameters.")
     @click.option("--interval", default=None, metavar="LO,HI",
-                  help="--kind alpha: parameter range; --kind region: the range of both "
-                       "[default: the scheme's window, see `subdiv regularity --help`].")
+                  help="--kind alpha: parameter range [default: the scheme's window, see "
+                       "`subdiv regularity --help`]; its exact special values are sampled "
+                       "too. --kind region: the range of both axes [default: fitted to "
+                       "the certified region with a margin].")
     @click.option("--points", type=int, default=41, show_default=True,
                   help="--kind alpha / region: grid points per parameter.")
     @_dpi_option
@@ -157,9 +159,11 @@ def register(main: click.Group) -> None:
             else:
                 plot_curvature(scheme, points, levels=levels, closed=closed,
                                boundary=boundary, ax=ax, comb=kind == "comb", force=force)
-        unproven = ax.get_title()  # set by the plotting layer only for an unproven derivative
-        ax.set_title(f"{scheme.label}  [{unproven}]" if unproven else scheme.label,
-                     fontsize=9, color="tab:red" if unproven else "black")
+        unproven = "" if kind in ("alpha", "region") else ax.get_title()
+        if kind not in ("alpha", "region"):  # those two titles say what is drawn
+            # set by the plotting layer only for an unproven derivative
+            ax.set_title(f"{scheme.label}  [{unproven}]" if unproven else scheme.label,
+                         fontsize=9, color="tab:red" if unproven else "black")
         save_figure(fig, output_path, dpi)
         done = f"wrote {output_path}" + (f" ({plain(unproven)}, drawn because of --force)"
                                          if unproven else "")
@@ -222,11 +226,9 @@ def _projection(points: Any, kind: str, input_path: str) -> str | None:
 def _parameter_plot(scheme: Any, kind: str, over: str | None, interval: str | None,
                     points: int, ax: Any, fig: Any) -> None:
     """alpha over one parameter, or the certified-order map over two."""
-    import numpy as np
-
     from subdiv.analysis.errors import RangeError
     from subdiv.core.parse import parse_number
-    from subdiv.plotting.curves import legend_outside, plot_order_map, plot_regularity
+    from subdiv.plotting.curves import legend_outside
 
     names = [n.strip() for n in (over or "").split(",") if n.strip()]
     need = 1 if kind == "alpha" else 2
@@ -236,31 +238,24 @@ def _parameter_plot(scheme: Any, kind: str, over: str | None, interval: str | No
         raise RangeError(f"--points must be between 3 and 2001, got {points}")
     from subdiv.cli.options import sweep_interval_default
 
+    given = interval is not None
     interval = interval or sweep_interval_default(scheme, names)
     ends = [p.strip() for p in interval.split(",")]
     if len(ends) != 2:
         raise RangeError(f"--interval must look like -1,2.5, got {interval!r}")
-    lo, hi = (float(parse_number(e)) for e in ends)
-    if not lo < hi:
+    lo, hi = (parse_number(e) for e in ends)
+    if not float(lo) < float(hi):
         raise RangeError(f"--interval must be increasing, got {interval!r}")
-    grid = np.linspace(lo, hi, points)
     if kind == "alpha":
-        from subdiv.analysis.regularity import regularity_sweep
+        from subdiv.plotting.parameters import plot_alpha
 
-        sweep = regularity_sweep(scheme, names[0], [f"{v:.6g}" for v in grid])
-        plot_regularity(grid, sweep.lower, sweep.upper, ax=ax)
+        plot_alpha(scheme, names[0], (lo, hi), points, ax=ax)
         legend_outside(ax, side="below", ncols=1)
-        ax.set_xlabel(names[0])
+        ax.set_title(f"{scheme.label}: Hölder exponent $\\alpha$ over {names[0]}",
+                     fontsize=9)
         return
-    from subdiv.analysis.ranges import two_parameter_regions
+    from subdiv.plotting.parameters import plot_certified_orders
 
-    regions = two_parameter_regions(scheme.mask, (names[0], names[1]), lmax=2,
-                                    grid=(points, points), window=((lo, hi), (lo, hi)),
-                                    label=scheme.label)
-    rows, cols = regions.grid_shape
-    plot_order_map(np.linspace(lo, hi, cols), np.linspace(lo, hi, rows),
-                   np.array(regions.order_map, dtype=float), ax=ax,
-                   title="certified ($L \\leq 2$)")
-    ax.set_xlabel(names[0])
-    ax.set_ylabel(names[1])
-
+    # an --interval is the window of both axes as given; else fitted to the region
+    window = ((float(lo), float(hi)),) * 2 if given else None
+    plot_certified_orders(scheme, (names[0], names[1]), window, points, lmax=2, ax=ax)
