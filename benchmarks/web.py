@@ -73,6 +73,16 @@ class Client:
         return reply.status, json.loads(data)
 
 
+def wait_until(page: Any, expression: str, timeout: float) -> None:
+    """Poll ``expression`` in the page (``wait_for_function`` compiles its predicate with
+    eval, which the page's Content-Security-Policy forbids)."""
+    deadline = time.monotonic() + timeout
+    while not page.evaluate(expression):
+        if time.monotonic() > deadline:
+            raise TimeoutError(f"{expression} did not become true within {timeout:g} s")
+        page.wait_for_timeout(50)
+
+
 def _median_ms(samples: list[float]) -> float:
     return statistics.median(samples) * 1000
 
@@ -175,8 +185,7 @@ def browser_rows(url: str, seconds: float) -> list[tuple[str, float, float, str,
         browser = p.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
         page = browser.new_page(viewport={"width": 1280, "height": 800})
         page.goto(url + fragment)
-        page.wait_for_function("window.designer && window.designer.settled()",
-                               timeout=60_000)
+        wait_until(page, "window.designer && window.designer.settled()", 60)
         result = page.evaluate(FPS_SCRIPT, seconds)
         browser.close()
     assert result["points"] == 10 * 2**10, result
@@ -223,10 +232,9 @@ def screenshots(url: str) -> None:
         for name, fragment, bad_mask in SHOTS:
             page = browser.new_page(viewport={"width": 1280, "height": 900})
             page.goto(url + fragment)
-            page.wait_for_function("window.designer && window.designer.settled()",
-                                   timeout=120_000)
-            page.wait_for_function("!/computing/.test(document.querySelector('#plot-note')"
-                                   ".textContent)", timeout=240_000)
+            wait_until(page, "window.designer && window.designer.settled()", 120)
+            wait_until(page, "!/computing/.test(document.querySelector('#plot-note')"
+                             ".textContent)", 240)
             if bad_mask is not None:
                 page.fill("#mask", bad_mask)
                 page.press("#mask", "Enter")

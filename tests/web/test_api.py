@@ -31,12 +31,15 @@ from subdiv.web import api, service
 from subdiv.web.app import create_app
 
 SQUARE = [[0, 0], [1, 0], [1, 1], [0, 1]]
+JSON = {"content-type": "application/json"}
 STAR = [[0, 0], [3, -0.6], [5.2, 1], [4.6, 3.6], [2.6, 2.4], [1.2, 4.2], [-1.4, 3.2]]
 
 
 @pytest.fixture(scope="module")
 def client():
-    with TestClient(create_app(), raise_server_exceptions=False) as c:
+    # the page's own address and the body type it sends (see tests/web/test_security.py)
+    with TestClient(create_app(), base_url="http://127.0.0.1", headers=JSON,
+                    raise_server_exceptions=False) as c:
         yield c
 
 
@@ -100,7 +103,8 @@ def test_refine_matches_the_library_and_the_cli(client, tmp_path):
     polygon.write_text("x,y\n" + "\n".join(f"{x},{y}" for x, y in STAR))
     printed = cli_json("refine", "four-point", "-p", "w=1/16", "-i", str(polygon), "-k", "4",
                        "--closed", "--format", "json", "--parameters")
-    assert printed == {"points": body["points"], "parameters": body["parameters"]}
+    assert printed == {"points": body["points"], "parameters": body["parameters"],
+                       "closed": True}
 
 
 def test_refine_f64_is_the_curve_as_raw_floats(client):
@@ -354,7 +358,7 @@ def test_a_slow_computation_times_out_with_a_422(client, monkeypatch):
     handler = api._endpoint(slow)
     app.router.routes.insert(0, type(app.router.routes[0])("/api/slow", handler,
                                                             methods=["POST"]))
-    with TestClient(app) as c:
+    with TestClient(app, base_url="http://127.0.0.1") as c:
         start = time.perf_counter()
         reply = c.post("/api/slow", json={})
         elapsed = time.perf_counter() - start

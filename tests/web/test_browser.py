@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import io
 import shutil
+import time
 from pathlib import Path
 
 import numpy as np
@@ -66,8 +67,18 @@ def open_page(page, fragment: str = "") -> None:
     settle(page)
 
 
+def wait_until(page, expression: str, timeout: float = 60.0) -> None:
+    """Poll ``expression`` in the page (``page.wait_for_function`` compiles its predicate
+    with eval, which the page's Content-Security-Policy forbids)."""
+    deadline = time.monotonic() + timeout
+    while not page.evaluate(expression):
+        if time.monotonic() > deadline:
+            raise TimeoutError(f"{expression} did not become true within {timeout:g} s")
+        page.wait_for_timeout(50)
+
+
 def settle(page) -> None:
-    page.wait_for_function("window.designer && window.designer.settled()", timeout=60_000)
+    wait_until(page, "window.designer && window.designer.settled()", 60)
 
 
 def state(page) -> dict:
@@ -269,8 +280,7 @@ def test_the_url_restores_the_design(page, browser):
 
 def test_the_alpha_plot_is_clickable(page):
     open_page(page)
-    page.wait_for_function("document.querySelectorAll('#plot circle.dot').length >= 41",
-                           timeout=120_000)
+    wait_until(page, "document.querySelectorAll('#plot circle.dot').length >= 41", 120)
     box = page.locator("#plot").bounding_box()
     page.mouse.click(box["x"] + box["width"] * 0.3, box["y"] + box["height"] / 2)
     settle(page)

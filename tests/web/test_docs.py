@@ -48,7 +48,8 @@ def test_the_doc_has_an_example_for_every_endpoint():
 @pytest.mark.parametrize("example", EXAMPLES, ids=[f"{e['path']}-{i}" for i, e in
                                                   enumerate(EXAMPLES)])
 def test_example(example):
-    with TestClient(create_app()) as client:
+    with TestClient(create_app(), base_url="http://127.0.0.1",
+                    headers={"content-type": "application/json"}) as client:
         body = (example["body"] or "").rstrip("\n")
         reply = client.request(example["method"], example["path"],
                                content=body.encode() if body else None)

@@ -1,8 +1,9 @@
 """``subdiv serve``: start the interactive scheme designer in the browser.
 
-The command hands uvicorn the app by its import path, ``subdiv.web.app:create_app``, the
-way ``uvicorn module:app`` does, so the CLI does not import the web layer (both sit at the
-top of the package and import only what is below them). Without the ``web`` extra it
+The command gets the server's config (the app, its timeouts and connection cap) by its
+import path, ``subdiv.web.server:server_config``, through uvicorn's importer, the way
+``uvicorn module:app`` finds an app, so the CLI does not import the web layer (both sit at
+the top of the package and import only what is below them). Without the ``web`` extra it
 prints one line naming the command that installs it and exits 2.
 
 Examples
@@ -26,10 +27,12 @@ import click
 from subdiv.cli.options import _one_line_errors
 from subdiv.core.errors import SubdivError
 
-__all__ = ["APP", "MISSING_EXTRA", "register"]
+__all__ = ["APP", "CONFIG", "MISSING_EXTRA", "register"]
 
 APP = "subdiv.web.app:create_app"
 """The ASGI app factory uvicorn imports."""
+CONFIG = "subdiv.web.server:server_config"
+"""The server's config (app, timeouts, connection cap), shared with the test server."""
 MISSING_EXTRA = "subdiv serve needs the web extra: pip install 'subdiv[web]'"
 
 
@@ -78,12 +81,13 @@ def register(main: click.Group) -> None:
         if not _web_available():
             raise ServeError(MISSING_EXTRA)
         import uvicorn
+        from uvicorn.importer import import_from_string
 
         chosen = _bind(host, port)
         shown = f"[{host}]" if ":" in host else host
         url = f"http://{shown}:{chosen}/"
-        server = uvicorn.Server(uvicorn.Config(APP, factory=True, host=host, port=chosen,
-                                               log_level="warning"))
+        configure = import_from_string(CONFIG)
+        server = uvicorn.Server(configure(host, chosen))
 
         def announce() -> None:
             while not server.started and not server.should_exit:

@@ -3,16 +3,18 @@
 Every handler reads a body of at most :data:`.service.MAX_BODY_BYTES`, runs its
 computation in a worker thread under a time limit, and answers either the result or
 ``{"error": message}`` with a 4xx status: 400 for bad input (any ``SubdivError``), 413 for
-a body or polygon over the size limits, 422 when the work would exceed its memory or time
-budget, 429 when :data:`MAX_RUNNING` computations are already running. A thread that
-overruns its time limit is abandoned (its answer is dropped); the library's own budgets
-(memory, JSR time) bound how long it can go on.
+a body or polygon over the size limits, 422 when the work would exceed its memory, time or
+symbolic size budget (any ``BudgetError``), 429 when :data:`MAX_RUNNING` computations are
+already running. The time limit is enforced inside the worker thread
+(:func:`subdiv.core.budget.symbolic_time_limit`: the work is interrupted at the deadline);
+a thread blocked outside Python code is abandoned one second later (its answer is
+dropped), and the library's own budgets (memory, JSR time) bound how long it can go on.
 
 Examples
 --------
 >>> from starlette.testclient import TestClient
 >>> from subdiv.web.app import create_app
->>> with TestClient(create_app()) as client:
+>>> with TestClient(create_app(), base_url="http://127.0.0.1") as client:
 ...     reply = client.post("/api/refine", json={"scheme": "chaikin", "levels": 1,
 ...                                              "points": [[0, 0], [1, 0], [1, 1]]})
 >>> reply.status_code, reply.json()["count"]
@@ -28,11 +30,12 @@ from typing import Any
 
 import anyio
 import anyio.to_thread
-from starlette.requests import Request
+from starlette.requests import ClientDisconnect, Request
 from starlette.responses import JSONResponse, Response, StreamingResponse
 from starlette.routing import Route
 
-from subdiv.core.errors import MemoryBudgetError, SubdivError
+from subdiv.core.budget import symbolic, symbolic_time_limit
+from subdiv.core.errors import BudgetError, SubdivError
 from subdiv.web import service
 from subdiv.web.service import MAX_BODY_BYTES, RequestError
 
@@ -52,7 +55,7 @@ class WorkTimeoutError(SubdivError):
 def _status(err: SubdivError) -> int:
     if isinstance(err, RequestError):
         return err.status
-    if isinstance(err, MemoryBudgetError | WorkTimeoutError):
+    if isinstance(err, BudgetError | WorkTimeoutError):
         return 422
     return 400
 
@@ -67,12 +70,15 @@ async def _body(request: Request) -> bytes:
         raise RequestError(f"the request body is {int(declared):,} bytes; at most "
                            f"{MAX_BODY_BYTES:,} accepted", status=413)
     chunks, size = [], 0
-    async for chunk in request.stream():
-        size += len(chunk)
-        if size > MAX_BODY_BYTES:
-            raise RequestError(f"the request body is over {MAX_BODY_BYTES:,} bytes; at most "
-                               f"{MAX_BODY_BYTES:,} accepted", status=413)
-        chunks.append(chunk)
+    try:
+        async for chunk in request.stream():
+            size += len(chunk)
+            if size > MAX_BODY_BYTES:
+                raise RequestError(f"the request body is over {MAX_BODY_BYTES:,} bytes; at "
+                                   f"most {MAX_BODY_BYTES:,} accepted", status=413)
+            chunks.append(chunk)
+    except ClientDisconnect:  # cut off (too slow) or gone: nobody reads the answer
+        raise RequestError("the connection closed before the whole body arrived") from None
     return b"".join(chunks)
 
 
@@ -84,14 +90,16 @@ async def compute(func: Callable[..., Any], *args: Any, limit: float | None = No
                            "in a moment", status=429)
 
     def job() -> Any:
-        try:
-            return func(*args)
+        try:  # the deadline stops the work itself: the thread does not run on unseen
+            with symbolic_time_limit(seconds, option=None, noun="the computation"), \
+                    symbolic("computing the answer"):
+                return func(*args)
         finally:
             slots.release()
 
     seconds = TIME_LIMIT if limit is None else limit
-    try:
-        with anyio.fail_after(seconds):
+    try:  # a thread stuck outside Python code is abandoned a second after its deadline
+        with anyio.fail_after(seconds + 1):
             return await anyio.to_thread.run_sync(job, abandon_on_cancel=True)
     except TimeoutError:
         raise WorkTimeoutError(f"the computation did not finish within {seconds:g} s; use a "

@@ -6,7 +6,7 @@ build step, nothing fetched from elsewhere, so it works offline.
 Examples
 --------
 >>> from starlette.testclient import TestClient
->>> with TestClient(create_app()) as client:
+>>> with TestClient(create_app(), base_url="http://127.0.0.1") as client:
 ...     page = client.get("/")
 >>> page.status_code, "subdiv designer" in page.text
 (200, True)
@@ -17,18 +17,20 @@ from __future__ import annotations
 import contextlib
 import socket
 import threading
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import Any
 
 from starlette.applications import Starlette
 from starlette.exceptions import HTTPException
+from starlette.middleware import Middleware
 from starlette.requests import Request
 from starlette.responses import JSONResponse, Response
 from starlette.routing import Mount
 from starlette.staticfiles import StaticFiles
 
 from subdiv.web.api import routes
+from subdiv.web.security import LocalOnly
 
 __all__ = ["STATIC", "background_server", "create_app"]
 
@@ -48,10 +50,15 @@ async def _internal_error(request: Request, exc: Exception) -> Response:
                         status_code=500)
 
 
-def create_app() -> Starlette:
-    """The ASGI app: ``/api/...`` (see ``docs/web.md``) and the page at ``/``."""
+def create_app(hosts: Iterable[str] = ()) -> Starlette:
+    """The ASGI app: ``/api/...`` (see ``docs/web.md``) and the page at ``/``.
+
+    ``hosts``: names besides the local ones the server answers to (the ``--host`` value),
+    checked by :class:`.security.LocalOnly`.
+    """
     app_routes: list[Any] = [*routes, Mount("/", StaticFiles(directory=STATIC, html=True))]
     return Starlette(routes=app_routes,
+                     middleware=[Middleware(LocalOnly, hosts=tuple(hosts))],
                      exception_handlers={HTTPException: _http_error,
                                          Exception: _internal_error})
 
@@ -63,10 +70,12 @@ def _free_port(host: str) -> int:
 
 
 @contextlib.contextmanager
-def background_server(host: str = "127.0.0.1") -> Iterator[str]:
+def background_server(host: str = "127.0.0.1", **settings: Any) -> Iterator[str]:
     """The real uvicorn server on a free port in a daemon thread; yields its base URL.
 
     For tests, benchmarks and the screenshot script: the server stops when the block ends.
+    It runs with the config of ``subdiv serve`` (:func:`.server.server_config`);
+    ``settings`` go to that function (tests shorten the timeouts).
 
     Examples
     --------
@@ -78,10 +87,10 @@ def background_server(host: str = "127.0.0.1") -> Iterator[str]:
     """
     import uvicorn
 
+    from subdiv.web.server import server_config
+
     port = _free_port(host)
-    config = uvicorn.Config(create_app(), host=host, port=port, log_level="warning",
-                            lifespan="off")
-    server = uvicorn.Server(config)
+    server = uvicorn.Server(server_config(host, port, **settings))
     thread = threading.Thread(target=server.run, daemon=True)
     thread.start()
     waited = 0.0
@@ -91,7 +100,7 @@ def background_server(host: str = "127.0.0.1") -> Iterator[str]:
         threading.Event().wait(0.02)
         waited += 0.02
     try:
-        yield f"http://{host}:{port}/"
+        yield f"http://{f'[{host}]' if ':' in host else host}:{port}/"
     finally:
         server.should_exit = True
         thread.join(timeout=10)
