@@ -30,7 +30,10 @@ RANKS: dict[str, int] = {
     "cli": 7,
     "web": 7,
 }
-TOP = 99  # subdiv/__init__.py and __main__.py sit above everything
+TOP = 99  # subdiv/__init__.py, __main__.py and the short paths sit above everything
+# short paths the docs use (`import subdiv.shape`): each file only hands over the module
+# it names, so it may sit beside the layers
+SHORT_PATHS = {"shape": "subdiv.analysis.shape", "fractal": "subdiv.analysis.fractal"}
 
 
 def _part(module_path: Path) -> str:
@@ -39,7 +42,7 @@ def _part(module_path: Path) -> str:
 
 
 def _rank(part: str) -> int:
-    if part in ("__init__", "__main__"):
+    if part in ("__init__", "__main__", *SHORT_PATHS):
         return TOP
     if part not in RANKS:
         raise AssertionError(f"subdiv/{part} has no layer rank in tests/test_layers.py")
@@ -89,7 +92,19 @@ def test_imports_point_down(path: Path) -> None:
 
 def test_no_module_sits_flat_beside_the_layers() -> None:
     flat = sorted(p.name for p in ROOT.glob("*.py"))
-    assert flat == ["__init__.py", "__main__.py"], flat
+    assert flat == sorted(["__init__.py", "__main__.py", *(f"{n}.py" for n in SHORT_PATHS)]), flat
+
+
+@pytest.mark.parametrize("short", sorted(SHORT_PATHS))
+def test_a_short_path_is_the_module_it_names(short: str) -> None:
+    # nothing but the hand-over: the module it names, placed in sys.modules under its name
+    import importlib
+
+    path = ROOT / f"{short}.py"
+    assert _imported_parts(path) == {"analysis"}
+    assert "sys.modules[__name__] = " in path.read_text(encoding="utf-8")
+    assert importlib.import_module(f"subdiv.{short}") is importlib.import_module(
+        SHORT_PATHS[short])
 
 
 def test_the_checker_sees_an_upward_import(tmp_path: Path) -> None:

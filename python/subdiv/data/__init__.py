@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from subdiv.core.errors import PointsFileError
+from subdiv.core.lazy import lazy_exports
 
 __all__ = ["data_path", "load", "names", "split_closing_point"]
 
@@ -100,3 +101,6 @@ def load(name: str) -> tuple[np.ndarray, bool]:
     """
     rows = np.loadtxt(data_path(name), delimiter=",", skiprows=1, ndmin=2)
     return split_closing_point(rows)
+
+# submodules load on first use: `subdiv.data.<module>` works without importing it
+__getattr__, __dir__ = lazy_exports(__name__, globals(), {})

@@ -17,6 +17,8 @@ Examples
 
 from __future__ import annotations
 
+from subdiv.core.lazy import lazy_exports
+
 from .basis import LimitBasis, limit_basis
 from .decompose import Decomposition, decompose, reconstruct
 from .errors import FitDataError, FitError, IllConditionedError, TooFewPointsError
@@ -47,3 +49,6 @@ __all__ = [
     "limit_basis",
     "reconstruct",
 ]
+
+# submodules load on first use: `subdiv.fit.<module>` works without importing it
+__getattr__, __dir__ = lazy_exports(__name__, globals(), {})

@@ -25,7 +25,7 @@ from subdiv.core.lazy import lazy_exports
 _PUBLIC: dict[str, str] = {
     **dict.fromkeys(("FORMATS", "READ_FORMATS"), "formats"),
     **dict.fromkeys(("WRITE_OVERHEAD_BYTES", "column_names", "detect_format", "read_points",
-                     "render_svg", "write_points"), "points"),
+                     "read_polygon", "render_svg", "write_points"), "points"),
 }
 
 __all__ = sorted(_PUBLIC)
@@ -43,6 +43,7 @@ if TYPE_CHECKING:  # static checkers see the names the lazy loader gives
         column_names,
         detect_format,
         read_points,
+        read_polygon,
         render_svg,
         write_points,
     )

@@ -7,6 +7,7 @@ Examples
 True
 """
 
+from subdiv.core.lazy import lazy_exports
 from subdiv.plotting.curves import (
     curvature,
     legend_outside,
@@ -32,3 +33,6 @@ __all__ = [
     "plot_region",
     "plot_regularity",
 ]
+
+# submodules load on first use: `subdiv.plotting.<module>` works without importing it
+__getattr__, __dir__ = lazy_exports(__name__, globals(), {})

@@ -21,6 +21,7 @@ Examples
 
 from __future__ import annotations
 
+from subdiv.core.lazy import lazy_exports
 from subdiv.surface.errors import MeshDependencyError, MeshError, NetError
 from subdiv.surface.limit import (
     LimitSurface,
@@ -52,3 +53,6 @@ __all__ = [
     "write_mesh",
     "write_net",
 ]
+
+# submodules load on first use: `subdiv.surface.<module>` works without importing it
+__getattr__, __dir__ = lazy_exports(__name__, globals(), {})

@@ -7,3 +7,8 @@ The endpoints are documented in ``docs/web.md``.
 """
 
 from __future__ import annotations
+
+from subdiv.core.lazy import lazy_exports
+
+# submodules load on first use: `subdiv.web.<module>` works without importing it
+__getattr__, __dir__ = lazy_exports(__name__, globals(), {})
