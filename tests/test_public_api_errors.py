@@ -168,10 +168,11 @@ def _overrides(tmp: Any) -> dict[str, dict[str, Any]]:
         "subdiv.core.parse.to_text": {"expr": subdiv.parse_expression("1/2")},
         "subdiv.data.data_path": {"name": "star.csv"},
         "subdiv.io.points.read_points": {"path": str(subdiv.data_path("star.csv"))},
-        "subdiv.analysis.regularity.regularity_sweep": {"scheme": four, "parameter": "w"},
-        "subdiv.analysis.regularity.regularity_ranges": {"scheme": four, "parameter": "w",
-                                                          "points": 3},
-        "subdiv.analysis.regularity.regularity_grid": {"scheme": "tan-wang-shi-2017"},
+        "subdiv.analysis.regularity_sweep.regularity_sweep": {"scheme": four,
+                                                              "parameter": "w"},
+        "subdiv.analysis.regularity_ranges.regularity_ranges": {
+            "scheme": four, "parameter": "w", "points": 3},
+        "subdiv.analysis.regularity_sweep.regularity_grid": {"scheme": "tan-wang-shi-2017"},
         "subdiv.analysis.ranges.one_parameter_ranges": {"mask": wl_free.mask,
                                                         "parameter": "w", "grid": 5},
         "subdiv.analysis.ranges.two_parameter_regions": {
@@ -194,7 +195,7 @@ def _overrides(tmp: Any) -> dict[str, dict[str, Any]]:
         "subdiv.analysis.limit.limit_table": {"n": 4, "levels": 0},
         "subdiv.analysis.limit.basic_limit_function": {"level": 2},
         "subdiv.analysis.reproduction.reproduction_conditions": {"degree": 1},
-        "subdiv.analysis.regularity.exact_grid": {"count": 3},
+        "subdiv.analysis.regularity_sweep.exact_grid": {"count": 3},
         "subdiv.refinement.refine.estimate_bytes": {"plan": plan, "columns": 2},
         "subdiv.refinement.plan.make_plan": {"mask": chaikin, "n": 6, "levels": 1},
         "subdiv.refinement.numpy_backend.refine_closed": {

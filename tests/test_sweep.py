@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from subdiv.analysis import regularity
+from subdiv.analysis import regularity_sweep as regularity_sweep_module
 from subdiv.analysis.regularity import (
     SweepRun,
     exact_grid,
@@ -92,7 +93,7 @@ def test_a_finished_sweep_is_not_recomputed(tmp_path: Path, monkeypatch) -> None
     def boom(*args: object) -> None:
         raise AssertionError("a finished point was recomputed")
 
-    monkeypatch.setattr(regularity, "_alpha_chunk", boom)
+    monkeypatch.setattr(regularity_sweep_module, "_alpha_chunk", boom)
     again = regularity_sweep("four-point", "w", grid,
                              run=SweepRun(workers=1, results=path, resume=True))
     np.testing.assert_array_equal(first.alpha, again.alpha)
