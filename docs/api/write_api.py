@@ -1,0 +1,144 @@
+"""Write the API reference pages (``docs/api/generated``) from :mod:`public`.
+
+One page per public module: its docstring, an autosummary table of the names documented
+there, links to the names it re-exports, and its submodules. One page per public name,
+under its canonical path, rendered by autodoc and numpydoc (signature, parameters, returns,
+raises, examples). Constants get their attribute docstring (the string literal after the
+assignment) from the module that defines them. ``docs/conf.py`` calls
+:func:`write_api_pages` before Sphinx reads the sources; the folder is rebuilt each time.
+"""
+
+from __future__ import annotations
+
+import importlib
+import pkgutil
+import shutil
+import sys
+from pathlib import Path
+from typing import Any
+
+from public import Entry, Module, collect
+from subdiv_docs import plain_text_docstring
+
+DIRECTIVE = {"function": "autofunction", "class": "autoclass", "exception": "autoexception"}
+MAX_VALUE_CHARS = 300
+
+
+def module_page(name: str) -> str:
+    """File stem of a module's page (object pages use the bare dotted name, and a module
+    may share its name with a function: ``subdiv.fit.interpolate``)."""
+    return f"module.{name}"
+
+
+def _title(text: str, char: str = "=") -> str:
+    return f"{text}\n{char * len(text)}\n"
+
+
+def attribute_doc(entry: Entry) -> str:
+    """The attribute docstring of a public constant, from the module that defines it."""
+    from sphinx.pycode import ModuleAnalyzer
+
+    local = entry.name.rsplit(".", 1)[1]
+    import subdiv
+
+    candidates = list(entry.exported_by)
+    for info in pkgutil.walk_packages(subdiv.__path__, prefix="subdiv."):
+        candidates.append(info.name)
+    for module_name in candidates:
+        module = sys.modules.get(module_name)
+        if module is None or getattr(module, local, None) is not entry.obj:
+            continue
+        try:
+            docs = ModuleAnalyzer.for_module(module_name).find_attr_docs()
+        except Exception:  # no source (a compiled module)
+            continue
+        lines = docs.get(("", local))
+        if lines:
+            return "\n".join(lines).strip()
+    return ""
+
+
+def _value_text(obj: Any) -> str:
+    text = repr(obj)
+    if len(text) > MAX_VALUE_CHARS:
+        text = f"<{type(obj).__name__} of {len(obj)} items>" if hasattr(obj, "__len__") \
+            else text[:MAX_VALUE_CHARS] + " ..."
+    return text.replace("\n", " ")
+
+
+def object_page(entry: Entry) -> str:
+    """The reST of one public name's page."""
+    module, local = entry.name.rsplit(".", 1)
+    out = [_title(entry.name), f".. currentmodule:: {module}\n"]
+    if entry.kind == "data":
+        doc_lines = attribute_doc(entry).splitlines()
+        plain_text_docstring(doc_lines)
+        doc = "\n".join(doc_lines)
+        out.append(f".. py:data:: {local}\n   :value: {_value_text(entry.obj)}\n")
+        if doc:
+            out.append("\n".join("   " + line if line else "" for line in doc.splitlines()))
+            out.append("")
+    else:
+        out.append(f".. {DIRECTIVE[entry.kind]}:: {local}")
+        if entry.kind in ("class", "exception"):
+            out.append("   :members:\n   :show-inheritance:")
+        out.append("")
+    others = [m for m in entry.exported_by if m != module]
+    if others:
+        links = ", ".join(f":doc:`{m} <{module_page(m)}>`" for m in others)
+        out.append(f"Also exported by {links}.\n")
+    return "\n".join(out) + "\n"
+
+
+def module_text(page: Module, entries: dict[str, Entry], pages: set[str]) -> str:
+    """The reST of one public module's page."""
+    out = [_title(page.name)]
+    index = "" if page.name not in entries else "   :no-index:\n"
+    out.append(f".. automodule:: {page.name}\n   :no-members:\n{index}")
+    out.append(f".. currentmodule:: {page.name}\n")
+    if page.own:
+        out.append(_title("Documented here", "-"))
+        out.append(".. autosummary::\n   :nosignatures:\n")
+        out.extend(f"   {name.rsplit('.', 1)[1]}" for name in page.own)
+        out.append("\n.. toctree::\n   :hidden:\n")
+        out.extend(f"   {name}" for name in page.own)
+        out.append("")
+    if page.links:
+        out.append(_title("Also exported here", "-"))
+        out.append("Names defined elsewhere that this module exports too:\n")
+        for local, canonical in page.links:
+            out.append(f"* :doc:`{local} <{canonical}>` (documented as ``{canonical}``)")
+        out.append("")
+    subs = [m for m in page.modules if module_page(m) in pages]
+    if subs:
+        out.append(_title("Modules", "-"))
+        for sub in subs:
+            first = (sys.modules[sub].__doc__ or "").strip().split("\n\n")[0]
+            first = " ".join(first.split())
+            out.append(f"* :doc:`{sub} <{module_page(sub)}>`: {first}")
+        out.append("")
+    return "\n".join(out) + "\n"
+
+
+def write_api_pages(folder: Path) -> tuple[dict[str, Module], dict[str, Entry]]:
+    """Write every page into ``folder`` (emptied first) and ``folder/toc.inc``, the
+    toctree of the module pages that ``docs/api/index.rst`` includes."""
+    modules, entries = collect()
+    if folder.exists():
+        shutil.rmtree(folder)
+    folder.mkdir(parents=True)
+    pages = {module_page(m) for m in modules}
+    for page in modules.values():
+        (folder / f"{module_page(page.name)}.rst").write_text(
+            module_text(page, entries, pages), encoding="utf-8")
+    for entry in entries.values():
+        (folder / f"{entry.name}.rst").write_text(object_page(entry), encoding="utf-8")
+    toc = [".. toctree::", "   :maxdepth: 1", ""]
+    toc += [f"   generated/{module_page(m)}" for m in modules]
+    (folder / "toc.inc").write_text("\n".join(toc) + "\n", encoding="utf-8")
+    return modules, entries
+
+
+if __name__ == "__main__":  # pragma: no cover
+    importlib.import_module("subdiv")
+    write_api_pages(Path(__file__).resolve().parent / "generated")
