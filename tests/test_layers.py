@@ -21,6 +21,7 @@ RANKS: dict[str, int] = {
     "core": 0,
     "_kernel": -1,  # the compiled extension: below everything, imports nothing of ours
     "data": 1,
+    "checker": 1,  # the certificate checker: core only, never the analysis it checks
     "refinement": 2,
     "analysis": 3,
     "fit": 4,
@@ -88,6 +89,12 @@ def test_imports_point_down(path: Path) -> None:
         assert _rank(target) < rank, (
             f"{path.relative_to(ROOT)} ({own}, rank {rank}) imports subdiv.{target} "
             f"(rank {_rank(target)}): imports must point down")
+
+
+def test_the_certificate_checker_imports_nothing_but_core() -> None:
+    # independence: a bug in subdiv.analysis must not be able to hide in the check
+    for path in sorted((ROOT / "checker").rglob("*.py")):
+        assert _imported_parts(path) <= {"checker", "core"}, path
 
 
 def test_no_module_sits_flat_beside_the_layers() -> None:

@@ -332,6 +332,15 @@ class _SymmetricHull:
             return float("inf")
         return float(self._highs.getInfo().objective_function_value)
 
+    def solve(self, x: np.ndarray) -> tuple[float, np.ndarray]:
+        """The Minkowski norm of x and the coefficients ``l+ - l-`` of the vertices that
+        attain it (``inf`` and an empty array when x is outside the span)."""
+        value = self.norm(x)
+        if not math.isfinite(value):
+            return value, np.empty(0)
+        cols = np.asarray(self._highs.getSolution().col_value, dtype=float)
+        return value, cols[0::2] - cols[1::2]
+
 
 _HIGHS_READY = threading.Lock()
 _highs_banner_shown = False
