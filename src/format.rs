@@ -38,30 +38,41 @@ pub fn push_shortest(out: &mut Vec<u8>, buffer: &mut ryu::Buffer, x: f64) {
     }
     let digits = dec.digits;
     if (-4..16).contains(&exp) {
-        if exp >= 0 {
-            let int_len = exp as usize + 1;
-            if digits.len() <= int_len {
-                out.extend_from_slice(digits);
-                out.resize(out.len() + int_len - digits.len(), b'0');
-                out.extend_from_slice(b".0");
-            } else {
-                out.extend_from_slice(&digits[..int_len]);
-                out.push(b'.');
-                out.extend_from_slice(&digits[int_len..]);
-            }
-        } else {
-            out.extend_from_slice(b"0.");
-            out.resize(out.len() + (-exp - 1) as usize, b'0');
+        push_fixed(out, digits, exp, b".0");
+    } else {
+        push_scientific(out, digits, exp);
+    }
+}
+
+/// Significant `digits` with decimal exponent `exp` in fixed notation; `whole` follows an
+/// integer (`".0"` for repr, nothing for `%g`).
+fn push_fixed(out: &mut Vec<u8>, digits: &[u8], exp: i32, whole: &[u8]) {
+    if exp >= 0 {
+        let int_len = exp as usize + 1;
+        if digits.len() <= int_len {
             out.extend_from_slice(digits);
+            out.resize(out.len() + int_len - digits.len(), b'0');
+            out.extend_from_slice(whole);
+        } else {
+            out.extend_from_slice(&digits[..int_len]);
+            out.push(b'.');
+            out.extend_from_slice(&digits[int_len..]);
         }
     } else {
-        out.push(digits[0]);
-        if digits.len() > 1 {
-            out.push(b'.');
-            out.extend_from_slice(&digits[1..]);
-        }
-        push_exponent(out, exp);
+        out.extend_from_slice(b"0.");
+        out.resize(out.len() + (-exp - 1) as usize, b'0');
+        out.extend_from_slice(digits);
     }
+}
+
+/// Significant `digits` with decimal exponent `exp` as `d.ddde+XX`.
+fn push_scientific(out: &mut Vec<u8>, digits: &[u8], exp: i32) {
+    out.push(digits[0]);
+    if digits.len() > 1 {
+        out.push(b'.');
+        out.extend_from_slice(&digits[1..]);
+    }
+    push_exponent(out, exp);
 }
 
 /// `e+XX` / `e-XX` with at least two exponent digits, as C and Python print it.
@@ -176,26 +187,9 @@ pub fn push_general(out: &mut Vec<u8>, scratch: &mut Vec<u8>, x: f64, precision:
         out.push(b'-');
     }
     if exp < -4 || exp >= precision as i32 {
-        out.push(digits[0]);
-        if digits.len() > 1 {
-            out.push(b'.');
-            out.extend_from_slice(&digits[1..]);
-        }
-        push_exponent(out, exp);
-    } else if exp >= 0 {
-        let int_len = exp as usize + 1;
-        if digits.len() <= int_len {
-            out.extend_from_slice(digits);
-            out.resize(out.len() + int_len - digits.len(), b'0');
-        } else {
-            out.extend_from_slice(&digits[..int_len]);
-            out.push(b'.');
-            out.extend_from_slice(&digits[int_len..]);
-        }
+        push_scientific(out, digits, exp);
     } else {
-        out.extend_from_slice(b"0.");
-        out.resize(out.len() + (-exp - 1) as usize, b'0');
-        out.extend_from_slice(digits);
+        push_fixed(out, digits, exp, b"");
     }
 }
 

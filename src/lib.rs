@@ -1,13 +1,20 @@
 //! `subdiv._kernel`: refinement kernels for stationary subdivision curves.
 //!
-//! The numeric code lives in [`refine`] (pure Rust, no Python dependency);
-//! the `python` feature adds thin PyO3 wrappers.
+//! The numeric code is pure Rust, no Python dependency: [`stencil`] applies one level of
+//! a rule to the rows of a buffer (the core every path computes through), [`axis`] plans
+//! one direction's levels and boundaries, [`fused`] refines batches of curves with all
+//! levels per cache-sized block, [`csr`] applies explicit stencil tables, and [`refine`]
+//! holds the masks, plans, errors and the per-level reference paths. The `python` feature
+//! adds thin PyO3 wrappers.
 
+pub mod axis;
+pub mod csr;
 pub mod format;
 pub mod fused;
 pub mod refine;
+pub mod stencil;
 #[cfg(test)]
-mod test_rng;
+mod test_util;
 
 #[cfg(feature = "python")]
 mod python {
@@ -257,6 +264,28 @@ mod python {
     }
 
     impl FusedArgs {
+        #[allow(clippy::too_many_arguments)]
+        fn new(
+            coeffs: &PyReadonlyArray1<'_, f64>,
+            start: i64,
+            arity: i64,
+            levels: i64,
+            plan: &PyReadonlyArray2<'_, i64>,
+            ghost_mode: i64,
+            closed: bool,
+        ) -> PyResult<Self> {
+            let cv = coeffs.as_array();
+            Ok(FusedArgs {
+                coeffs: c_data1(&cv).into_owned(),
+                start,
+                arity,
+                levels,
+                rows: if closed { Vec::new() } else { plan_rows(plan)? },
+                ghost_mode,
+                closed,
+            })
+        }
+
         fn build<T: Real>(&self, n: usize, d: usize) -> refine::Result<Fused<T>> {
             let a = self;
             if a.closed {
@@ -267,17 +296,13 @@ mod python {
         }
     }
 
-    /// The kernel's workspace for `b` curves, refused when over `budget` bytes.
-    fn check_workspace<T: Real>(
-        f: &Fused<T>,
-        b: usize,
-        threads: usize,
-        budget: Option<u64>,
-    ) -> refine::Result<()> {
+    /// The kernel's workspace (`need` bytes, `None`: beyond the address space), refused
+    /// when over `budget` bytes.
+    fn check_workspace(need: Option<usize>, budget: Option<u64>) -> refine::Result<()> {
         let Some(budget) = budget else {
             return Ok(());
         };
-        match f.workspace_bytes(b, threads) {
+        match need {
             Some(need) if need as u64 <= budget => Ok(()),
             need => Err(RustError::budget(format!(
                 "the refinement kernel needs {} of working tables and buffers, over the \
@@ -310,20 +335,7 @@ mod python {
     ) -> PyResult<()> {
         guard(|| {
             let f64s = check_3d(points, out)?;
-            let cv = coeffs.as_array();
-            let args = FusedArgs {
-                coeffs: c_data1(&cv).into_owned(),
-                start,
-                arity,
-                levels,
-                rows: if closed {
-                    Vec::new()
-                } else {
-                    plan_rows(&plan)?
-                },
-                ghost_mode,
-                closed,
-            };
+            let args = FusedArgs::new(&coeffs, start, arity, levels, &plan, ghost_mode, closed)?;
             fn go<T: Real>(
                 n: usize,
                 p: &[T],
@@ -334,7 +346,8 @@ mod python {
                 budget: Option<u64>,
             ) -> refine::Result<()> {
                 let f = args.build::<T>(n, d)?;
-                check_workspace(&f, p.len() / (n * d).max(1), threads, budget)?;
+                let b = p.len() / (n * d).max(1);
+                check_workspace(f.workspace_bytes(b, threads), budget)?;
                 f.run(p, o, threads)
             }
             if f64s {
@@ -368,20 +381,7 @@ mod python {
         itemsize: usize,
     ) -> PyResult<Option<usize>> {
         guard(|| {
-            let cv = coeffs.as_array();
-            let args = FusedArgs {
-                coeffs: c_data1(&cv).into_owned(),
-                start,
-                arity,
-                levels,
-                rows: if closed {
-                    Vec::new()
-                } else {
-                    plan_rows(&plan)?
-                },
-                ghost_mode,
-                closed,
-            };
+            let args = FusedArgs::new(&coeffs, start, arity, levels, &plan, ghost_mode, closed)?;
             let need = match itemsize {
                 8 => args
                     .build::<f64>(n, d)

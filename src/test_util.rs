@@ -1,4 +1,5 @@
-//! A tiny deterministic PRNG (xorshift64*) shared by the kernels' unit tests.
+//! Helpers shared by the kernels' unit tests: a tiny deterministic PRNG (xorshift64*) and
+//! tolerant comparisons.
 
 /// Deterministic random numbers for tests: same seed, same sequence.
 pub struct Rng(pub u64);
@@ -32,5 +33,20 @@ impl Rng {
     /// `len` uniform floats in `[-1, 1)`.
     pub fn vec(&mut self, len: usize) -> Vec<f64> {
         (0..len).map(|_| self.float()).collect()
+    }
+}
+
+/// `a` and `b` agree to `1e-12` of the largest magnitude of `b` (at least 1).
+pub fn close(a: &[f64], b: &[f64]) -> bool {
+    let scale = b.iter().fold(1.0f64, |s, x| s.max(x.abs()));
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-12 * scale)
+}
+
+/// [`close`], as an assertion naming the first pair that differs.
+pub fn assert_close(a: &[f64], b: &[f64]) {
+    assert_eq!(a.len(), b.len());
+    let scale = b.iter().fold(1.0f64, |s, x| s.max(x.abs()));
+    for (x, y) in a.iter().zip(b) {
+        assert!((x - y).abs() <= 1e-12 * scale, "{x} vs {y}");
     }
 }
