@@ -24,7 +24,8 @@ from typing import Any
 
 import numpy as np
 
-from subdiv.analysis import jsr, regularity
+from subdiv.analysis import jsr
+from subdiv.analysis import regularity_sweep as sweep_module
 from subdiv.analysis.regularity import (
     exact_grid,
     hoelder_regularity,
@@ -55,14 +56,14 @@ class _LinprogHull:
 
 def _cold_chunk(mask: Any, names: Any, budget: Any, points: list[Any]) -> list[Any]:
     """The previous sweep: every point starts from scratch (no warm start)."""
-    return [list(regularity._alpha_point(mask, dict(zip(names, p, strict=True)), budget))
+    return [list(sweep_module._alpha_point(mask, dict(zip(names, p, strict=True)), budget))
             for p in points]
 
 
 @contextlib.contextmanager
 def previous_implementation() -> Iterator[None]:
     """Swap the LP, the basis update and the warm start back to the previous code."""
-    saved = (jsr._SymmetricHull, jsr._extend_basis, regularity._alpha_chunk)
+    saved = (jsr._SymmetricHull, jsr._extend_basis, sweep_module._alpha_chunk)
     vertices: list[np.ndarray] = []
 
     class Hull(_LinprogHull):
@@ -81,11 +82,11 @@ def previous_implementation() -> Iterator[None]:
         return q[:, :rank]
 
     jsr._SymmetricHull, jsr._extend_basis = Hull, qr_basis  # type: ignore[misc]
-    regularity._alpha_chunk = _cold_chunk  # type: ignore[assignment]
+    sweep_module._alpha_chunk = _cold_chunk  # type: ignore[assignment]
     try:
         yield
     finally:
-        jsr._SymmetricHull, jsr._extend_basis, regularity._alpha_chunk = saved
+        jsr._SymmetricHull, jsr._extend_basis, sweep_module._alpha_chunk = saved
 
 
 def _time(func: Any) -> tuple[float, Any]:

@@ -15,9 +15,10 @@ def test_regularity_benchmark_smoke() -> None:
                          text=True, timeout=120, check=True).stdout
     assert re.search(r"single point: wang-li-2018.*alpha = [\d.]+", out)
     assert re.search(r"single point: [\d.]+ ms", out)
-    # grid -1, -0.125, 0.75, 1.625, 2.5: only t = 2.5 is beyond the sweep budget's polytope
+    # grid -1, -0.125, 0.75, 1.625, 2.5: "exact" is a closed form the checker confirmed
+    # (issue 22), which one of the five has; the others are certified bounds or estimates
     assert re.search(r"sweep: 5 points of wang-li-2018 over t in \[-1, 2.5\] on 1 worker\(s\): "
-                     r"[\d.]+ s \(4 exact, 1 with bounds only\)", out), out
+                     r"[\d.]+ s \(1 exact, 4 with bounds only\)", out), out
 
 
 def test_sweep_scale_benchmark_smoke() -> None:

@@ -282,7 +282,7 @@ def test_fig3_states_the_proven_dimension_bound_beside_the_estimate() -> None:
     est = float(re.search(r"box-counting est\. ([0-9.]+)", title).group(1))
     bound = float(re.search(r"1/\\alpha\$ = ([0-9.]+)", title).group(1))
     alpha = subdiv.hoelder_regularity(subdiv.scheme("wang-li-2018", t="-1"))
-    assert alpha.exact and abs(bound - 1 / alpha.lower) < 5e-4
+    assert alpha.certified and abs(bound - 1 / alpha.lower) < 5e-4
     assert est > bound  # why the bound is shown
     assert "1/\\alpha" not in fig.axes[1].get_title()  # at t = 2.35 the bound exceeds 2
 

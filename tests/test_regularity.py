@@ -62,7 +62,10 @@ def test_daubechies_sqrt3_mask() -> None:
     s3 = sympy.sqrt(3)
     d4 = Mask([(1 + s3) / 4, (3 + s3) / 4, (3 - s3) / 4, (1 - s3) / 4])
     r = hoelder_regularity(d4)
-    assert r.exact
+    # the floating-point polytope closes the gap, but the mask is irrational: no
+    # certificate, so neither certified nor exact (issue 22)
+    assert r.tight and not r.certified and not r.exact
+    assert "rational" in r.certificate_note and "not certified" in str(r)
     assert r.alpha == pytest.approx(2 - math.log2(1 + math.sqrt(3)), abs=1e-12)
     assert r.order == 2
 
@@ -296,4 +299,4 @@ def test_float_sum_rules_rounded_are_not_labelled_exact() -> None:
     # Chaikin with 3e-13 added to one coefficient: the sum rules hold only to 3e-13
     r = hoelder_regularity(Mask([0.25, 0.75, 0.75, 0.25 + 3e-13], start=-1))
     assert not r.exact and "rounded to a mask with the sum rules" in r.message
-    assert "bounds, not exact" in str(r)
+    assert "not certified" in str(r) and not r.certified

@@ -50,6 +50,7 @@ _PUBLIC: dict[str, tuple[str, str | None]] = {
     "regularity_ranges": ("subdiv.analysis.regularity", "regularity_ranges"),
     "regularity_sweep": ("subdiv.analysis.regularity", "regularity_sweep"),
     "reproduction_report": ("subdiv.analysis.reproduction", "reproduction_report"),
+    "verify": ("subdiv.checker", "verify"),
 }
 for _name in ("parse_assignment", "parse_expression", "parse_mask", "parse_rules"):
     _PUBLIC[_name] = ("subdiv.core.parse", _name)
@@ -88,6 +89,7 @@ if TYPE_CHECKING:  # static checkers see the names the lazy loader gives
         regularity_sweep,
     )
     from subdiv.analysis.reproduction import reproduction_report
+    from subdiv.checker import verify
     from subdiv.core.catalog import entries as catalogue_entries
     from subdiv.core.catalog import names as scheme_names
     from subdiv.core.catalog import scheme

@@ -165,8 +165,8 @@ def test_true_ck_interval_ends(k: int, end: str, inward: int) -> None:
     e, d = R(end), R(1, 1000) * inward
     inside = hoelder_regularity(MASK.subs(t=e + d), budget)
     outside = hoelder_regularity(MASK.subs(t=e - d), budget)
-    assert inside.exact and outside.exact
-    assert inside.lower > k > outside.upper
+    assert inside.certified and outside.certified  # checked by subdiv.checker
+    assert inside.alpha_bounds[0] > k > outside.alpha_bounds[1]
 
 
 @pytest.mark.parametrize(("n", "ends"), [(0, ("-1.18772", "1.97624")),

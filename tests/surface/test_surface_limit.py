@@ -114,7 +114,8 @@ def test_surface_regularity_is_the_minimum_of_the_directions() -> None:
     alphas = {t: subdiv.hoelder_regularity(s).alpha for t, s in wl.items()}
     r = surface_regularity((wl["1/2"], wl["-1"]))
     assert r.alpha == min(alphas["1/2"], alphas["-1"]) == alphas["-1"]
-    assert r.limiting == "v" and r.smoothness == 0 and r.exact
+    # alpha(-1) is certified to 1e-8 but has no closed form: not exact (issue 22)
+    assert r.limiting == "v" and r.smoothness == 0 and not r.exact
     same = surface_regularity(wl["0"])
     assert same.alpha == alphas["0"] == 2.0 and same.smoothness == 1 and same.limiting == "both"
     assert surface_regularity(("chaikin", wl["1/2"])).to_dict()["limiting"] == "u"
@@ -127,6 +128,7 @@ def test_the_wang_li_table_of_docs_surface_md() -> None:
     table = {"0": (2.0, 1), "1/2": (4.0, 3), "1": (4.0, 3), "-1": (0.7208, 0)}
     for t, (alpha, smooth) in table.items():
         r = surface_regularity(subdiv.scheme("wang-li-2018", t=t))
-        assert r.exact and round(r.alpha, 4) == alpha and r.smoothness == smooth, t
+        assert r.exact == (t != "-1") and round(r.alpha, 4) == alpha, t  # -1: no closed form
+        assert r.smoothness == smooth, t
     mixed = surface_regularity((subdiv.scheme("wang-li-2018", t="1/2"), "chaikin"))
     assert (mixed.alpha, mixed.exact, mixed.smoothness, mixed.limiting) == (2.0, True, 1, "v")

@@ -322,8 +322,13 @@ def _polytope(mats: list[list[list[Fraction]]], start: list[Fraction], mu: Fract
                     continue
             if value <= 1 - slack:
                 support = np.flatnonzero(np.abs(coeffs) > 1e-14 * max(1.0, value))
-                basis = np.column_stack([floats[j] for j in support])
-                refined = np.linalg.lstsq(basis, wf, rcond=None)[0]
+                refined = coeffs[support]
+                if 0 < len(support) <= k:  # a basic solution: remove the LP's round-off,
+                    # unless the vertices are so nearly parallel that it costs more
+                    basis = np.column_stack([floats[j] for j in support])
+                    again = np.linalg.lstsq(basis, wf, rcond=None)[0]
+                    if np.sum(np.abs(again)) <= np.sum(np.abs(refined)) + 1e-13:
+                        refined = again
                 images[e][i] = [[int(j), _text(_short(c * fmu))]
                                 for j, c in zip(support, refined, strict=True) if c != 0]
                 continue
@@ -343,13 +348,15 @@ def _polytope(mats: list[list[list[Fraction]]], start: list[Fraction], mu: Fract
             floats.append(np.array([float(x) for x in new]))
             hull.add(floats[-1])
         i += 1
-    chosen: list[int] = []
-    for j in range(len(floats)):
-        trial = np.column_stack([floats[c] for c in [*chosen, j]])
-        if np.linalg.matrix_rank(trial, tol=1e-9 * max(1.0, np.abs(trial).max())) > len(chosen):
-            chosen.append(j)
-        if len(chosen) == k:
-            break
+    # the basis bounds the rounding residual by |B^-1 r|_1: take well-conditioned vertices
+    # (the first k pivots of a column-pivoted QR)
+    from scipy.linalg import qr
+
+    stack = np.column_stack(floats)
+    _, r_factor, piv = qr(stack, mode="economic", pivoting=True)
+    diag = np.abs(np.diag(r_factor))
+    rank = int(np.sum(diag > 1e-9 * max(1.0, float(diag[0]) if diag.size else 1.0)))
+    chosen = [int(j) for j in piv[:rank]][:k]
     if len(chosen) < k:
         raise _FailedError(f"span {len(chosen)}")
     return verts, [[images[e][j] for j in range(len(verts))] for e in range(m)], chosen

@@ -67,7 +67,7 @@ import numpy as np
 
 from subdiv.analysis.errors import AnalysisError
 from subdiv.analysis.jsr import JSRBudget, JSRResult, check_budget, joint_spectral_radius
-from subdiv.core._checks import check_int
+from subdiv.core._checks import check_bool, check_int
 from subdiv.core.convert import as_mask, label_of
 from subdiv.core.display import Display, Table
 from subdiv.core.mask import Mask
@@ -250,9 +250,10 @@ class Regularity(Display):
     alpha : float or None
         Best estimate ``-log_m`` of the JSR lower bound (None without sum rules).
     lower, upper : float or None
-        Certified bounds ``lower <= alpha <= upper``.
-    exact : bool
-        True when the JSR gap closed to ``tol`` (polytope certificate or trivial case).
+        Floating-point bounds ``lower <= alpha <= upper`` of :mod:`.jsr` (estimates: the
+        search and the polytope are computed in floating point).
+    tight : bool
+        True when those floating-point bounds closed to ``budget.tol``.
     order : int
         N, the order of the difference scheme used.
     convergent : bool or None
@@ -262,6 +263,9 @@ class Regularity(Display):
         The underlying joint-spectral-radius bounds.
     message : str
         ``"C^k"``-style verdict or ``"no continuous limit"`` with the reason.
+    certificate : dict or None
+        The certificate (docs/certificates.md) that :func:`subdiv.checker.verify`
+        verified; None when none was found (``certificate_note`` says why).
     """
 
     label: str
@@ -269,20 +273,46 @@ class Regularity(Display):
     alpha: float | None
     lower: float | None
     upper: float | None
-    exact: bool
+    tight: bool
     order: int
     convergent: bool | None
     jsr: JSRResult | None
     message: str
     difference_mask: tuple[str, ...] = field(default=())
+    certificate: dict[str, Any] | None = field(default=None, compare=False)
+    certificate_note: str = ""
+
+    @property
+    def certified(self) -> bool:
+        """True when the independent checker verified the certificate of the bounds."""
+        return self.certificate is not None
+
+    @property
+    def alpha_bounds(self) -> tuple[float, float] | None:
+        """Rigorous bounds (rounded outward) when certified, else None."""
+        if self.certificate is None:
+            return None
+        lo, hi = self.certificate["alpha_bounds"]
+        return float(lo), float(hi)
+
+    @property
+    def alpha_exact(self) -> str | None:
+        """alpha in closed form (``"4 - log2(34/19)"``) when the checker verified it."""
+        return self.certificate.get("alpha_exact") if self.certificate else None
+
+    @property
+    def exact(self) -> bool:
+        """True only when alpha has a verified closed form (:attr:`alpha_exact`)."""
+        return self.alpha_exact is not None
 
     @property
     def smoothness(self) -> int | None:
         """Largest k with ``alpha > k`` certified (``lower > k``); None when not C^0."""
-        if self.lower is None or self.lower <= 0:
+        lower = self.alpha_bounds[0] if self.certified else self.lower
+        if lower is None or lower <= 0:
             return None
-        k = math.ceil(self.lower) - 1
-        return k if math.isfinite(self.lower) else None
+        k = math.ceil(lower) - 1
+        return k if math.isfinite(lower) else None
 
     @property
     def product(self) -> tuple[int, ...]:
@@ -290,31 +320,43 @@ class Regularity(Display):
         return self.jsr.product if self.jsr else ()
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form."""
+        """JSON-ready form: ``alpha_bounds`` are rigorous when ``certified``, else the
+        floating-point estimates; ``exact`` only with a closed form (``alpha_exact``)."""
+        bounds = self.alpha_bounds or (_finite(self.lower), _finite(self.upper))
         return {"scheme": self.label, "arity": self.arity, "alpha": _finite(self.alpha),
+                "certified": self.certified, "alpha_bounds": list(bounds),
+                "alpha_exact": self.alpha_exact, "exact": self.exact,
+                "certificate_note": self.certificate_note or None,
                 "alpha_lower": _finite(self.lower), "alpha_upper": _finite(self.upper),
-                "exact": self.exact, "difference_order": self.order,
+                "difference_order": self.order,
                 "difference_mask": list(self.difference_mask),
                 "convergent": self.convergent, "smoothness": self.smoothness,
                 "spectrum_maximising_product": list(self.product),
                 "verdict": self.message,
                 "jsr": self.jsr.to_dict() if self.jsr else None}
 
+    def _how(self) -> str:
+        if self.alpha_exact is not None:
+            return f"certified, alpha = {self.alpha_exact} exactly"
+        if self.certified:
+            return "certified bounds, checked by subdiv.checker"
+        return f"floating-point estimates, not certified: {self.certificate_note}"
+
     def __str__(self) -> str:
         if self.alpha is None:
             return f"{self.label}: {self.message}"
-        how = "exact (polytope certificate)" if self.exact else "bounds, not exact"
-        if self.jsr is not None and self.jsr.method == "trivial":
-            how = "exact"
+        lo, hi = self.alpha_bounds or (self.lower, self.upper)
         prod = "".join(str(d) for d in self.product)
-        return (f"{self.label}: alpha = {self.alpha:.10g} in [{self.lower:.10g}, "
-                f"{self.upper:.10g}] ({how}); {self.message}; difference order {self.order}"
+        return (f"{self.label}: alpha = {self.alpha:.10g} in [{lo:.10g}, {hi:.10g}] "
+                f"({self._how()}); {self.message}; difference order {self.order}"
                 f"; spectrum-maximising product T_{prod}")
 
     def _display_summary(self) -> str:
         if self.alpha is None or self.lower is None or self.upper is None:
             return f"{self.label}: {self.message}"
-        how = "exact" if self.exact else f"in [{self.lower:.6g}, {self.upper:.6g}]"
+        lo, hi = self.alpha_bounds or (self.lower, self.upper)
+        how = ("exact" if self.alpha_exact else
+               f"in [{lo:.6g}, {hi:.6g}] {'certified' if self.certified else 'estimated'}")
         return f"{self.label}: alpha={self.alpha:.6g} {how}, {self.message}"
 
     def _display_title(self) -> str:
@@ -323,9 +365,11 @@ class Regularity(Display):
     def _display_table(self) -> Table | None:
         if self.alpha is None:
             return None
+        lo, hi = self.alpha_bounds or (self.lower, self.upper)
         return Table([("alpha", f"{self.alpha:.10g}"),
-                      ("bounds", f"[{self.lower:.10g}, {self.upper:.10g}]"),
-                      ("exact", self.exact), ("certified by", self.jsr and self.jsr.method),
+                      ("bounds", f"[{lo:.10g}, {hi:.10g}]"),
+                      ("certified", self.certified), ("exact", self.alpha_exact or "no"),
+                      ("how", self._how()),
                       ("verdict", self.message), ("difference order", self.order),
                       ("spectrum-maximising product", "T_" + "".join(map(str, self.product)))])
 
@@ -341,7 +385,8 @@ def _log(x: float, m: int) -> float:
 
 
 def hoelder_regularity(scheme: Scheme | Mask | str, budget: JSRBudget | None = None,
-                       hint: tuple[int, ...] | None = None) -> Regularity:
+                       hint: tuple[int, ...] | None = None, certify: bool = True
+                       ) -> Regularity:
     """The critical Hoelder exponent alpha of a bound scheme, with certified bounds.
 
     Parameters
@@ -353,6 +398,9 @@ def hoelder_regularity(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
     hint : tuple of int, optional
         A product to try first (see :func:`.jsr.joint_spectral_radius`); sweeps pass the
         one found at the neighbouring parameter value.
+    certify : bool
+        Make a certificate of the bounds and have :func:`subdiv.checker.verify` check it
+        (default True); only then are the bounds labelled certified.
 
     Returns
     -------
@@ -371,11 +419,12 @@ def hoelder_regularity(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
     label = label_of(scheme)
     mask = as_mask(scheme)
     budget = check_budget(budget)
+    certify = check_bool(certify, "certify", AnalysisError)
     m = mask.arity
     sums = mask.submask_sums()
     if not all(abs(float(s) - 1) < 1e-12 for s in sums):
         sums_text = ", ".join(to_text(s) for s in sums)
-        return Regularity(label, m, None, None, None, True, 0, False, None,
+        return Regularity(label, m, None, None, None, False, 0, False, None,
                           f"{NO_LIMIT}: the sub-mask sums {sums_text} are not all 1")
     float_note, rounded = "", False
     if mask.is_exact:
@@ -406,8 +455,18 @@ def hoelder_regularity(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
         msg = "continuity undecided: the bounds straddle alpha = 0"
     dm = tuple(to_text(c) for c in exact_b.coefficients) if exact_b is not None else \
         tuple(repr(float(c)) for c in b)
+    cert, note = None, "the mask is not exact (a certificate needs rational coefficients)"
+    if rounded:
+        note = "the mask was rounded to satisfy the sum rules"
+    elif exact_b is not None and certify:
+        from subdiv.analysis.certificates import hoelder_certificate
+
+        found = hoelder_certificate(mask, res, budget, label)
+        cert, note = found.certificate, found.reason
+    elif exact_b is not None:
+        note = "certification was not asked for"
     return Regularity(label, m, alpha, lower, upper, res.exact and not rounded, n, conv, res,
-                      msg + float_note, dm)
+                      msg + float_note, dm, cert, "" if cert is not None else note)
 
 
 if TYPE_CHECKING:  # static checkers see the names loaded on first use

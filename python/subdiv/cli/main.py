@@ -389,6 +389,7 @@ from subdiv.cli.regularity import register as _register_regularity  # noqa: E402
 from subdiv.cli.serve import register as _register_serve  # noqa: E402
 from subdiv.cli.shape import register as _register_shape  # noqa: E402
 from subdiv.cli.surface import register as _register_surface  # noqa: E402
+from subdiv.cli.verify import register as _register_verify  # noqa: E402
 
 _register_plot(main)
 _register_shape(main)
@@ -397,6 +398,7 @@ _register_surface(main)
 _register_fit(main)
 _register_serve(main)
 _register_data(main)
+_register_verify(main)
 
 if __name__ == "__main__":  # pragma: no cover
     main()

@@ -33,7 +33,7 @@ if TYPE_CHECKING:
 
 # numpy, sympy and subdiv.analysis are imported inside the commands (fast `subdiv --help`).
 
-__all__ = ["parse_grid", "register", "regularity_summary"]
+__all__ = ["parse_grid", "register", "regularity_summary", "write_certificate"]
 
 
 MAX_ORDER = 64
@@ -95,11 +95,27 @@ def regularity_summary(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
     else:
         reg = hoelder_regularity(scheme, budget)
         out.update({"alpha": _finite(reg.alpha), "alpha_lower": _finite(reg.lower),
-                    "alpha_upper": _finite(reg.upper), "alpha_exact": reg.exact,
+                    "alpha_upper": _finite(reg.upper), "certified": reg.certified,
+                    "alpha_bounds": list(reg.alpha_bounds or (_finite(reg.lower),
+                                                              _finite(reg.upper))),
+                    "alpha_exact": reg.alpha_exact, "exact": reg.exact,
                     "verdict": reg.message,
                     "spectrum_maximising_product": list(reg.product)})
     out["reproduction"] = reproduction_report(scheme).to_dict()
     return out
+
+
+def write_certificate(path: str, reg: Any) -> None:
+    """Write ``reg``'s verified certificate as JSON (``-`` for standard output); an error
+    naming ``--certificate`` when there is none."""
+    from subdiv.core.atomic import open_output
+    from subdiv.core.errors import InvalidArgumentError
+
+    if reg.certificate is None:
+        raise InvalidArgumentError(f"--certificate: no certificate for {reg.label}: "
+                                   f"{reg.certificate_note or reg.message}")
+    with open_output(path) as handle:
+        handle.write(json.dumps(reg.certificate, indent=1).encode("utf-8") + b"\n")
 
 
 def register(main: click.Group) -> None:
@@ -142,13 +158,17 @@ def register(main: click.Group) -> None:
     @sweep_options
     @quiet_option
     @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
+    @click.option("--certificate", "certificate_path", default=None, metavar="FILE",
+                  help="Write the certificate of alpha's bounds (docs/certificates.md) "
+                       "to FILE; check it with `subdiv verify FILE`.")
     @_one_line_errors
     def regularity_command(name: str | None, mask_text: str | None, params: tuple[str, ...],
                            offset: int | None, arity: int, mask_params: str | None,
                            over: str | None, grid: str | None, orders: str,
                            workers: int | None, max_time: float | None, max_length: int,
                            results_path: str | None, resume: bool, scheduler: str | None,
-                           time_limit: float | None, quiet: bool, as_json: bool) -> None:
+                           time_limit: float | None, quiet: bool, as_json: bool,
+                           certificate_path: str | None = None) -> None:
         """Critical Hoelder exponent alpha: exact where a polytope certifies it."""
         import numpy as np
 
@@ -171,6 +191,8 @@ def register(main: click.Group) -> None:
                                    f"{budget.max_time:g} s)", quiet):
                 reg = hoelder_regularity(scheme, budget)
                 summary = regularity_summary(scheme, budget) if as_json else None
+            if certificate_path is not None:
+                write_certificate(certificate_path, reg)
             if summary is not None:
                 out = reg.to_dict()
                 out.update(summary)
@@ -181,6 +203,9 @@ def register(main: click.Group) -> None:
 
             click.echo(str(reproduction_report(scheme)))
             return
+        if certificate_path is not None:
+            raise ParameterError("--certificate needs a bound scheme (one certificate per "
+                                 "value; not with --over)")
         names = [n.strip() for n in over.split(",") if n.strip()]
         budget = JSRBudget(max_length=max_length, max_time=max_time or 3.0,
                            max_vertices=120, candidates=2)
