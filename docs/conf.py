@@ -23,11 +23,13 @@ sys.path.insert(0, str(DOCS))
 if (ROOT / "python" / "subdiv").is_dir():  # a source checkout: document this tree
     sys.path.insert(0, str(ROOT / "python"))
 
+from subdiv_docs import write_more_pages  # noqa: E402
 from write_api import write_api_pages  # noqa: E402
 
 import subdiv  # noqa: E402
 
 write_api_pages(DOCS / "api" / "generated")
+write_more_pages(DOCS, DOCS / "api" / "generated" / "more-pages.md")
 
 project = "subdiv"
 author = "the subdiv authors"
@@ -51,7 +53,7 @@ root_doc = "index"
 templates_path = ["_templates"]
 exclude_patterns = [
     "_build", "examples", "gallery/**.ipynb", "gallery/**.md5", "api/generated/*.inc",
-    "**/README.md", "Thumbs.db", ".DS_Store",
+    "api/generated/*.md", "**/README.md", "Thumbs.db", ".DS_Store",
 ]
 
 # Markdown (MyST)
@@ -85,7 +87,8 @@ sphinx_gallery_conf = {
     "remove_config_comments": True,
     "show_memory": False,
     "show_signature": False,
-    "image_scrapers": ("matplotlib",),
+    "subsection_order": ["examples/papers", "examples/features"],
+    "image_scrapers": ("subdiv_docs.figure_scraper",),  # docs/_ext: pyplot-less figures too
     "matplotlib_animations": False,
     "reset_modules": ("matplotlib",),
     "capture_repr": (),
@@ -105,13 +108,14 @@ html_last_updated_fmt = None
 html_theme_options = {
     "navigation_with_keys": False,
     "show_toc_level": 2,
-    "header_links_before_dropdown": 7,
+    "header_links_before_dropdown": 6,
     "navbar_end": ["theme-switcher", "navbar-icon-links"],
     "icon_links": [],
     "footer_start": ["copyright"],
     "footer_end": ["sphinx-version"],
     "secondary_sidebar_items": ["page-toc", "sourcelink"],
 }
+html_context = {"default_mode": "light"}  # an empty mode logs a console error
 html_sidebars = {"index": [], "install": [], "tutorial": [], "changelog": []}
 
 os.environ.setdefault("SUBDIV_DOCS_BUILD", "1")

@@ -15,6 +15,7 @@ summary) instead of the first sentence, which autosummary finds by ". " and so c
 from __future__ import annotations
 
 import re
+from pathlib import Path
 from typing import Any
 
 from pygments.lexer import RegexLexer, bygroups, using
@@ -100,6 +101,29 @@ def plain_text_docstring(lines: list[str]) -> None:
     lines[:] = out
 
 
+TOCTREE = re.compile(r"^```\{toctree\}\n(.*?)^```", re.MULTILINE | re.DOTALL)
+
+
+def unplaced_pages(docs: Path, tables: tuple[str, ...] = ("index.md", "topics.md")) -> list[str]:
+    """The Markdown pages of ``docs`` that no toctree of ``tables`` lists: new pages that
+    other people add go on the site (under "More pages") instead of breaking the build."""
+    placed = {Path(name).stem for name in tables}
+    for name in tables:
+        for block in TOCTREE.findall((docs / name).read_text(encoding="utf-8")):
+            placed |= {line.strip() for line in block.splitlines()
+                       if line.strip() and not line.startswith(":")}
+    return sorted(p.stem for p in docs.glob("*.md") if p.stem not in placed)
+
+
+def write_more_pages(docs: Path, target: Path) -> list[str]:
+    """Write ``target``: a toctree of :func:`unplaced_pages` (nothing when there is none)."""
+    pages = unplaced_pages(docs)
+    text = "" if not pages else (
+        "## More pages\n\n```{toctree}\n:maxdepth: 1\n\n" + "\n".join(pages) + "\n```\n")
+    target.write_text(text, encoding="utf-8")
+    return pages
+
+
 def _process_docstring(app: Any, what: str, name: str, obj: Any, options: Any,
                        lines: list[str]) -> None:
     plain_text_docstring(lines)
@@ -119,6 +143,34 @@ def first_paragraph(doc: list[str], document: Any = None) -> str:
             continue
         paragraph.append(line.strip())
     return " ".join(paragraph)
+
+
+def figure_scraper(block: Any, block_vars: dict[str, Any], gallery_conf: dict[str, Any],
+                   **kwargs: Any) -> str:
+    """sphinx-gallery's matplotlib scraper, plus the figures pyplot does not know.
+
+    subdiv's figure functions build ``matplotlib.figure.Figure`` objects without pyplot
+    (so that they need no GUI backend and leave no global state); the standard scraper
+    only finds pyplot's figures. This one also saves every new ``Figure`` that a variable
+    of the example holds, once, after the block that made it.
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
+    from sphinx_gallery.scrapers import figure_rst, matplotlib_scraper
+
+    seen = block_vars.setdefault("subdiv_figures_seen", set())
+    seen.update(id(plt.figure(num)) for num in plt.get_fignums())  # pyplot's: scraped next
+    rst = matplotlib_scraper(block, block_vars, gallery_conf, **kwargs)
+    paths = []
+    for value in list(block_vars["example_globals"].values()):
+        if isinstance(value, Figure) and id(value) not in seen:
+            seen.add(id(value))
+            path = block_vars["image_path_iterator"].next()
+            value.savefig(path, dpi=110)
+            paths.append(path)
+    if paths:
+        rst += figure_rst(paths, gallery_conf["src_dir"])
+    return rst
 
 
 class RequestLexer(RegexLexer):
