@@ -12,10 +12,11 @@ Exits 1 listing each broken link.
 
 from __future__ import annotations
 
+import os
 import sys
 from html.parser import HTMLParser
 from pathlib import Path
-from urllib.parse import unquote, urlsplit
+from urllib.parse import SplitResult, unquote, urlsplit
 
 ATTRIBUTES = {"href", "src"}
 
@@ -45,37 +46,48 @@ def parse(path: Path) -> _Page:
 def check(root: Path) -> tuple[list[str], int, int]:
     """Broken links as messages, the number of internal links checked, of external ones."""
     root = root.resolve()
+    top = str(root)
     # _static holds the theme's and MathJax's own files (template fragments among them)
-    pages = {p.resolve(): parse(p) for p in root.rglob("*.html")
+    pages = {str(p): parse(p) for p in root.rglob("*.html")
              if p.relative_to(root).parts[0] != "_static"}
     broken: list[str] = []
     internal = external = 0
+    verdicts: dict[tuple[str, str], str | None] = {}  # (folder, url) -> problem or None
     for path, page in sorted(pages.items()):
-        where = path.relative_to(root)
+        folder = os.path.dirname(path)
         for tag, url in page.links:
             parts = urlsplit(url)
             if parts.scheme or url.startswith("//"):
                 if parts.scheme == "file":
-                    broken.append(f"{where}: <{tag}> {url}: a file: URL")
+                    broken.append(f"{os.path.relpath(path, top)}: <{tag}> {url}: a file: URL")
                 elif parts.scheme not in ("data", "javascript"):
                     external += 1
                 continue
             internal += 1
-            target = path if not parts.path else (path.parent / unquote(parts.path)).resolve()
-            if target.is_dir():
-                target = target / "index.html"
-            if not target.is_relative_to(root):
-                broken.append(f"{where}: <{tag}> {url}: points outside the site")
-                continue
-            if not target.is_file():
-                broken.append(f"{where}: <{tag}> {url}: no such file")
-                continue
-            fragment = unquote(parts.fragment)
-            if fragment and target.suffix == ".html":
-                ids = pages[target].ids if target in pages else parse(target).ids
-                if fragment not in ids:
-                    broken.append(f"{where}: <{tag}> {url}: no anchor #{fragment}")
+            key = (folder if parts.path else path, url)
+            if key not in verdicts:
+                verdicts[key] = _problem(top, path, folder, parts, pages)
+            if verdicts[key]:
+                broken.append(f"{os.path.relpath(path, top)}: <{tag}> {url}: {verdicts[key]}")
     return broken, internal, external
+
+
+def _problem(top: str, path: str, folder: str, parts: SplitResult,
+             pages: dict[str, _Page]) -> str | None:
+    target = path if not parts.path else os.path.normpath(
+        os.path.join(folder, unquote(parts.path)))
+    if os.path.isdir(target):
+        target = os.path.join(target, "index.html")
+    if target != top and not target.startswith(top + os.sep):
+        return "points outside the site"
+    if not os.path.isfile(target):
+        return "no such file"
+    fragment = unquote(parts.fragment)
+    if fragment and target.endswith(".html"):
+        ids = pages[target].ids if target in pages else parse(Path(target)).ids
+        if fragment not in ids:
+            return f"no anchor #{fragment}"
+    return None
 
 
 def main(argv: list[str]) -> int:

@@ -120,7 +120,8 @@ def write_more_pages(docs: Path, target: Path) -> list[str]:
     pages = unplaced_pages(docs)
     text = "" if not pages else (
         "## More pages\n\n```{toctree}\n:maxdepth: 1\n\n" + "\n".join(pages) + "\n```\n")
-    target.write_text(text, encoding="utf-8")
+    if not target.is_file() or target.read_text(encoding="utf-8") != text:
+        target.write_text(text, encoding="utf-8")
     return pages
 
 

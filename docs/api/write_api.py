@@ -5,14 +5,13 @@ there, links to the names it re-exports, and its submodules. One page per public
 under its canonical path, rendered by autodoc and numpydoc (signature, parameters, returns,
 raises, examples). Constants get their attribute docstring (the string literal after the
 assignment) from the module that defines them. ``docs/conf.py`` calls
-:func:`write_api_pages` before Sphinx reads the sources; the folder is rebuilt each time.
+:func:`write_api_pages` before Sphinx reads the sources.
 """
 
 from __future__ import annotations
 
 import importlib
 import pkgutil
-import shutil
 import sys
 from pathlib import Path
 from typing import Any
@@ -120,22 +119,32 @@ def module_text(page: Module, entries: dict[str, Entry], pages: set[str]) -> str
     return "\n".join(out) + "\n"
 
 
+def _write(path: Path, text: str) -> None:
+    """Write ``text`` unless the file already holds it (Sphinx rereads changed files)."""
+    if not path.is_file() or path.read_text(encoding="utf-8") != text:
+        path.write_text(text, encoding="utf-8")
+
+
 def write_api_pages(folder: Path) -> tuple[dict[str, Module], dict[str, Entry]]:
-    """Write every page into ``folder`` (emptied first) and ``folder/toc.inc``, the
-    toctree of the module pages that ``docs/api/index.rst`` includes."""
+    """Write every page into ``folder`` and ``folder/toc.inc``, the toctree of the module
+    pages that ``docs/api/index.rst`` includes. Pages of names that are no longer public
+    are removed; unchanged pages are left as they are, so a rebuild is incremental."""
     modules, entries = collect()
-    if folder.exists():
-        shutil.rmtree(folder)
-    folder.mkdir(parents=True)
+    folder.mkdir(parents=True, exist_ok=True)
     pages = {module_page(m) for m in modules}
+    wanted: dict[str, str] = {}
     for page in modules.values():
-        (folder / f"{module_page(page.name)}.rst").write_text(
-            module_text(page, entries, pages), encoding="utf-8")
+        wanted[f"{module_page(page.name)}.rst"] = module_text(page, entries, pages)
     for entry in entries.values():
-        (folder / f"{entry.name}.rst").write_text(object_page(entry), encoding="utf-8")
+        wanted[f"{entry.name}.rst"] = object_page(entry)
     toc = [".. toctree::", "   :maxdepth: 1", ""]
     toc += [f"   generated/{module_page(m)}" for m in modules]
-    (folder / "toc.inc").write_text("\n".join(toc) + "\n", encoding="utf-8")
+    wanted["toc.inc"] = "\n".join(toc) + "\n"
+    for stale in folder.iterdir():
+        if stale.is_file() and stale.suffix in (".rst", ".inc") and stale.name not in wanted:
+            stale.unlink()
+    for name, text in wanted.items():
+        _write(folder / name, text)
     return modules, entries
 
 
