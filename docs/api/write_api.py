@@ -10,7 +10,11 @@ assignment) from the module that defines them. ``docs/conf.py`` calls
 
 from __future__ import annotations
 
+import ast
 import importlib
+import importlib.util
+import inspect
+import itertools
 import pkgutil
 import sys
 from pathlib import Path
@@ -33,13 +37,36 @@ def _title(text: str, char: str = "=") -> str:
     return f"{text}\n{char * len(text)}\n"
 
 
+def module_attribute_docs(module_name: str) -> dict[str, str]:
+    """``name -> docstring`` of a module's attributes: the string literal that follows a
+    module-level assignment (what Sphinx calls an attribute docstring). Stdlib only, so the
+    documentation test runs without the ``docs`` extra."""
+    spec = importlib.util.find_spec(module_name)
+    if spec is None or not spec.origin or not spec.origin.endswith(".py"):
+        return {}
+    tree = ast.parse(Path(spec.origin).read_text(encoding="utf-8"))
+    docs: dict[str, str] = {}
+    body = tree.body
+    for statement, following in itertools.pairwise(body):
+        if not (isinstance(following, ast.Expr) and isinstance(following.value, ast.Constant)
+                and isinstance(following.value.value, str)):
+            continue
+        if isinstance(statement, ast.Assign):
+            targets = [t.id for t in statement.targets if isinstance(t, ast.Name)]
+        elif isinstance(statement, ast.AnnAssign) and isinstance(statement.target, ast.Name):
+            targets = [statement.target.id]
+        else:
+            continue
+        for target in targets:
+            docs[target] = inspect.cleandoc(following.value.value)
+    return docs
+
+
 def attribute_doc(entry: Entry) -> str:
     """The attribute docstring of a public constant, from the module that defines it."""
-    from sphinx.pycode import ModuleAnalyzer
-
-    local = entry.name.rsplit(".", 1)[1]
     import subdiv
 
+    local = entry.name.rsplit(".", 1)[1]
     candidates = list(entry.exported_by)
     for info in pkgutil.walk_packages(subdiv.__path__, prefix="subdiv."):
         candidates.append(info.name)
@@ -47,13 +74,9 @@ def attribute_doc(entry: Entry) -> str:
         module = sys.modules.get(module_name)
         if module is None or getattr(module, local, None) is not entry.obj:
             continue
-        try:
-            docs = ModuleAnalyzer.for_module(module_name).find_attr_docs()
-        except Exception:  # no source (a compiled module)
-            continue
-        lines = docs.get(("", local))
-        if lines:
-            return "\n".join(lines).strip()
+        doc = module_attribute_docs(module.__name__).get(local)
+        if doc:
+            return doc
     return ""
 
 
