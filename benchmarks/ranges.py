@@ -25,8 +25,9 @@ from typing import Any
 
 import numpy as np
 
-from subdiv.analysis import norms, ranges
+from subdiv.analysis import ranges
 from subdiv.core.catalog import scheme
+from subdiv.core.convergence import _convolve_dilated
 
 
 def _previous_rows(base: np.ndarray, start: int, m: int, levels: int) -> np.ndarray:
@@ -48,7 +49,7 @@ def _previous_rows(base: np.ndarray, start: int, m: int, levels: int) -> np.ndar
 def _previous_exact(coeffs: Sequence[Any], start: int, arity: int, levels: int) -> Any:
     acc = list(coeffs)
     for level in range(1, levels):
-        acc = norms._convolve_dilated(acc, coeffs, arity**level)
+        acc = _convolve_dilated(acc, coeffs, arity**level)
     big = arity**levels
     first = start * (big - 1) // (arity - 1)
     sums: list[Any] = [0] * big

@@ -8,8 +8,10 @@ finds them; without them every run would compile the sources again. The ``subdiv
 run ``python -m subdiv ...``, which imports what the ``subdiv`` console script imports, from
 the same checkout as this script.
 
-Targets (issue 12, item 4): ``subdiv --help`` and ``subdiv schemes`` under 0.3 s, ``subdiv
-refine`` of a small file (10 points, two levels) under 0.5 s. The last row, no target, is the
+Targets (issue 12, item 4; issue 20, item 10): ``subdiv --help`` and ``subdiv schemes`` under
+0.3 s, ``subdiv data`` under 0.2 s, the README's main job (refine ``star`` with Wang-Li
+t = 1/2, 5 levels, to an SVG file; it includes the convergence check) and ``subdiv refine``
+of a small file (10 points, two levels) under 0.5 s. The last row, no target, is the
 same refine with ``-p "w=(1/16)"``: an expression, so the mask is built with sympy (the path
 of ``--mask``, expressions and integer options) instead of the sympy-free catalogue table.
 
@@ -61,11 +63,16 @@ def cases(folder: Path) -> list[tuple[str, list[str], float | None]]:
               str(folder / "out.csv")]
     # an expression value is read by the sympy parser: the path every non-literal -p takes
     sympy_path = [*refine[:2], "-p", "w=(1/16)", *refine[2:]]
+    readme_job = ["refine", "wang-li-2018", "-p", "t=1/2", "-i", "star", "-o",
+                  str(folder / "star.svg"), "--levels", "5"]
     return [
         ("python -c pass", [python, "-c", "pass"], None),
         ('python -c "import subdiv"', [python, "-c", "import subdiv"], None),
         ("subdiv --help", [*cli, "--help"], 0.3),
         ("subdiv schemes", [*cli, "schemes"], 0.3),
+        ("subdiv data", [*cli, "data"], 0.2),
+        ("README main job: subdiv refine wang-li-2018 -p t=1/2 -i star -o star.svg --levels 5",
+         [*cli, *readme_job], 0.5),
         ("subdiv refine four-point -i small.csv -k 2 -o out.csv", [*cli, *refine], 0.5),
         ('the same with -p "w=(1/16)" (sympy path)', [*cli, *sympy_path], None),
     ]

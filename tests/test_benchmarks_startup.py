@@ -15,7 +15,9 @@ def test_startup_benchmark_smoke() -> None:
                          text=True, timeout=300, check=True).stdout
     assert "| command | best s | ratio to python -c pass | target | met |" in out
     assert re.search(r"\| `python -c pass` \| [\d.]+ \| 1\.0x \| - \| - \|", out), out
+    readme = "README main job: subdiv refine wang-li-2018 -p t=1/2 -i star -o star.svg --levels 5"
     for row, target in (("subdiv --help", "0.3"), ("subdiv schemes", "0.3"),
+                        ("subdiv data", "0.2"), (readme, "0.5"),
                         ("subdiv refine four-point -i small.csv -k 2 -o out.csv", "0.5")):
         pattern = rf"\| `{re.escape(row)}` \| [\d.]+ \| [\d.]+x \| < {target} s \| (met|NOT met) \|"
         assert re.search(pattern, out), (row, out)

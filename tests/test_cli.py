@@ -56,7 +56,8 @@ def test_refine_writes_every_format(tmp_path: Path) -> None:
         assert result.exit_code == 0, result.output
         assert out.exists()
     refined = np.load(tmp_path / "r.npy")
-    assert refined.shape == (80, 2)
+    assert refined.shape == (81, 2)  # 80 points, closed: the first repeated at the end
+    np.testing.assert_array_equal(refined[0], refined[-1])
 
 
 def test_refine_open_with_mask_and_stdout() -> None:
@@ -72,7 +73,7 @@ def test_refine_from_stdin() -> None:
     result = run("refine", "chaikin", "-i", "-", "-k", "1",
                  input="0,0\n1,0\n1,1\n0,1\n0,0\n")
     assert result.exit_code == 0
-    assert len(result.output.strip().splitlines()) == 9
+    assert len(result.output.strip().splitlines()) == 10  # header, 8 points, the repeat
     closed = run("refine", "chaikin", "-i", "-", "-k", "1", "--closed",
                  input="0,0\n1,0\n1,1\n0,1\n")
     assert closed.output == result.output
@@ -141,7 +142,7 @@ def test_refine_to_limit(tmp_path: Path) -> None:
     assert result.exit_code == 0, result.output
     plain = tmp_path / "plain.npy"
     run("refine", "b-spline", "-i", str(EXAMPLES / "star.csv"), "-o", str(plain), "-k", "2")
-    a, b = np.load(out), np.load(plain)
+    a, b = np.load(out)[:-1], np.load(plain)[:-1]  # closed: the last row repeats the first
     # cubic B-spline limit position: (p_{i-1} + 4 p_i + p_{i+1}) / 6 of the level's points
     expected = (np.roll(b, 1, axis=0) + 4 * b + np.roll(b, -1, axis=0)) / 6
     np.testing.assert_allclose(a, expected, atol=1e-12)

@@ -99,3 +99,14 @@ def test_expression_values_still_refine(tmp_path: Path) -> None:
                    "-o", "fast.csv", cwd=tmp_path)
     assert fast["code"] in (0, None)
     assert (tmp_path / "expr.csv").read_bytes() == (tmp_path / "fast.csv").read_bytes()
+
+
+@pytest.mark.parametrize("value", ["t=1/2", "t=3"], ids=["convergent", "divergent"])
+def test_the_readme_job_imports_no_sympy(tmp_path: Path, value: str) -> None:
+    # the README's main job; its convergence check (and, for t=3, the warning that the
+    # scheme does not converge) is the sympy-free exact one of subdiv.core.convergence
+    result = run_cli("refine", "wang-li-2018", "-p", value, "-i", "star", "-o", "star.svg",
+                     "--levels", "5", cwd=tmp_path)
+    assert result["code"] in (0, None)
+    assert heavy(result) == ["numpy"]
+    assert (tmp_path / "star.svg").read_text(encoding="utf-8").startswith("<?xml")

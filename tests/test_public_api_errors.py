@@ -160,8 +160,36 @@ def _overrides(tmp: Any) -> dict[str, dict[str, Any]]:
     np.save(tmp / "in.npy", _net())
     four = "four-point"
     wl_free = subdiv.scheme("four-point")
+    from subdiv.analysis.regularity import hoelder_regularity
+    from subdiv.core.convergence import convergence_verdict
+
+    certificate = hoelder_regularity("chaikin").certificate
     return {
+        "subdiv.checker.check.verify": {"cert": certificate},
+        "subdiv.core.convergence.convergence_note": {
+            "verdict": convergence_verdict([1, 3, 3, 1], 0, 2), "label": "chaikin"},
+        "subdiv.core.convergence.convergence_verdict": {"coefficients": [1, 3, 3, 1],
+                                                        "start": 0, "arity": 2},
+        "subdiv.core.convergence.lstep_norms": {"coeffs": [1, 2, 1], "start": -1,
+                                                "arity": 2, "levels": 2},
+        "subdiv.core.convergence.check_mask": {"mask": chaikin},
+        "subdiv.core.convergence.warn_if_not_convergent": {"mask": chaikin, "label": "c"},
+        "subdiv.core.convergence.length_cap": {"arity": 2},
+        "subdiv.core.display.listing": {"items": [1, 2, 3, 4]},
+        "subdiv.core.display.message_line": {"text": "a message"},
+        "subdiv.core.display.count_text": {"count": 1000},
+        "subdiv.plotting.parameters.fit_region_window": {"scheme": "tan-wang-shi-2017",
+                                                         "names": ("u", "v"), "lmax": 1},
+        "subdiv.plotting.parameters.region_title": {"label": "tan-wang-shi-2017", "lmax": 1},
+        "subdiv.plotting.parameters.plot_certified_orders": {
+            "scheme": "tan-wang-shi-2017", "names": ("u", "v"), "lmax": 1},
         "subdiv.core.parse.parse_mask": {"text": "[1, 2, 1]/2"},
+        "subdiv.core.budget.check_symbolic_size": {"exprs": [subdiv.parse_expression("1/2")],
+                                                   "what": "factorising"},
+        "subdiv.core.budget.radicals": {"exprs": [subdiv.parse_expression("sqrt(2)")]},
+        "subdiv.core.budget.field_degree_bound": {"exprs": [subdiv.parse_expression("1")]},
+        "subdiv.core.budget.symbolic": {"what": "adding"},
+        "subdiv.core.budget.check_time_limit": {"seconds": 2},
         "subdiv.core.parse.parse_rules": {"text": "P_{2i} = P_{i}; P_{2i+1} = 1/2 P_{i} + "
                                                   "1/2 P_{i+1}"},
         "subdiv.core.parse.parse_assignment": {"text": "w=1/2"},
@@ -302,7 +330,11 @@ def _public_callables() -> list[tuple[str, Any]]:
     modules = ["subdiv", *sorted(
         m.name for m in walked
         if not any(part.startswith("_") for part in m.name.split("."))
-        and not m.name.startswith(("subdiv.cli", "subdiv.web.app")))]
+        # the command line and the server's plumbing (ASGI app, middleware, uvicorn
+        # config, worker pool) are not called from Python: their contract is one error
+        # line and exit 2 (tests/test_cli_hostile.py), or a 4xx (tests/web)
+        and not m.name.startswith(("subdiv.cli", "subdiv.web.app", "subdiv.web.security",
+                                   "subdiv.web.server", "subdiv.web.jobs")))]
     found: dict[int, tuple[str, Any]] = {}
     for name in modules:
         module = importlib.import_module(name)

@@ -13,7 +13,7 @@ import subdiv
 from subdiv.analysis.limit import limit_points
 from subdiv.cli.main import main
 from subdiv.fit import least_squares
-from subdiv.io.points import read_points
+from subdiv.io.points import read_points, read_polygon
 
 
 def run(*args: str):
@@ -37,13 +37,14 @@ def test_interpolate_writes_control_points_whose_limit_is_the_data(data_file, tm
     out = tmp_path / "control.csv"
     r = run("fit", "b-spline", "-i", str(data_file), "-o", str(out))
     assert r.exit_code == 0, r.output
-    control = read_points(out)
+    control, closed = read_polygon(out)  # written closed: the first point repeated
+    assert closed
     data = read_points(data_file)
     assert np.max(np.abs(limit_points("b-spline", control).points - data)) < 1e-12
     for fmt in ("json", "npy", "tsv"):
         target = tmp_path / f"control.{fmt}"
         assert run("fit", "b-spline", "-i", str(data_file), "-o", str(target)).exit_code == 0
-        assert np.allclose(read_points(target), control)
+        assert np.allclose(read_polygon(target)[0], control)
 
 
 def test_open_interpolation_and_json_report(data_file, tmp_path) -> None:
@@ -69,7 +70,7 @@ def test_least_squares_and_gcv(data_file, tmp_path) -> None:
     assert report["parameterization"] == "chord" and report["smoothing"] == 0.01
     lib = least_squares("b-spline", read_points(data_file), 15, smoothing=0.01,
                         order=3, parameterization="chord")
-    assert np.allclose(read_points(out), lib.control)
+    assert np.allclose(read_polygon(out)[0], lib.control)
     r = run("fit", "b-spline", "-i", str(data_file), "-o", str(out), "--control", "20",
             "--smoothing", "gcv")
     assert r.exit_code == 0 and "GCV smoothing" in r.output

@@ -12,7 +12,7 @@ from click.testing import CliRunner
 
 from subdiv.cli.main import main
 from subdiv.core.errors import PointsFileError
-from subdiv.io import read_points, write_points
+from subdiv.io import read_points, read_polygon, write_points
 from subdiv.io.meshes import chains
 
 RNG = np.random.default_rng(11)
@@ -27,12 +27,18 @@ BATCH = RNG.normal(size=(3, 5, 3))
 def test_round_trip(tmp_path: Path, suffix: str, points: np.ndarray, closed: bool) -> None:
     path = tmp_path / f"c.{suffix}"
     write_points(path, points, closed=closed)
-    np.testing.assert_array_equal(read_points(path), points)
+    back, back_closed = read_polygon(path)
+    np.testing.assert_array_equal(back, points)
+    assert back_closed is closed
+    # read_points gives a closed curve with its first point repeated, in every format
+    expected = np.concatenate([points, points[..., :1, :]], axis=-2) if closed else points
+    np.testing.assert_array_equal(read_points(path), expected)
 
 
 def test_obj_text_follows_the_spec(tmp_path: Path) -> None:
     path = tmp_path / "c.obj"
-    write_points(path, np.array([[0.0, 0.5, 1.0], [2.0, 3.0, 4.0], [5.0, 6.0, 7.5]]))
+    write_points(path, np.array([[0.0, 0.5, 1.0], [2.0, 3.0, 4.0], [5.0, 6.0, 7.5]]),
+                 closed=True)
     lines = [ln for ln in path.read_text().splitlines() if not ln.startswith("#")]
     assert lines == ["v 0.0 0.5 1.0", "v 2.0 3.0 4.0", "v 5.0 6.0 7.5", "l 1 2 3 1"]
     write_points(path, CURVE2[:3], closed=False)

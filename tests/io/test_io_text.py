@@ -146,4 +146,4 @@ def test_cli_memory_budget_reserves_the_write(tmp_path: Path) -> None:
     assert not (tmp_path / "o.csv").exists()
     accepted = CliRunner().invoke(main, [*args, "--memory-limit", "40"])
     assert accepted.exit_code == 0, accepted.output
-    assert len(read_points(tmp_path / "o.csv")) == 10 * 2**14
+    assert len(read_points(tmp_path / "o.csv")) == 10 * 2**14 + 1  # closed: start repeated

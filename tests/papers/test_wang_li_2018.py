@@ -150,9 +150,10 @@ def own_norm(mask, n: int, levels: int = 1) -> Fraction:
     return exact_binary_norm(mask, n, levels)
 
 
-# `subdiv regularity wang-li-2018 --over t` prints these true C^k intervals (ends to 1e-6)
-TRUE_ENDS = [(1, "-0.806357", +1), (1, "2.000000", -1), (2, "0.000000", +1),
-             (2, "1.535184", -1), (3, "0.364399", +1), (3, "1.215251", -1)]
+# `subdiv regularity wang-li-2018 --over t` prints these true C^k intervals (ends to 1e-6,
+# rounded inwards)
+TRUE_ENDS = [(1, "-0.806356", +1), (1, "1.999999", -1), (2, "0.000001", +1),
+             (2, "1.535183", -1), (3, "0.364400", +1), (3, "1.215250", -1)]
 
 
 @pytest.mark.parametrize(("k", "end", "inward"), TRUE_ENDS)

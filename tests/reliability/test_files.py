@@ -158,13 +158,13 @@ def test_d1_dev_stdout_and_dash_write_to_stdout(tmp_path: Path) -> None:
                       "--format", "csv")
         assert result.returncode == 0, result.stderr
         lines = result.stdout.decode().splitlines()
-        assert lines[0] == "x,y" and len(lines) == 1 + 20
+        assert lines[0] == "x,y" and len(lines) == 1 + 20 + 1  # closed: start repeated
     out = tmp_path / "redirected.csv"
     with out.open("wb") as handle:  # stdout redirected to a file: written through it
         result = _cli("refine", "chaikin", "-k", "1", "-i", str(STAR), "-o", "/dev/stdout",
                       "--format", "csv", stdout=handle)
     assert result.returncode == 0
-    assert len(out.read_text().splitlines()) == 21
+    assert len(out.read_text().splitlines()) == 22
 
 
 def test_d1_output_equal_to_input_replaced_only_after_success(tmp_path: Path) -> None:
@@ -177,7 +177,7 @@ def test_d1_output_equal_to_input_replaced_only_after_success(tmp_path: Path) ->
     assert data.read_text() == before
     ok = _cli("refine", "chaikin", "-k", "1", "-i", str(data), "-o", str(data))
     assert ok.returncode == 0
-    assert len(read_points(data)) == 2 * (len(read_points(STAR)) - 1)  # the closing repeat
+    assert len(read_points(data)) == 2 * (len(read_points(STAR)) - 1) + 1  # closing repeats
     assert sorted(p.name for p in tmp_path.iterdir()) == ["in.csv"]
 
 

@@ -505,8 +505,10 @@ def _points(points: Any, batch: bool = False) -> np.ndarray:
 class LimitEvaluation(Display):
     """Limit positions, first derivatives (tangent vectors) and curvature at control points.
 
-    ``tangents`` is None when the limit is not C^1, ``curvature`` None when it is not C^2
-    (curvature is the signed planar curvature for d = 2, its magnitude for other d).
+    ``tangents`` is None when the limit is not certified C^1, ``curvature`` None when it is
+    not certified C^2 (curvature is the signed planar curvature for d = 2, its magnitude for
+    other d); ``omitted`` says why for each quantity left out
+    (``{"tangents": "the limit is not certified C^1 (alpha <= 1: ...)"}``).
     Values a stencil cannot reach (an open polygon with ``boundary="interior"``: the control
     points near the ends) are NaN, and ``undetermined`` lists their indices per quantity
     (``{"tangents": (0, 1, 5, 6)}``; empty when everything is determined).
@@ -517,6 +519,7 @@ class LimitEvaluation(Display):
     curvature: np.ndarray | None
     second: np.ndarray | None
     undetermined: dict[str, tuple[int, ...]] = field(default_factory=dict)
+    omitted: dict[str, str] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (NaN becomes null)."""
@@ -526,7 +529,22 @@ class LimitEvaluation(Display):
             return np.where(np.isnan(a), None, a.astype(object)).tolist()
         return {"points": lst(self.points), "tangents": lst(self.tangents),
                 "curvature": lst(self.curvature),
-                "undetermined": {k: list(v) for k, v in self.undetermined.items()}}
+                "undetermined": {k: list(v) for k, v in self.undetermined.items()},
+                "omitted": dict(self.omitted)}
+
+    def omitted_note(self) -> str | None:
+        """One line saying which quantities are left out and why, or None.
+
+        Examples
+        --------
+        >>> LimitEvaluation(np.zeros((3, 2)), None, None, None,
+        ...                 omitted={"tangents": "the limit is not certified C^1"}
+        ...                 ).omitted_note()
+        'tangents left out: the limit is not certified C^1'
+        """
+        if not self.omitted:
+            return None
+        return "; ".join(f"{what} left out: {why}" for what, why in self.omitted.items())
 
     def note(self) -> str | None:
         """One line naming the undetermined indices, or None.
@@ -600,7 +618,10 @@ def limit_points(scheme: SchemeLike, points: Any, closed: bool = True,
     arr = _points(points)
     reg = hoelder_regularity(mask)
     if reg.lower is None or reg.upper <= 0:
-        raise LimitError(f"the scheme has no continuous limit ({reg.message})")
+        why = reg.message.removeprefix("no continuous limit").strip(" :")
+        if why.startswith("(") and why.endswith(")"):  # "no continuous limit (alpha <= 0)"
+            why = why[1:-1]
+        raise LimitError(f"the scheme has no continuous limit{f' ({why})' if why else ''}")
     n = arr.shape[0]
     undetermined: dict[str, tuple[int, ...]] = {}
 
@@ -615,8 +636,14 @@ def limit_points(scheme: SchemeLike, points: Any, closed: bool = True,
 
     pos = evaluate(0, "points")
     tan = second = curv = None
+    omitted: dict[str, str] = {}
+    bounds = _alpha_words(reg.lower, reg.upper)
     if reg.upper > 1:
         tan = evaluate(1, "tangents")
+    else:
+        omitted["tangents"] = f"the limit is not certified C^1 ({bounds}; C^1 needs alpha > 1)"
+    if reg.upper <= 2:
+        omitted["curvature"] = f"the limit is not certified C^2 ({bounds}; C^2 needs alpha > 2)"
     if reg.upper > 2 and tan is not None:
         second = evaluate(2, "curvature")
         speed = np.linalg.norm(tan, axis=1)
@@ -632,7 +659,17 @@ def limit_points(scheme: SchemeLike, points: Any, closed: bool = True,
         if "tangents" in undetermined:  # curvature needs the tangent as well
             both = sorted(set(undetermined.get("curvature", ())) | set(undetermined["tangents"]))
             undetermined["curvature"] = tuple(both)
-    return LimitEvaluation(pos, tan, curv, second, undetermined)
+    return LimitEvaluation(pos, tan, curv, second, undetermined, omitted)
+
+
+def _alpha_words(lower: Any, upper: Any) -> str:
+    """``alpha in [0.5, 0.5]`` as the reason a derivative is left out: the Hoelder exponent's
+    certified bounds, the upper bound rounded up so the printed end stays an upper bound."""
+    lo = math.floor(float(lower) * 1e6) / 1e6
+    hi = math.ceil(float(upper) * 1e6) / 1e6
+    if lo == hi:
+        return f"alpha = {lo:g}"
+    return f"alpha in [{lo:g}, {hi:g}]"
 
 
 def basic_limit_function(scheme: SchemeLike, level: int = 4, derivative: int = 0,

@@ -21,7 +21,6 @@ Examples
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
@@ -31,9 +30,11 @@ import numpy as np
 import sympy
 
 from subdiv.analysis.errors import AnalysisError, LmaxError
-from subdiv.analysis.lmax import DEFAULT_LMAX, LMAX_CAP
+from subdiv.analysis.lmax import DEFAULT_LMAX, LMAX_CAP, default_lmax, lmax_cap
 from subdiv.analysis.symbols import analyse_symbol, difference_mask
 from subdiv.core._checks import check_int
+from subdiv.core.budget import symbolic
+from subdiv.core.convergence import lstep_norms
 from subdiv.core.convert import SchemeLike, as_mask
 from subdiv.core.display import Display, Table
 from subdiv.core.mask import Mask
@@ -44,34 +45,26 @@ __all__ = ["DEFAULT_LMAX", "LMAX_CAP", "Certificate", "Witness", "certify", "lst
 Number = Fraction | float
 
 
-def check_lmax(lmax: int, arity: int = 2) -> int:
-    """Validate Lmax: an integer in ``1 .. LMAX_CAP`` with ``arity**lmax <= 2**LMAX_CAP``.
+def check_lmax(lmax: int | None, arity: int = 2) -> int:
+    """Validate Lmax: an integer in ``1 .. lmax_cap(arity)`` (``arity**lmax <= 2**14``);
+    None gives the default for the arity (:func:`subdiv.analysis.lmax.default_lmax`).
 
     Examples
     --------
-    >>> check_lmax(8)
-    8
+    >>> check_lmax(8), check_lmax(None, 4)
+    (8, 7)
     """
+    if lmax is None:
+        return default_lmax(arity)
     if isinstance(lmax, bool) or not isinstance(lmax, int | np.integer):
         raise LmaxError(f"Lmax must be an integer, got {lmax!r}")
     if lmax < 1:
         raise LmaxError(f"Lmax must be >= 1, got {lmax}")
-    if lmax > LMAX_CAP or arity ** int(lmax) > 2**LMAX_CAP:
-        raise LmaxError(f"Lmax={lmax} is beyond the cap: at most {LMAX_CAP} for binary "
-                        f"schemes (arity**Lmax <= 2**{LMAX_CAP})")
+    cap = lmax_cap(arity)
+    if lmax > cap:
+        raise LmaxError(f"Lmax={lmax} is beyond the cap for arity {arity}: at most {cap} "
+                        f"(arity**Lmax <= 2**{LMAX_CAP}); pass lmax={cap} or less")
     return int(lmax)
-
-
-def _convolve_dilated(acc: list[Any], base: Sequence[Any], step: int) -> list[Any]:
-    out: list[Any] = [0] * (len(acc) + (len(base) - 1) * step)
-    for j, b in enumerate(base):
-        if b == 0:
-            continue
-        off = j * step
-        for i, x in enumerate(acc):
-            if x:
-                out[i + off] += x * b
-    return out
 
 
 def lstep_norm_values(coeffs: Sequence[Number], start: int, arity: int, levels: int,
@@ -95,26 +88,13 @@ def lstep_norm_values(coeffs: Sequence[Number], start: int, arity: int, levels: 
                             f"got {coeffs!r}")
     if any(isinstance(c, float | np.floating) and not np.isfinite(c) for c in coeffs):
         raise AnalysisError("coeffs must be finite")
-    scale: int | None = None
-    values: list[Any] = list(coeffs)
     if all(isinstance(c, Fraction | int | np.integer) for c in coeffs):
-        # Exact input: work on integers over one common denominator D (the L-step mask has
-        # denominator D^L), several times faster than Fraction arithmetic and still exact.
-        fracs = [Fraction(c) for c in coeffs]
-        scale = math.lcm(*(f.denominator for f in fracs))
-        values = [f.numerator * (scale // f.denominator) for f in fracs]
-    acc = list(values)
-    for level in range(1, levels):
-        acc = _convolve_dilated(acc, values, arity**level)
-    # start of b^[L] is start * (1 + m + ... + m^{L-1})
-    big = arity**levels
-    first = start * (big - 1) // (arity - 1)
-    sums: list[Any] = [0] * big
-    for i, c in enumerate(acc):
-        sums[(first + i) % big] += abs(c)
-    if scale is not None:
-        return Fraction(max(sums), scale**levels)
-    return max(sums)
+        values: list[Any] = [Fraction(int(c)) if isinstance(c, np.integer) else c
+                             for c in coeffs]
+    else:
+        values = [float(c) for c in coeffs]
+    # the one L-step norm computation, shared with the convergence check of refinement
+    return list(lstep_norms(values, start, arity, levels))[-1]
 
 
 def _as_fractions(mask: Mask) -> list[Fraction] | None:
@@ -257,7 +237,8 @@ class Certificate(Display):
                      f"stopped: {self.reason}")
 
 
-def certify(mask: SchemeLike, lmax: int = DEFAULT_LMAX) -> Certificate:
+@symbolic("certifying smoothness by the norm criterion")
+def certify(mask: SchemeLike, lmax: int | None = None) -> Certificate:
     """The largest n such that some L <= lmax gives ``||((1/m) S_{n+1})^L|| < 1``.
 
     A sufficient condition for C^n. Masks failing the sum rules are reported as not

@@ -46,7 +46,7 @@ import numpy as np
 import sympy
 
 from subdiv.analysis.errors import RangeError
-from subdiv.analysis.norms import DEFAULT_LMAX, check_lmax, lstep_norm, lstep_norm_values
+from subdiv.analysis.norms import check_lmax, lstep_norm, lstep_norm_values
 from subdiv.analysis.symbols import analyse_symbol, difference_mask, exact_text
 from subdiv.core._checks import check_callable, check_int, check_names, check_text
 from subdiv.core.convert import SchemeLike, as_mask, label_of
@@ -604,7 +604,8 @@ def _pieces(diff: Mask, gens: Sequence[sympy.Symbol]) -> list[list[sympy.Poly]]:
     return rows
 
 
-def one_parameter_ranges(mask: SchemeLike, parameter: str | None = None, lmax: int = DEFAULT_LMAX,
+def one_parameter_ranges(mask: SchemeLike, parameter: str | None = None,
+                         lmax: int | None = None,
                          nmax: int | None = None, window: tuple[Any, Any] | None = None,
                          grid: int = GRID_POINTS, label: str = "custom",
                          family: str = "", progress: Progress | None = None,
@@ -618,8 +619,9 @@ def one_parameter_ranges(mask: SchemeLike, parameter: str | None = None, lmax: i
         :func:`subdiv.core.convert.as_mask` accepts).
     parameter : str, optional
         Its name (checked against the mask).
-    lmax : int
-        Largest L (1 gives only the exact sets).
+    lmax : int, optional
+        Largest L (1 gives only the exact sets); default 8, or the cap for the arity
+        when lower (:func:`subdiv.analysis.lmax.default_lmax`).
     nmax : int, optional
         Largest n; default: the largest n for which ``S_{n+1}`` exists somewhere.
     window : (low, high), optional

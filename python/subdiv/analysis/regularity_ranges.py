@@ -9,7 +9,7 @@ Examples
 >>> r = regularity_ranges("four-point", "w", ("0", "1/8"), points=5, orders=(1,),
 ...                       workers=1, compare=False)
 >>> str(r.intervals[1][0])
-'(0.000000, 0.125]'
+'(0.000001, 0.125]'
 """
 
 from __future__ import annotations
@@ -74,12 +74,32 @@ class SmoothInterval:
                 "hi_at_window_edge": self.hi_at_window_edge, "certified": self.certified}
 
     def __str__(self) -> str:
+        """The interval with each bracketed end rounded to 6 decimals towards the inside,
+        so every printed digit is right for a point inside (the true end lies within the
+        bracket, at most 1e-6 further out).
+
+        Examples
+        --------
+        >>> str(SmoothInterval(3, (0.3643992, 0.3643985), (1.2152499, 1.2152506),
+        ...                    False, False, True))
+        '(0.364400, 1.215249)'
+        """
         lo = f"[{self.lo[0]:.7g}" if self.lo_at_window_edge else \
-            f"({(self.lo[0] + self.lo[1]) / 2:.6f}"
+            f"({_inward(self.lo[0], up=True)}"
         hi = f"{self.hi[0]:.7g}]" if self.hi_at_window_edge else \
-            f"{(self.hi[0] + self.hi[1]) / 2:.6f})"
+            f"{_inward(self.hi[0], up=False)})"
         mark = "" if self.certified else " (not certified)"
         return f"{lo}, {hi}{mark}"
+
+
+def _inward(inside: float, up: bool) -> str:
+    """An interval end's inside value rounded to 6 decimals towards the interval's inside
+    (up for a lower end, down for an upper end), exactly (decimal rounding of the float)."""
+    import decimal
+
+    rounding = decimal.ROUND_CEILING if up else decimal.ROUND_FLOOR
+    text = str(decimal.Decimal(inside).quantize(decimal.Decimal("1e-6"), rounding=rounding))
+    return "0.000000" if text == "-0.000000" else text
 
 
 def _decide(mask: Mask, name: str, value: sympy.Expr, k: int, budget: JSRBudget
@@ -147,8 +167,8 @@ class RegularityRanges(Display):
         stated = _stated_claims(self.label, self.parameter)
         lines = [f"{self.label}: where the limit is C^k, over {self.parameter} in "
                  f"[{self.window[0]:g}, {self.window[1]:g}]",
-                 "  true:   alpha > k (joint spectral radius; ends bracketed to 1e-6; "
-                 "[ or ] = window edge)",
+                 "  true:   alpha > k (joint spectral radius; ends bracketed to 1e-6 and "
+                 "printed rounded inwards; [ or ] = window edge)",
                  "  norm:   ||(1/m) S_(k+1)|| < 1, the papers' L = 1 criterion, exact "
                  "(sufficient only)"]
         if stated:
@@ -242,7 +262,7 @@ def regularity_ranges(scheme: Scheme | Mask | str, parameter: str | None = None,
     >>> r = regularity_ranges("four-point", "w", ("0", "1/8"), points=5, orders=(1,),
     ...                       workers=1, compare=False)
     >>> str(r.intervals[1][0])
-    '(0.000000, 0.125]'
+    '(0.000001, 0.125]'
     """
     mask = as_mask(scheme, bound=False)
     if parameter is not None:

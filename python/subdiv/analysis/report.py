@@ -17,7 +17,7 @@ from __future__ import annotations
 import html
 from dataclasses import dataclass
 
-from subdiv.analysis.norms import DEFAULT_LMAX, Certificate, certify, check_lmax
+from subdiv.analysis.norms import Certificate, certify, check_lmax
 from subdiv.analysis.regularity import Regularity, hoelder_regularity
 from subdiv.analysis.reproduction import ReproductionReport, reproduction_report
 from subdiv.analysis.symbols import SymbolAnalysis, analyse_symbol
@@ -89,7 +89,7 @@ class SchemeReport(Display):
         return "".join(body)
 
 
-def analyze(scheme: SchemeLike, lmax: int = DEFAULT_LMAX) -> SchemeReport:
+def analyze(scheme: SchemeLike, lmax: int | None = None) -> SchemeReport:
     """Symbol analysis, norm certificate (L <= lmax), Hoelder regularity and reproduction.
 
     The same analyses, in the same order, as ``subdiv analyze``.

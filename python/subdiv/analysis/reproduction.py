@@ -42,6 +42,7 @@ import sympy
 
 from subdiv.analysis.errors import AnalysisError
 from subdiv.core._checks import check_int
+from subdiv.core.budget import check_symbolic_size, symbolic
 from subdiv.core.convert import SchemeLike, as_mask
 from subdiv.core.display import Display, Table
 from subdiv.core.mask import Mask, Z
@@ -233,6 +234,7 @@ def _symmetry(mask: Mask) -> tuple[bool, tuple[tuple[tuple[str, sympy.Expr], ...
     return False, tuple(tuple((str(k), v) for k, v in s.items()) for s in sols)
 
 
+@symbolic("checking polynomial generation and reproduction")
 def reproduction_report(scheme: Scheme | Mask | str) -> ReproductionReport:
     """Generation and reproduction degrees and related facts, exactly.
 
@@ -247,6 +249,7 @@ def reproduction_report(scheme: Scheme | Mask | str) -> ReproductionReport:
     (3, 4, True)
     """
     mask = as_mask(scheme, bound=False)
+    check_symbolic_size(mask.coefficients, "checking polynomial reproduction")
     label = scheme.label if isinstance(scheme, Scheme) else (
         scheme if isinstance(scheme, str) else "custom")
     gen = _degree(mask, _generation_conditions)

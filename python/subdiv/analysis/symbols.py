@@ -38,6 +38,7 @@ import sympy
 
 from subdiv.analysis.errors import AnalysisError, NotConvergentError
 from subdiv.core._checks import check_int
+from subdiv.core.budget import check_symbolic_size, symbolic
 from subdiv.core.convert import SchemeLike, as_mask
 from subdiv.core.display import Display, Table, latex_math
 from subdiv.core.mask import Mask, Z, exact_value
@@ -50,6 +51,7 @@ __all__ = [
     "difference_mask",
     "divisibility_conditions",
     "exact_text",
+    "factor_exactly",
 ]
 
 MAX_MULTIPLICITY = 64
@@ -68,6 +70,23 @@ def exact_text(value: Any) -> str:
     if expr.is_number and not expr.is_Rational and expr.is_Add:
         expr = sympy.together(expr)
     return to_text(expr)
+
+
+def factor_exactly(expr: sympy.Expr) -> sympy.Expr:
+    """``sympy.factor(expr)`` within the symbolic budget (:mod:`subdiv.core.budget`).
+
+    sympy factorises with every distinct radical as one more variable, so a symbol with
+    hundreds of square roots is refused before starting, and any factorisation is
+    interrupted when the time budget runs out.
+
+    Examples
+    --------
+    >>> factor_exactly(Z**2 + 2 * Z + 1)
+    (z + 1)**2
+    """
+    with symbolic("computing the symbol's factorisation"):
+        check_symbolic_size([expr], "factorising the symbol")
+        return sympy.factor(expr)
 
 
 def _canon(expr: sympy.Expr) -> sympy.Expr:
@@ -193,8 +212,10 @@ class SpecialValue:
 
 def _solve(conditions: list[sympy.Expr], params: tuple[str, ...]) -> list[dict[str, sympy.Expr]]:
     symbols = [sympy.Symbol(p) for p in params]
+    check_symbolic_size(conditions, "solving for the parameter values", field=True)
     try:
-        sols = sympy.solve(conditions, symbols, dict=True)
+        with symbolic("solving for the parameter values"):
+            sols = sympy.solve(conditions, symbols, dict=True)
     except NotImplementedError:  # pragma: no cover - sympy cannot solve; report nothing
         return []
     out = []
@@ -489,6 +510,7 @@ class SymbolAnalysis(Display):
         return Table(rows)
 
 
+@symbolic("analysing the symbol")
 def analyse_symbol(mask: SchemeLike) -> SymbolAnalysis:
     """Sum rules, multiplicity of ``1 + ... + z^{m-1}`` and difference masks of a mask.
 
@@ -522,6 +544,6 @@ def analyse_symbol(mask: SchemeLike) -> SymbolAnalysis:
     for _ in range(k):
         quotient = quotient.divide_by_sum_factor()
     sigma = sympy.Add(*[Z**i for i in range(m)])
-    q = sympy.factor(quotient.symbol()) if not mask.parameters else quotient.symbol()
+    q = factor_exactly(quotient.symbol()) if not mask.parameters else quotient.symbol()
     fact = sympy.Mul(sympy.Pow(sigma, k, evaluate=False), q, evaluate=False) if k else q
     return SymbolAnalysis(mask, sums, holds, tuple(solutions), k, higher, diffs, fact)

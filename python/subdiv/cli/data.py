@@ -29,7 +29,7 @@ def register(main: click.Group) -> None:
     @click.option("--json", "as_json", is_flag=True, help="Print the list as JSON.")
     @_one_line_errors
     def data_command(name: str | None, show_path: bool, as_json: bool) -> None:
-        from subdiv.data import data_path, load, names
+        from subdiv.data import data_path, describe, names
 
         if name is not None:
             path = data_path(name)
@@ -38,10 +38,9 @@ def register(main: click.Group) -> None:
             return
         rows = []
         for file_name in names():
-            points, closed = load(file_name)
-            header = data_path(file_name).read_text(encoding="utf-8").splitlines()[0]
+            count, closed, header = describe(file_name)  # no numpy: a fast listing
             rows.append({"name": file_name.rsplit(".", 1)[0], "file": file_name,
-                         "points": int(points.shape[0]), "columns": header,
+                         "points": count, "columns": header,
                          "closed": closed, "path": str(data_path(file_name))})
         if as_json:
             click.echo(json.dumps(rows, indent=2))

@@ -20,6 +20,8 @@ import math
 
 import click
 
+from subdiv.core.display import count_text
+
 __all__ = ["register"]
 
 
@@ -44,9 +46,9 @@ def register(main: click.Group) -> None:
         _one_line_errors,
         _polygon_end_options,
         _scheme_options,
-        polygon_ends,
-        resolve_scheme,
+        resolve_member,
         shipped_or_path,
+        with_note,
     )
     from subdiv.io.formats import FORMATS
 
@@ -92,11 +94,15 @@ def register(main: click.Group) -> None:
                     parameterization: str, lstsq: bool, exact: bool, is_open: bool | None,
                     boundary: str, fmt: str | None, input_format: str | None,
                     as_json: bool) -> None:
-        """Fit control points to data: the limit curve through (or near) the points."""
+        """Fit control points to data: the limit curve through (or near) the points.
+
+        Without -p a catalogue family uses its default member, as refine does (see
+        `subdiv schemes`).
+        """
         import numpy as np
 
         from subdiv.fit import gcv_smoothing, interpolate, least_squares
-        from subdiv.io.points import read_points, write_points
+        from subdiv.io.points import read_polygon, write_points
 
         if interpolate_flag and n_control is not None:
             raise click.UsageError("--interpolate and --control N exclude each other")
@@ -111,8 +117,9 @@ def register(main: click.Group) -> None:
         if n_control is not None and (lstsq or exact):
             raise click.UsageError("--lstsq and --exact apply to interpolation, not to "
                                    "--control N")
-        scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
-        data, closed = polygon_ends(read_points(input_path, input_format), is_open)
+        scheme, note = resolve_member(name, mask_text, params, offset, arity, mask_params)
+        data, closed = read_polygon(input_path, input_format,
+                                    closed=None if is_open is None else not is_open)
         if data.ndim != 2:
             from subdiv.fit.errors import FitDataError
 
@@ -144,9 +151,15 @@ def register(main: click.Group) -> None:
 
         say_projection(output_path, fmt, control.shape[-1])
         if as_json:
-            click.echo(json.dumps(report, indent=2))
+            from subdiv.cli.options import printed_warnings
+
+            click.echo(json.dumps({**report, "warnings": printed_warnings()}, indent=2))
         elif output_path != "-":
             click.echo(summary)
         if output_path != "-":
-            click.echo(f"wrote {control.shape[0]} control points ({scheme.label}) to "
-                       f"{output_path}", err=True)
+            click.echo(with_note(f"wrote {count_text(control.shape[0])} control points "
+                                 f"({scheme.label}) to {output_path}", note), err=True)
+        elif note:
+            from subdiv.core.display import message_line
+
+            click.echo(message_line(f"note: {note}"), err=True)

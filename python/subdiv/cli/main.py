@@ -30,7 +30,6 @@ from subdiv.cli.options import (
     _polygon_input_option,
     _scheme_options,
     ends_word,
-    polygon_ends,
     progress_reporter,
     quiet_option,
     resolve_member,
@@ -40,6 +39,8 @@ from subdiv.cli.options import (
     working_indicator,
 )
 from subdiv.core import catalog
+from subdiv.core.budget import symbolic
+from subdiv.core.display import count_text, message_line
 from subdiv.io.formats import FORMATS, READ_FORMATS
 
 if TYPE_CHECKING:
@@ -91,10 +92,10 @@ def schemes_command(as_json: bool) -> None:
         click.echo("  ".join(c.ljust(w) for c, w in zip(t, widths, strict=True)).rstrip())
 
 
+@symbolic("describing the scheme")
 def describe(scheme: Scheme) -> dict[str, Any]:
     """The facts ``subdiv show`` prints, as JSON-ready data (exact values as text)."""
-    import sympy
-
+    from subdiv.analysis.symbols import factor_exactly
     from subdiv.core.parse import to_text
 
     mask = scheme.mask
@@ -110,7 +111,7 @@ def describe(scheme: Scheme) -> dict[str, Any]:
         "kind": scheme.kind,
         "support": list(mask.support),
         "mask": [to_text(c) for c in mask.coefficients],
-        "symbol": to_text(sympy.factor(mask.symbol())) if mask.parameters == ()
+        "symbol": to_text(factor_exactly(mask.symbol())) if mask.parameters == ()
         else to_text(mask.symbol()),
         "rules": scheme.rules_text().splitlines(),
         "submask_sums": [to_text(s) for s in sums],
@@ -189,8 +190,11 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
     """Refine a control polygon with a scheme and write the result.
 
     Without -p a catalogue family uses its default member (say `subdiv schemes`).
+    A scheme certified not to converge (e.g. four-point with -p w=5) is refined as
+    asked, with a one-line warning saying why; so is one whose convergence the quick
+    check cannot certify ("convergence not certified").
     """
-    from subdiv.io.points import WRITE_OVERHEAD_BYTES, column_names, read_points, write_points
+    from subdiv.io.points import WRITE_OVERHEAD_BYTES, column_names, read_polygon, write_points
     from subdiv.refinement.refine import check_memory_limit
     from subdiv.refinement.refine import refine as refine_points
 
@@ -201,8 +205,10 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
         label = scheme.label
     else:
         refinable, label, note = fast
-    points, closed = polygon_ends(read_points(input_path, input_format), is_open)
-    limit = None if memory_limit is None else max(1, int(memory_limit * 2**20))
+    points, closed = read_polygon(input_path, input_format,
+                                  closed=None if is_open is None else not is_open)
+    # MiB to bytes; beyond 2**40 MiB (2**60 bytes) no machine differs, and the count fits 64 bits
+    limit = None if memory_limit is None else max(1, int(min(memory_limit, 2.0**40) * 2**20))
     limit = check_memory_limit(limit)
     if limit > WRITE_OVERHEAD_BYTES:
         limit -= WRITE_OVERHEAD_BYTES  # the budget covers the streamed write too
@@ -229,11 +235,11 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
     say_projection(output_path, fmt, refined.shape[-1])
     if output_path != "-":
         count = refined.shape[-2]
-        click.echo(with_note(f"wrote {count} point{'s' * (count != 1)} ({label}, {levels} "
-                             f"level{'s' * (levels != 1)}, {ends_word(closed)}) to "
+        click.echo(with_note(f"wrote {count_text(count)} point{'s' * (count != 1)} ({label}, "
+                             f"{levels} level{'s' * (levels != 1)}, {ends_word(closed)}) to "
                              f"{output_path}", note), err=True)
     elif note:
-        click.echo(f"note: {note}", err=True)
+        click.echo(message_line(f"note: {note}"), err=True)
 
 
 
@@ -260,20 +266,22 @@ def _analysis_report(scheme: Scheme, lmax: int) -> dict[str, Any]:
 
 @main.command("analyze")
 @_scheme_options
-@click.option("--lmax", type=int, default=DEFAULT_LMAX, show_default=True,
-              help=f"Largest L tried (at most {LMAX_CAP}).")
+@click.option("--lmax", type=int, default=None,
+              help=f"Largest L tried [default: {DEFAULT_LMAX}, or less where the arity's cap "
+                   f"is lower; at most {LMAX_CAP} for binary schemes, arity**L <= "
+                   f"2**{LMAX_CAP}].")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
 @quiet_option
 @_one_line_errors
 def analyze_command(name: str | None, mask_text: str | None, params: tuple[str, ...],
-                    offset: int | None, arity: int, mask_params: str | None, lmax: int,
-                    as_json: bool, quiet: bool) -> None:
+                    offset: int | None, arity: int, mask_params: str | None,
+                    lmax: int | None, as_json: bool, quiet: bool) -> None:
     """Symbol, sum rules, difference masks and a C^n certificate (sufficient condition)."""
     from subdiv.analysis import norms as _analysis_norms
     from subdiv.analysis import symbols as _analysis_symbols
 
     scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
-    _analysis_norms.check_lmax(lmax, scheme.arity)
+    lmax = _analysis_norms.check_lmax(lmax, scheme.arity)  # None: the arity's default
     info = _analysis_symbols.analyse_symbol(scheme.mask)
     from subdiv.analysis.regularity import hoelder_regularity
     from subdiv.analysis.reproduction import reproduction_report

@@ -30,7 +30,16 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 import click
 
+from subdiv.cli.failures import (
+    INTERRUPTED,
+    INTERRUPTED_STATUS,
+    guard_stdout,
+    internal_error_line,
+    show_tracebacks,
+    silence_stdout,
+)
 from subdiv.core import catalog
+from subdiv.core.budget import DEFAULT_SYMBOLIC_TIME_LIMIT, symbolic, symbolic_time_limit
 from subdiv.core.errors import (
     InvalidArgumentError,
     MemoryBudgetError,
@@ -61,7 +70,8 @@ LEVELS_HELP = (f"Refinement steps [default: {DEFAULT_LEVELS}; the Python functio
                "subdiv.refine() defaults to 1 step].")
 
 CLOSING_RULE = ("A polygon is closed when its last point repeats its first (the repeat is "
-                "dropped), otherwise open; --open/--closed override.")
+                "dropped), otherwise open; a file that records it says so (OBJ/PLY segments "
+                "that loop, a 'closed' field in JSON/.npz); --open/--closed override.")
 
 
 # error wording --------------------------------------------------------------------------
@@ -150,14 +160,34 @@ def cli_wording(err: SubdivError, command: str = "",
     if command == "figures":  # figures are written into --out DIR, not to -o FILE
         message = message.replace("choose another -o", "choose another --out DIR")
         message = message.replace("give a folder for the figures", "give a folder with --out")
-    if "pass force=True" in message or "force=True" in message:
-        message = message.replace("pass force=True", "pass --force").replace(
-            "force=True", "--force")
+    message = re.sub(r"\bpass lmax=(\d+)", r"pass --lmax \1", message)
+    if "force=True" in message:
+        if "force" in params:  # the command has --force (plot)
+            message = message.replace("pass force=True", "pass --force").replace(
+                "force=True", "--force")
+        else:  # name no flag the command lacks: drop the library's hint
+            message = re.sub(r"\s*\((pass )?force=True[^)]*\)", "", message)
+            message = re.sub(r"[;,]?\s*(pass )?force=True[^;)]*", "", message)
     return message
 
 
+_PRINTED_WARNINGS: list[str] = []
+"""The SubdivWarning lines the running command has printed (cleared as each starts)."""
+
+
 def _one_line_warning(message: Any, category: Any, *args: Any, **kwargs: Any) -> None:
-    click.echo(f"warning: {' '.join(str(message).split())}", err=True)
+    from subdiv.core.display import MESSAGE_LIMIT, message_line
+
+    text = message_line(str(message), MESSAGE_LIMIT - len("warning: "))  # one line <= 200
+    if isinstance(category, type) and issubclass(category, SubdivWarning):
+        _PRINTED_WARNINGS.append(text)
+    click.echo(f"warning: {text}", err=True)
+
+
+def printed_warnings() -> list[str]:
+    """The :class:`SubdivWarning` lines this command has printed so far (each once), for
+    the ``warnings`` of its JSON report."""
+    return list(dict.fromkeys(_PRINTED_WARNINGS))
 
 
 def _reader_went_away() -> None:
@@ -170,14 +200,25 @@ def _reader_went_away() -> None:
     sys.exit(141)
 
 
+def _stdout_flushes() -> bool:
+    try:
+        if sys.stdout is not None:
+            sys.stdout.flush()
+    except (OSError, ValueError):
+        return False
+    return True
+
+
 def _one_line_errors(func: F) -> F:
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
+        _PRINTED_WARNINGS.clear()
         try:
             with warnings.catch_warnings():  # subdiv's warnings print as one line each
                 warnings.simplefilter("once", SubdivWarning)
                 warnings.showwarning = _one_line_warning
-                return func(*args, **kwargs)
+                with _command_budget():
+                    return func(*args, **kwargs)
         except BrokenPipeError:
             _reader_went_away()
         except SubdivError as err:
@@ -187,10 +228,30 @@ def _one_line_errors(func: F) -> F:
             click.echo(f"error: {message}", err=True)
             sys.exit(2)
         except OSError as err:
+            if not _stdout_flushes():
+                silence_stdout()  # stdout itself failed (full, closed): exit quietly
             click.echo(f"error: {err.strerror or err}", err=True)
             sys.exit(2)
 
     return wrapper  # type: ignore[return-value]
+
+
+SYMBOLIC_TIME_LIMIT_FLAG = "--symbolic-time-limit"
+_SYMBOLIC_TIME_LIMIT_KEY = "subdiv.symbolic_time_limit"
+
+
+def _command_budget() -> contextlib.AbstractContextManager[None]:
+    """The time budget of the running command's exact work (``--symbolic-time-limit``)."""
+    ctx = click.get_current_context(silent=True)
+    seconds = None if ctx is None else ctx.meta.get(_SYMBOLIC_TIME_LIMIT_KEY)
+    return symbolic_time_limit(seconds or DEFAULT_SYMBOLIC_TIME_LIMIT,
+                               option=SYMBOLIC_TIME_LIMIT_FLAG)
+
+
+def _keep_symbolic_time_limit(ctx: click.Context, param: click.Parameter,
+                              value: float | None) -> None:
+    if value is not None:
+        ctx.meta[_SYMBOLIC_TIME_LIMIT_KEY] = value
 
 
 # schemes --------------------------------------------------------------------------------
@@ -213,6 +274,7 @@ def _parameter_values(pairs: Sequence[str]) -> dict[str, str]:
     return values
 
 
+@symbolic("reading the scheme")
 def resolve_scheme(name: str | None, mask_text: str | None, params: Sequence[str],
                    offset: int | None, arity: int, mask_params: str | None) -> Scheme:
     """The scheme named on the command line (catalogue name or ``--mask``), bound by ``-p``.
@@ -307,7 +369,9 @@ def with_note(line: str, note: str) -> str:
     >>> with_note("wrote a.png", "using the default w=1/16; -p w=... to change")
     'wrote a.png (using the default w=1/16; -p w=... to change)'
     """
-    return f"{line} ({note})" if note else line
+    from subdiv.core.display import message_line
+
+    return f"{line} ({message_line(note, 160)})" if note else line
 
 
 def sweep_grid_default(scheme: Scheme, parameter: str, points: int) -> str:
@@ -372,11 +436,64 @@ class PositiveFinite(click.ParamType):
         return number
 
 
+# words a user may type for a task that a real command does, under another name
+_COMMAND_FOR_TASK = {
+    "sweep": "regularity --over NAME (or ranges)",
+    "analyse": "analyze",
+    "analysis": "analyze",
+    "smooth": "fit --control N",
+    "interpolate": "fit --interpolate",
+    "draw": "plot",
+    "list": "schemes (or data)",
+    "mesh": "surface",
+    "server": "serve",
+    "web": "serve",
+    "check": "verify (a certificate) or shape (data)",
+    "alpha": "regularity",
+    "hoelder": "regularity",
+    "holder": "regularity",
+}
+
+
+def suggest_command(typed: str, commands: Sequence[str]) -> str:
+    """What to say for an unknown command: the real command for a task word, else the
+    nearest command name, else nothing.
+
+    Examples
+    --------
+    >>> suggest_command("sweep", ["refine", "regularity", "serve"])
+    'did you mean `subdiv regularity --over NAME (or ranges)`?'
+    >>> suggest_command("refin", ["refine", "regularity", "serve"])
+    'did you mean `subdiv refine`?'
+    >>> suggest_command("xyzzy", ["refine"])
+    ''
+    """
+    import difflib
+
+    word = typed.lower()
+    if word in _COMMAND_FOR_TASK:
+        return f"did you mean `subdiv {_COMMAND_FOR_TASK[word]}`?"
+    near = difflib.get_close_matches(word, list(commands), n=1, cutoff=0.6)
+    return f"did you mean `subdiv {near[0]}`?" if near else ""
+
+
 class _OneLineErrors(click.Group):
     """A command group whose usage errors, like library errors, print one line."""
 
+    def resolve_command(self, ctx: click.Context, args: list[str]
+                        ) -> tuple[str | None, click.Command | None, list[str]]:
+        """Find the command; an unknown one is named with the command that does the task
+        (``sweep`` suggests ``regularity --over``), not only the nearest spelling."""
+        name = click.utils.make_str(args[0])
+        if self.get_command(ctx, name) is None and not name.startswith("-"):
+            hint = suggest_command(name, self.list_commands(ctx))
+            raise click.UsageError(f"no command {name!r}" + (f"; {hint}" if hint else ""),
+                                   ctx)
+        return super().resolve_command(ctx, args)
+
     def main(self, *args: Any, **kwargs: Any) -> Any:
         kwargs["standalone_mode"] = False
+        guard_stdout()  # `>&-`: printing fails with one line instead of vanishing
         try:
             result = super().main(*args, **kwargs)
         except click.ClickException as err:  # bad options, missing arguments, ...
@@ -390,8 +507,33 @@ class _OneLineErrors(click.Group):
             sys.exit(result)
         return result
 
+    def invoke(self, ctx: click.Context) -> Any:
+        """Run the command: Ctrl-C ends it with ``interrupted`` and status 130 (click's own
+        handler would print a blank line and exit 1), a defect with one line and 2."""
+        try:
+            return super().invoke(ctx)
+        except KeyboardInterrupt:
+            click.echo(INTERRUPTED, err=True)
+            sys.exit(INTERRUPTED_STATUS)
+        except (click.ClickException, click.exceptions.Exit, click.Abort, EOFError):
+            raise
+        except Exception as err:
+            if show_tracebacks():
+                raise
+            click.echo(internal_error_line(err), err=True)
+            sys.exit(2)
+
 
 def _scheme_options(func: F) -> F:
+    func = click.option(SYMBOLIC_TIME_LIMIT_FLAG, type=PositiveFinite(10**6, "seconds"),
+                        default=None, metavar="SECONDS", expose_value=False,
+                        callback=_keep_symbolic_time_limit,
+                        help="Time budget of the exact (symbolic) work: parsing and "
+                             "binding the scheme, factorising its symbol, the exact "
+                             "analysis. Work past it, or obviously beyond it (too many "
+                             "distinct radicals), is refused with exit 2 [default: "
+                             f"{DEFAULT_SYMBOLIC_TIME_LIMIT:g}]. Numeric searches keep "
+                             "their own limits.")(func)
     func = click.option("--mask-params", default=None, metavar="NAMES",
                         help="Comma-separated parameter names used in --mask text, "
                              "e.g. --mask-params w.")(func)
@@ -434,10 +576,14 @@ def shipped_or_path(ctx: click.Context | None, param: click.Parameter | None,
         return str(data_path(value))
     except PointsFileError:
         pass
+    import difflib
+
+    shipped = [p.rsplit(".", 1)[0] for p in _shipped()]
+    near = difflib.get_close_matches(value.rsplit(".", 1)[0], shipped, n=1, cutoff=0.6)
+    hint = f"; did you mean {near[0]}?" if near else ""
     raise click.BadParameter(
-        f"no file {value!r} and no shipped polygon of that name (`subdiv data` lists "
-        "them: " + ", ".join(p.rsplit(".", 1)[0] for p in _shipped()) + ")",
-        ctx=ctx, param=param)
+        f"no file {value!r} and no shipped polygon of that name{hint} (`subdiv data` lists "
+        "them: " + ", ".join(shipped) + ")", ctx=ctx, param=param)
 
 
 def _shipped() -> list[str]:

@@ -62,7 +62,6 @@ def register(main: click.Group) -> None:
         _one_line_errors,
         _polygon_end_options,
         _scheme_options,
-        polygon_ends,
         progress_reporter,
         quiet_option,
         resolve_member,
@@ -118,7 +117,7 @@ def register(main: click.Group) -> None:
         _matplotlib()
         from matplotlib.figure import Figure
 
-        from subdiv.io.points import read_points
+        from subdiv.io.points import read_polygon
         from subdiv.plotting.curves import (
             legend_outside,
             plain,
@@ -144,7 +143,8 @@ def register(main: click.Group) -> None:
         else:
             if input_path is None:
                 raise click.UsageError("give the control polygon with -i FILE")
-            points, closed = polygon_ends(read_points(input_path), is_open)
+            points, closed = read_polygon(input_path,
+                                          closed=None if is_open is None else not is_open)
             ax = fig.add_subplot(projection=_projection(points, kind, input_path))
             if family is not None:
                 pname, _, values = family.partition("=")

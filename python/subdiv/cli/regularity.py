@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
+from subdiv.core.display import count_text, message_line
 from subdiv.core.errors import BoundaryError, ParameterError
 
 if TYPE_CHECKING:
@@ -127,7 +128,6 @@ def register(main: click.Group) -> None:
         _polygon_input_option,
         _scheme_options,
         ends_word,
-        polygon_ends,
         progress_reporter,
         quiet_option,
         resolve_member,
@@ -274,28 +274,42 @@ def register(main: click.Group) -> None:
         import numpy as np
 
         from subdiv.analysis.limit import limit_points
-        from subdiv.io.points import read_points, write_points
+        from subdiv.io.points import read_polygon, write_points
 
         scheme, note = resolve_member(name, mask_text, params, offset, arity, mask_params)
-        points, closed = polygon_ends(read_points(input_path), is_open)
+        points, closed = read_polygon(input_path,
+                                      closed=None if is_open is None else not is_open)
         if not closed and points.shape[-2] < 2:
             raise BoundaryError(f"an open polygon (--open, or a file whose last point does "
                                 f"not repeat its first) needs at least 2 control points, got "
                                 f"{points.shape[-2]}; refine refuses the same polygon")
+        from subdiv.core.convergence import warn_if_not_convergent
+
+        # limit_points refuses a scheme without a certified continuous limit (the joint
+        # spectral radius), which settles an uncertain verdict: only divergence is said
+        warn_if_not_convergent(scheme.mask, scheme.label, divergent_only=True)
         res = limit_points(scheme, points, closed=closed, boundary=boundary)
         if res.note():  # NaN where the stencil cannot reach: say so, never copy points
-            click.echo(f"note: {res.note()}", err=True)
+            click.echo(message_line(f"note: {res.note()}"), err=True)
+        if res.tangents is None and not as_json:  # the table has no tangent columns: why
+            click.echo(message_line(f"note: tangents left out: {res.omitted['tangents']}"),
+                       err=True)
         if as_json:
-            click.echo(json.dumps(res.to_dict(), indent=2))
+            from subdiv.cli.options import printed_warnings
+
+            click.echo(json.dumps({**res.to_dict(), "warnings": printed_warnings()},
+                                  indent=2))
             return
         table = res.points if res.tangents is None else np.hstack([res.points, res.tangents])
         d = res.points.shape[1]
         axes = ["x", "y", "z"][:d] if d <= 3 else [f"x{i}" for i in range(d)]
         names = axes + ([f"d{a}" for a in axes] if res.tangents is not None else [])
-        write_points(output_path, table, columns=names, allow_nan=True)  # NaN: undetermined
+        write_points(output_path, table, columns=names, allow_nan=True,  # NaN: undetermined
+                     closed=closed)
         if output_path != "-":
             what = "points" if res.tangents is None else "points and tangents"
-            click.echo(with_note(f"wrote {table.shape[0]} limit {what} ({scheme.label}, "
-                                 f"{ends_word(closed)}) to {output_path}", note), err=True)
+            click.echo(with_note(f"wrote {count_text(table.shape[0])} limit {what} "
+                                 f"({scheme.label}, {ends_word(closed)}) to {output_path}",
+                                 note), err=True)
         elif note:
-            click.echo(f"note: {note}", err=True)
+            click.echo(message_line(f"note: {note}"), err=True)

@@ -14,7 +14,7 @@ Examples
 >>> result = CliRunner().invoke(main, ["surface", "wang-li-2018", "-p", "t=1/2", "-i", net,
 ...                                    "-o", mesh, "-k", "2", "--analyze"])
 >>> print(result.output.strip())
-wrote ...torus.obj: 32 x 24 grid, 768 vertices, 1536 triangle faces (obj)
+wrote ...torus.obj: 32 x 24 grid, 768 vertices, 1,536 triangle faces (obj)
 surface: alpha = 4 (exact); C^3; limited by both
   u: ...
 """
@@ -29,6 +29,7 @@ from typing import Any
 
 import click
 
+from subdiv.core.display import count_text
 from subdiv.refinement.modes import BOUNDARY_MODES
 
 __all__ = ["register"]
@@ -190,7 +191,8 @@ def register(main: click.Group) -> None:
             if kind == "net":
                 click.echo(f"wrote {output_path}: refined grid {m} x {n} x {grid.shape[-1]}")
             else:
-                click.echo(f"wrote {output_path}: {m} x {n} grid, {out['vertices']} vertices, "
-                           f"{out['faces']} {out['face_kind']} faces ({out['format']})")
+                click.echo(f"wrote {output_path}: {m} x {n} grid, "
+                           f"{count_text(out['vertices'])} vertices, "
+                           f"{count_text(out['faces'])} {out['face_kind']} faces ({out['format']})")
         if regularity is not None:
             click.echo(str(regularity))

@@ -46,10 +46,15 @@ from typing import Any
 
 from subdiv.core.errors import InvalidArgumentError
 
-__all__ = ["DISPLAY_ROWS", "REPR_LIMIT", "Display", "Table", "cell_text", "html_table",
-           "latex_math", "one_line", "pre_block", "text_table"]
+__all__ = ["DISPLAY_ROWS", "MESSAGE_LIMIT", "REPR_LIMIT", "Display", "Table", "cell_text",
+           "count_text", "html_table", "latex_math", "listing", "message_line", "one_line",
+           "pre_block", "text_table"]
 
 REPR_LIMIT = 200  # characters of a one-line repr, at most
+MESSAGE_LIMIT = 200
+"""Characters of a warning or note line, at most (its ``warning: `` prefix included)."""
+LISTED = 3
+"""Items a message lists before it says how many there are in all."""
 DISPLAY_ROWS = 20  # rows of a long array shown in a notebook table
 
 _BOX = "font-size:0.95em;line-height:1.35"
@@ -192,6 +197,67 @@ def one_line(text: str, limit: int = REPR_LIMIT) -> str:
         raise InvalidArgumentError(f"limit must be a positive integer, got {limit!r}")
     flat = " ".join(text.split())
     return flat if len(flat) <= limit else flat[: limit - 3] + "..."
+
+
+def count_text(count: int) -> str:
+    """A count for people, with thousands separators (not for JSON or CSV).
+
+    Examples
+    --------
+    >>> count_text(1048576), count_text(7)
+    ('1,048,576', '7')
+    """
+    return f"{int(count):,}"
+
+
+def listing(items: Sequence[Any], total: int | None = None, shown: int = LISTED) -> str:
+    """The first ``shown`` items, then how many there are: a list that fits in a message.
+
+    ``total`` is the size of the collection the items were picked from; with it the text
+    says "k of n".
+
+    Examples
+    --------
+    >>> listing([0, 0, 0, 0, 2], 65536)
+    '5 of 65,536: 0, 0, 0, ...'
+    >>> listing(["a", "b"])
+    'a, b'
+    >>> listing(range(5000))
+    '0, 1, 2, ... (5,000 in all)'
+    """
+    items = list(items)
+    head = ", ".join(str(x) for x in items[:shown]) + (", ..." if len(items) > shown else "")
+    if total is not None:
+        return f"{count_text(len(items))} of {count_text(total)}: {head}"
+    return head if len(items) <= shown else f"{head} ({count_text(len(items))} in all)"
+
+
+def message_line(text: str, limit: int = MESSAGE_LIMIT) -> str:
+    """A message as one line of at most ``limit`` characters.
+
+    Whitespace runs (newlines too) become one space. A longer text keeps its start and its
+    last words (where a message says what to do), cut at spaces with `` ... `` between.
+
+    Examples
+    --------
+    >>> message_line("a\\n  b")
+    'a b'
+    >>> message_line("sums " + "1, " * 100 + "pass --force", 40)
+    'sums 1, 1, 1, 1, 1, 1, ... pass --force'
+    """
+    _text(text, "text")
+    if isinstance(limit, bool) or not isinstance(limit, int) or limit < 20:
+        raise InvalidArgumentError(f"limit must be an integer >= 20, got {limit!r}")
+    flat = " ".join(text.split())
+    if len(flat) <= limit:
+        return flat
+    room = limit - len(" ... ")
+    tail_room = room * 2 // 5
+    tail = flat[-tail_room:]
+    tail = tail.split(" ", 1)[1] if " " in tail[1:] else tail
+    head = flat[:room - len(tail)]
+    head = head.rsplit(" ", 1)[0] if " " in head else head
+    return f"{head} ... {tail}"
 
 
 class Display:

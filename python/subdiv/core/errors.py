@@ -14,6 +14,7 @@ from __future__ import annotations
 
 __all__ = [
     "BoundaryError",
+    "BudgetError",
     "FloatOverflowError",
     "InvalidArgumentError",
     "InvalidPointsError",
@@ -28,6 +29,7 @@ __all__ = [
     "ShapeDataError",
     "SubdivError",
     "SubdivWarning",
+    "SymbolicBudgetError",
     "UnknownSchemeError",
     "WorkLimitError",
 ]
@@ -117,8 +119,31 @@ class PointsFileError(SubdivError):
     """A control-polygon file that cannot be read, or an output format that is unknown."""
 
 
-class MemoryBudgetError(SubdivError):
+class BudgetError(SubdivError):
+    """Work that would exceed, or did exceed, one of its budgets (:mod:`subdiv.core.budget`):
+    memory, the time of exact work, or the size of exact work."""
+
+
+class MemoryBudgetError(BudgetError):
     """A refinement whose output would exceed the configured memory budget."""
+
+
+class SymbolicBudgetError(BudgetError):
+    """Exact (symbolic) work that ran past its time budget, or that would obviously
+    exceed it (too many distinct radicals, too large a number field).
+
+    Attributes
+    ----------
+    seconds : float
+        The time budget, in seconds.
+    what : str
+        The work that was running or refused ("computing the symbol's factorisation").
+    """
+
+    def __init__(self, message: str, seconds: float = 0.0, what: str = "") -> None:
+        self.seconds = seconds
+        self.what = what
+        super().__init__(message)
 
 
 class InvalidArgumentError(SubdivError):
@@ -130,7 +155,7 @@ class OutputBufferError(InvalidArgumentError):
     """An ``out=`` buffer of the wrong type, shape, dtype or memory layout."""
 
 
-class WorkLimitError(SubdivError):
+class WorkLimitError(BudgetError):
     """Exact work that would exceed a cap before it starts: the terms of a symbolic
     expansion, a rule index, a mask span."""
 
@@ -152,4 +177,15 @@ class KernelError(SubdivError):
 class SubdivWarning(UserWarning):
     """A request subdiv adjusted rather than refused (e.g. ``threads`` above the cores), or a
     computation that runs but is likely not what was meant (e.g. refining with a mask that
-    fails the sum rules, so the refinement has no limit)."""
+    fails the sum rules, so the refinement has no limit).
+
+    The message is one line of at most 200 characters
+    (:func:`subdiv.core.display.message_line`), however long the text it was given.
+    """
+
+    def __init__(self, *args: object) -> None:
+        if len(args) == 1 and isinstance(args[0], str):
+            from subdiv.core.display import message_line  # display imports this module
+
+            args = (message_line(args[0]),)
+        super().__init__(*args)

@@ -101,6 +101,8 @@ class RationalMask(MaskLayout):
     :class:`~subdiv.core.mask.Mask` that refinement uses, without sympy.
 
     Leading and trailing zeros are dropped, as :class:`~subdiv.core.mask.Mask` does.
+    ``label`` (the catalogue member's, e.g. ``four-point(w=5)``) names it in a warning;
+    it takes no part in equality.
 
     Examples
     --------
@@ -112,9 +114,10 @@ class RationalMask(MaskLayout):
     (Fraction(-1, 2), (Fraction(1, 1), Fraction(1, 1)))
     """
 
-    __slots__ = ("_arity", "_coefficients", "_floats", "_hash", "_start")
+    __slots__ = ("_arity", "_coefficients", "_floats", "_hash", "_start", "label")
 
-    def __init__(self, coefficients: Sequence[Fraction], start: int, arity: int) -> None:
+    def __init__(self, coefficients: Sequence[Fraction], start: int, arity: int,
+                 label: str | None = None) -> None:
         values = [Fraction(c) for c in coefficients]
         nonzero = [i for i, c in enumerate(values) if c != 0]
         if not nonzero:
@@ -126,6 +129,7 @@ class RationalMask(MaskLayout):
         self._arity = arity
         self._hash = hash((arity, self._start, self._coefficients))
         self._floats: Any = None
+        self.label = label
 
     @property
     def coefficients(self) -> tuple[Fraction, ...]:
@@ -279,7 +283,8 @@ def catalogue_member(name: str, given: Sequence[tuple[str, str]],
     bound += [f"{k}={values[k]}" for k, _ in given]
     bound += [f"{k}={values[k]}" for k, _ in defaults_used]
     label = f"{family.name}({', '.join(bound)})" if bound else family.name
-    return CatalogueMember(label, RationalMask(coefficients, start, arity), defaults_used)
+    return CatalogueMember(label, RationalMask(coefficients, start, arity, label),
+                           defaults_used)
 
 
 def build_table() -> dict[str, tuple[int, int, tuple[str, ...],

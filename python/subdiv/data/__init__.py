@@ -17,13 +17,18 @@ Examples
 from __future__ import annotations
 
 from pathlib import Path
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from subdiv.core.errors import PointsFileError
 from subdiv.core.lazy import lazy_exports
 
-__all__ = ["data_path", "load", "names", "split_closing_point"]
+if TYPE_CHECKING:
+    import numpy as np
+
+# numpy is imported by the functions that need it: `subdiv data` lists the polygons
+# without it (its start-up target is 0.2 s)
+
+__all__ = ["data_path", "describe", "load", "names", "split_closing_point"]
 
 _HERE = Path(__file__).resolve().parent
 _SUFFIXES = (".csv", ".json")
@@ -60,8 +65,13 @@ def data_path(name: str) -> Path:
         path = _HERE / candidate
         if path.parent == _HERE and path.is_file():
             return path
-    available = ", ".join(Path(n).stem for n in names())
-    raise PointsFileError(f"no shipped polygon {name!r}; available: {available}")
+    import difflib  # only on this error path: `subdiv data` starts without it
+
+    stems = [Path(n).stem for n in names()]
+    near = difflib.get_close_matches(Path(name).stem, stems, n=1, cutoff=0.6)
+    hint = f"; did you mean {near[0]}?" if near else ""
+    raise PointsFileError(f"no shipped polygon {name!r}{hint} (available: "
+                          f"{', '.join(stems)})")
 
 
 def split_closing_point(points: np.ndarray) -> tuple[np.ndarray, bool]:
@@ -73,11 +83,14 @@ def split_closing_point(points: np.ndarray) -> tuple[np.ndarray, bool]:
 
     Examples
     --------
+    >>> import numpy as np
     >>> split_closing_point(np.array([[0.0, 0], [1, 0], [0, 1], [0, 0]]))[1]
     True
     >>> split_closing_point(np.array([[0.0, 0], [1, 0], [0, 1]]))[1]
     False
     """
+    import numpy as np
+
     try:
         arr = np.asarray(points, dtype=float)
     except (TypeError, ValueError):
@@ -90,6 +103,30 @@ def split_closing_point(points: np.ndarray) -> tuple[np.ndarray, bool]:
     return arr, False
 
 
+def describe(name: str) -> tuple[int, bool, str]:
+    """``(points, closed, header)`` of a shipped polygon, read without numpy: the count
+    after the closing repeat is dropped, as :func:`load` gives it, and the header row.
+
+    The shipped files are plain comma-separated numbers; the closing rule compares the
+    first and last rows as numbers, as :func:`split_closing_point` does.
+
+    Examples
+    --------
+    >>> describe("star")
+    (10, True, 'x,y')
+    >>> describe("zigzag")[:2] == (len(load("zigzag")[0]), load("zigzag")[1])
+    True
+    """
+    path = data_path(name)
+    lines = [ln for ln in path.read_text(encoding="utf-8").splitlines() if ln.strip()]
+    if path.suffix != ".csv":  # only CSV files are read without numpy
+        points, closed = load(name)
+        return len(points), closed, lines[0] if lines else ""
+    header, rows = lines[0], [tuple(float(x) for x in ln.split(",")) for ln in lines[1:]]
+    closed = len(rows) >= 3 and rows[0] == rows[-1]
+    return len(rows) - closed, closed, header
+
+
 def load(name: str) -> tuple[np.ndarray, bool]:
     """A shipped polygon as ``(points, closed)``, the closing repeat removed.
 
@@ -99,8 +136,11 @@ def load(name: str) -> tuple[np.ndarray, bool]:
     >>> points.shape, closed
     ((7, 2), False)
     """
+    import numpy as np
+
     rows = np.loadtxt(data_path(name), delimiter=",", skiprows=1, ndmin=2)
     return split_closing_point(rows)
+
 
 # submodules load on first use: `subdiv.data.<module>` works without importing it
 __getattr__, __dir__ = lazy_exports(__name__, globals(), {})

@@ -29,6 +29,7 @@ import scipy.sparse as sp
 import sympy
 
 from subdiv.analysis.limit import limit_stencil
+from subdiv.core.convergence import warn_if_not_convergent
 from subdiv.core.convert import as_mask, as_scheme
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
@@ -56,8 +57,16 @@ EXACT_MAX_POINTS = 2000
 
 
 def resolve_mask(scheme: Scheme | Mask | str) -> Mask:
-    """The bound mask of a scheme, mask or catalogue name."""
-    return as_mask(scheme)
+    """The bound mask of a scheme, mask or catalogue name.
+
+    Warns (:class:`~subdiv.core.errors.SubdivWarning`) when the scheme is certified not to
+    converge (:mod:`subdiv.core.convergence`); the fit then refuses it, since its limit
+    stencils need a certified continuous limit, which also settles an uncertain verdict.
+    """
+    mask = as_mask(scheme)
+    label = scheme_label(scheme) if isinstance(scheme, Scheme | str) else None
+    warn_if_not_convergent(mask, label, stacklevel=3, divergent_only=True)
+    return mask
 
 
 def scheme_label(scheme: Scheme | Mask | str) -> str:

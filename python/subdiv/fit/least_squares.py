@@ -47,7 +47,7 @@ from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
 
 from ._common import check_boundary, float_data, resolve_mask, rms, scheme_label
-from .basis import design_matrix, limit_basis
+from .basis import _basis, design_matrix, limit_basis
 from .errors import FitDataError, FitError, IllConditionedError, TooFewPointsError
 
 __all__ = [
@@ -321,7 +321,7 @@ def _problem(scheme: Scheme | Mask | str, data: Any, n_control: Any, order: Any,
     arr = float_data(data)
     m, k = _check_counts(arr.shape[0], n_control, order, bool(closed))
     t, rule = parameters_for(arr, m, parameterization, bool(closed))
-    basis = limit_basis(mask)
+    basis = _basis(mask)  # resolve_mask above has checked (and warned) already
     A = design_matrix(basis, t, m, bool(closed), mode)
     D = difference_matrix(m, k, bool(closed))
     return _Problem(A, (A.T @ A).tocsr(), (D.T @ D).tocsr(), A.T @ arr, arr, t, rule,

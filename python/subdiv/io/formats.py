@@ -9,14 +9,36 @@ Examples
 True
 >>> set(READ_FORMATS) < set(FORMATS)
 True
+>>> special_file("/"), special_file("/no/such/file")
+('a directory', None)
 """
 
 from __future__ import annotations
 
-__all__ = ["FORMATS", "READ_FORMATS"]
+import os
+import stat
+
+__all__ = ["FORMATS", "READ_FORMATS", "special_file"]
 
 FORMATS = ("csv", "tsv", "json", "npy", "npz", "obj", "ply", "svg")
 """Formats points can be written in."""
 
 READ_FORMATS = ("csv", "tsv", "json", "npy", "npz", "obj", "ply")
 """Formats points can be read from (every written format but SVG)."""
+
+
+def special_file(path: str | os.PathLike[str]) -> str | None:
+    """What an existing path is when it is not a regular file: ``"a directory"``,
+    ``"a device"``, ``"a named pipe"`` or ``"a socket"``; None otherwise (a regular file, a
+    path that does not exist). Errors about a format no suffix gives name it.
+    """
+    try:
+        mode = os.stat(path).st_mode
+    except (OSError, ValueError, TypeError):
+        return None
+    for test, kind in ((stat.S_ISDIR, "a directory"), (stat.S_ISCHR, "a device"),
+                       (stat.S_ISBLK, "a device"), (stat.S_ISFIFO, "a named pipe"),
+                       (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return kind
+    return None

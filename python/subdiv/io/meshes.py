@@ -15,8 +15,11 @@ binary (little- and big-endian) files.
 
 Reading joins the segments (``l`` elements, PLY edges; Blender writes one two-index ``l``
 per edge) into chains: each vertex may be on at most two segments. One chain gives an
-``(n, d)`` array, several chains of equal length a batch ``(b, n, d)``. A file without
-segments gives its vertices in file order.
+``(n, d)`` array, several chains of equal length a batch ``(b, n, d)``. A chain whose
+segments return to its start (an ``l`` line repeating its first index, a PLY edge from the
+last vertex back to the first, or any loop of segments) is closed, any other chain open; a
+file mixing both is refused. A file without segments gives its vertices in file order and
+leaves closedness to the closing rule (the last point repeating the first).
 
 Examples
 --------
@@ -24,8 +27,9 @@ Examples
 >>> text = b"".join(obj_chunks(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]), True)).decode()
 >>> print(text.splitlines()[-1])
 l 1 2 3 1
->>> read_obj(io.StringIO(text), "<doc>").tolist()
-[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]
+>>> points, closed = read_obj(io.StringIO(text), "<doc>")
+>>> points.tolist(), closed
+([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]], True)
 """
 
 from __future__ import annotations
@@ -128,18 +132,30 @@ def chains(n: int, pairs: np.ndarray, source: str) -> list[np.ndarray]:
     return result
 
 
-def _assemble(vertices: np.ndarray, pairs: np.ndarray, source: str) -> np.ndarray:
+def _assemble(vertices: np.ndarray, pairs: np.ndarray, source: str
+              ) -> tuple[np.ndarray, bool | None]:
+    """The chains' points, and whether they close (None: the file has no segments)."""
     if vertices.shape[0] == 0:
         raise PointsFileError(f"{source}: no vertices")
     found = chains(vertices.shape[0], pairs, source)
+    if pairs.shape[0] == 0:
+        return vertices[found[0]], None  # bare vertices: the closing rule decides
+    # every vertex is on one or two segments, so a chain is a cycle exactly when it has as
+    # many segments as vertices (the sum of its vertices' degrees is twice its length)
+    degree = np.bincount(pairs.ravel(), minlength=vertices.shape[0])
+    cycles = [int(degree[c].sum()) == 2 * len(c) for c in found]
+    if any(cycles) and not all(cycles):
+        raise PointsFileError(f"{source}: {sum(cycles)} of {len(found)} polylines are closed "
+                              "loops and the others open; subdiv reads polylines that are "
+                              "all closed or all open")
     if len(found) == 1:
-        return vertices[found[0]]
+        return vertices[found[0]], cycles[0]
     lengths = sorted({len(c) for c in found})
     if len(lengths) > 1:
         raise PointsFileError(f"{source}: {len(found)} polylines of different lengths "
                               f"({', '.join(map(str, lengths[:5]))}, ...); subdiv reads one "
                               "polyline or several of equal length")
-    return np.stack([vertices[c] for c in found])
+    return np.stack([vertices[c] for c in found]), cycles[0]
 
 
 def _segments(curves: list[np.ndarray], closed: bool) -> Iterator[tuple[int, int, int, bool]]:
@@ -180,8 +196,8 @@ def obj_chunks(points: np.ndarray, closed: bool, precision: int | None = None
         offset += n
 
 
-def read_obj(stream: IO[str], source: str) -> np.ndarray:
-    """Polyline(s) of an OBJ file (see the module notes)."""
+def read_obj(stream: IO[str], source: str) -> tuple[np.ndarray, bool | None]:
+    """Polyline(s) of an OBJ file and whether they close (see the module notes)."""
     vertices: list[list[float]] = []
     pairs: list[tuple[int, int]] = []
     two_d = faces = False
@@ -303,8 +319,8 @@ def _ply_header(handle: IO[bytes], source: str
     return fmt, elements
 
 
-def read_ply(handle: IO[bytes], size: int, source: str) -> np.ndarray:
-    """Polyline(s) of a PLY file of ``size`` bytes (see the module notes)."""
+def read_ply(handle: IO[bytes], size: int, source: str) -> tuple[np.ndarray, bool | None]:
+    """Polyline(s) of a PLY file of ``size`` bytes and whether they close (module notes)."""
     fmt, elements = _ply_header(handle, source)
     names = [e[0] for e in elements]
     for twice in ("vertex", "edge"):

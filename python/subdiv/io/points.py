@@ -24,7 +24,6 @@ Examples
 from __future__ import annotations
 
 import io as _io
-import json
 import math
 import os
 import re
@@ -40,7 +39,9 @@ import numpy as np
 from subdiv.core._checks import check_bool, check_int
 from subdiv.core.atomic import open_output, output_kind
 from subdiv.core.errors import InvalidPointsError, PointsFileError
-from subdiv.io.formats import FORMATS, READ_FORMATS
+from subdiv.io.closing import npz_flag, polygon_from_file, with_closing_repeat
+from subdiv.io.formats import FORMATS, READ_FORMATS, special_file
+from subdiv.io.jsonfile import json_chunks, read_json
 from subdiv.io.meshes import obj_chunks, ply_chunks, read_obj, read_ply
 from subdiv.io.text import CHUNK_BYTES, TableReader, check_precision, table_chunks
 
@@ -79,7 +80,7 @@ def _numeric(values: Any, name: str, ndims: tuple[int, ...] = (2, 3),
     return arr
 
 __all__ = ["FORMATS", "READ_FORMATS", "WRITE_OVERHEAD_BYTES", "column_names", "detect_format",
-           "read_points", "render_svg", "svg_projection_note", "write_points"]
+           "read_points", "read_polygon", "render_svg", "svg_projection_note", "write_points"]
 
 MAX_INPUT_BYTES = 1024**3
 """Largest input accepted (1 GiB), a file or standard input."""
@@ -88,7 +89,6 @@ MAX_ARRAY_BYTES = 4 * 1024**3
 WRITE_OVERHEAD_BYTES = 4 * CHUNK_BYTES
 """Memory a CSV/TSV/JSON/OBJ/PLY write needs beyond the array itself (16 MiB): a chunk of
 text, its bytes and one chunk of the array. The CLI's memory budget reserves it."""
-MAX_JSON_DEPTH = 3
 
 
 def detect_format(path: str | os.PathLike[str], given: str | None = None,
@@ -116,6 +116,15 @@ def detect_format(path: str | os.PathLike[str], given: str | None = None,
         suffix = Path(os.fspath(path)).suffix.lower().lstrip(".")
         fmt = {"txt": "csv", "dat": "csv"}.get(suffix, suffix)
     if fmt not in allowed:
+        kind = None if given else special_file(path)
+        if kind == "a directory":
+            raise PointsFileError(
+                f"{os.fspath(path)!r} is a directory, not a file; name a file in it, with a "
+                f"suffix: {', '.join(allowed)}")
+        if kind:
+            raise PointsFileError(
+                f"{os.fspath(path)!r} is {kind}, which has no suffix to tell the format; give "
+                f"it with --format ({', '.join(allowed)})")
         raise PointsFileError(
             f"unknown format {fmt or '(no suffix)'!r} for {os.fspath(path)!r}; use one of "
             f"{', '.join(allowed)} (by suffix or --format)"
@@ -124,100 +133,6 @@ def detect_format(path: str | os.PathLike[str], given: str | None = None,
 
 
 # reading ---------------------------------------------------------------------------------
-
-class _NumberRangeError(Exception):
-    def __init__(self, literal: str) -> None:
-        super().__init__(literal)
-        self.literal = literal
-
-
-def _json_number(literal: str) -> float:
-    value = float(literal)  # a 400-digit integer gives inf here, not OverflowError
-    if not math.isfinite(value):
-        raise _NumberRangeError(literal)
-    return value
-
-
-def _position(text: str, index: int) -> str:
-    line = text.count("\n", 0, index) + 1
-    column = index - (text.rfind("\n", 0, index) + 1) + 1
-    return f"line {line} column {column}"
-
-
-def _first_too_deep(text: str, limit: int) -> int:
-    depth, in_string, escaped = 0, False, False
-    for index, char in enumerate(text):
-        if in_string:
-            if escaped:
-                escaped = False
-            elif char == "\\":
-                escaped = True
-            elif char == '"':
-                in_string = False
-        elif char == '"':
-            in_string = True
-        elif char in "[{":
-            depth += 1
-            if depth > limit:
-                return index
-        elif char in "]}":
-            depth -= 1
-    return 0
-
-
-_JSON_KINDS = {bool: "true/false", str: "a string", type(None): "null", dict: "an object",
-               list: "a list (ragged or too deeply nested points)"}
-
-
-def _from_json(text: str, source: str) -> np.ndarray:
-    text = text.removeprefix("\ufeff")
-    try:
-        data = json.loads(text, parse_constant=_reject_constant, parse_int=_json_number,
-                          parse_float=_json_number)
-    except json.JSONDecodeError as err:
-        raise PointsFileError(f"{source}: invalid JSON at line {err.lineno} column "
-                              f"{err.colno}: {err.msg}") from None
-    except _NumberRangeError as err:
-        where = _position(text, max(text.find(err.literal), 0))
-        shown = err.literal if len(err.literal) <= 24 else \
-            f"{err.literal[:12]}...({len(err.literal)} characters)"
-        raise PointsFileError(f"{source}: JSON number {shown} at {where} is beyond the "
-                              "float64 range (about 1.8e308)") from None
-    except RecursionError:
-        where = _position(text, _first_too_deep(text, MAX_JSON_DEPTH + 1))
-        raise PointsFileError(f"{source}: JSON nested too deeply (at {where}); points are "
-                              f"lists nested at most {MAX_JSON_DEPTH} deep") from None
-    except ValueError as err:  # a constant such as NaN, or an over-long integer literal
-        raise PointsFileError(f"{source}: invalid JSON: {err}") from None
-    if isinstance(data, dict):
-        if "points" not in data:
-            raise PointsFileError(f"{source}: a JSON object needs a 'points' key")
-        data = data["points"]
-    if not isinstance(data, list) or not data:
-        raise PointsFileError(f"{source}: expected a non-empty list of points")
-    try:
-        cells = np.array(data, dtype=object)
-    except (ValueError, TypeError, RecursionError):
-        raise PointsFileError(f"{source}: points must be lists of numbers of equal length "
-                              "(ragged data found)") from None
-    if cells.ndim > MAX_JSON_DEPTH:
-        raise PointsFileError(f"{source}: points nested {cells.ndim} deep; expected a list of "
-                              "points or a list of polygons")
-    flat = cells.reshape(-1)
-    kinds = set(map(type, flat))
-    if kinds - {float}:
-        wrong = next(k for k in kinds if k is not float)
-        first = next(i for i, v in enumerate(flat) if type(v) is wrong)
-        where = np.unravel_index(first, cells.shape)
-        raise PointsFileError(
-            f"{source}: coordinate {list(map(int, where))} is "
-            f"{_JSON_KINDS.get(wrong, wrong.__name__)}; coordinates must be numbers")
-    return cells.astype(np.float64)
-
-
-def _reject_constant(name: str) -> float:
-    raise ValueError(f"{name} is not allowed in coordinates")
-
 
 def _split_npz_key(source: str, key: str | None) -> tuple[str, str | None]:
     """``data.npz:name`` names one array of an .npz (when no file has the whole name)."""
@@ -231,6 +146,12 @@ def _split_npz_key(source: str, key: str | None) -> tuple[str, str | None]:
 def read_points(path: str | os.PathLike[str], fmt: str | None = None,
                 stdin: IO[Any] | None = None, *, key: str | None = None) -> np.ndarray:
     """Read control points (n, d), or a batch (b, n, d) from JSON/.npy/.npz/OBJ/PLY.
+
+    A closed curve comes back with its first point repeated at the end, whatever the
+    format recorded it with (an OBJ ``l`` line or PLY edges that loop, a ``closed`` field in
+    JSON or ``.npz``), so the README's closing rule holds for every format:
+    ``subdiv.data.split_closing_point`` gives ``(points, closed)``. :func:`read_polygon` does
+    that in one call and also honours a file that records ``closed: false``.
 
     Parameters
     ----------
@@ -256,7 +177,54 @@ def read_points(path: str | os.PathLike[str], fmt: str | None = None,
     >>> import io
     >>> read_points("-", stdin=io.StringIO("x,y\\n0,0\\n1,2\\n")).tolist()
     [[0.0, 0.0], [1.0, 2.0]]
+    >>> loop = '{"points": [[0, 0], [1, 0], [0, 1]], "closed": true}'
+    >>> read_points("-", "json", stdin=io.StringIO(loop)).tolist()[-1]
+    [0.0, 0.0]
     """
+    points, recorded = _read_recorded(path, fmt, stdin, key)
+    return with_closing_repeat(points) if recorded else points
+
+
+def read_polygon(path: str | os.PathLike[str], fmt: str | None = None,
+                 stdin: IO[Any] | None = None, *, key: str | None = None,
+                 closed: bool | None = None) -> tuple[np.ndarray, bool]:
+    """Read a control polygon as ``(points, closed)``, the closing repeat removed.
+
+    What ``subdiv refine -i`` reads. Closedness is what the file records (OBJ/PLY segments
+    that loop, a ``closed`` field in JSON or ``.npz``), else the closing rule: the last point
+    repeating the first (CSV, TSV, ``.npy``, and files of other tools that record nothing).
+
+    Parameters
+    ----------
+    path, fmt, stdin, key
+        As for :func:`read_points`.
+    closed : bool, optional
+        Override, as ``--closed`` (True: a repeated last point is dropped) and ``--open``
+        (False: every point is kept, a closed file's return to its start included).
+
+    Raises
+    ------
+    PointsFileError, InvalidPointsError
+        As :func:`read_points`.
+
+    Examples
+    --------
+    >>> import io
+    >>> square = "0,0\\n1,0\\n1,1\\n0,1\\n0,0\\n"
+    >>> points, closed = read_polygon("-", stdin=io.StringIO(square))
+    >>> points.shape, closed
+    ((4, 2), True)
+    >>> read_polygon("-", stdin=io.StringIO(square), closed=False)[0].shape
+    (5, 2)
+    """
+    closed = None if closed is None else check_bool(closed, "closed", InvalidPointsError)
+    points, recorded = _read_recorded(path, fmt, stdin, key)
+    return polygon_from_file(points, recorded, closed)
+
+
+def _read_recorded(path: str | os.PathLike[str], fmt: str | None, stdin: IO[Any] | None,
+                   key: str | None) -> tuple[np.ndarray, bool | None]:
+    """The points of a file as stored, and the closedness it records (None: nothing)."""
     source = _path(path)
     fmt = _format(fmt)
     if stdin is not None and not hasattr(stdin, "read"):
@@ -343,14 +311,15 @@ def column_names(path: str | os.PathLike[str], fmt: str | None = None) -> list[s
         raise PointsFileError(f"{source!r} is not UTF-8 text ({err.reason})") from None
 
 
-def _read_text(stream: IO[str], kind: str, source: str, rows: int | None = None) -> np.ndarray:
+def _read_text(stream: IO[str], kind: str, source: str, rows: int | None = None
+               ) -> tuple[np.ndarray, bool | None]:
     if kind == "json":
-        return _from_json(_read_bounded(stream, source), source)
+        return read_json(_read_bounded(stream, source), source)
     if kind == "obj":
         return read_obj(stream, source)
     if kind in ("csv", "tsv"):
         delimiter = "\t" if kind == "tsv" else "auto"
-        return TableReader(stream, delimiter, source, max_rows=rows).read()
+        return TableReader(stream, delimiter, source, max_rows=rows).read(), None
     raise PointsFileError(f"cannot read format {kind!r} as text")
 
 
@@ -389,7 +358,8 @@ def _peek(buffer: Any, size: int = 8) -> bytes | None:
     return None
 
 
-def _read_stdin(stream: IO[Any], fmt: str | None, key: str | None) -> np.ndarray:
+def _read_stdin(stream: IO[Any], fmt: str | None, key: str | None
+                ) -> tuple[np.ndarray, bool | None]:
     source = "<stdin>"
     kind = detect_format("-", fmt, READ_FORMATS) if fmt else None
     buffer = getattr(stream, "buffer", None)
@@ -461,9 +431,9 @@ def _load_npy(handle: IO[bytes], available: int, source: str) -> np.ndarray:
 
 
 def _read_binary(handle: IO[bytes], kind: str, size: int, source: str,
-                 key: str | None) -> np.ndarray:
+                 key: str | None) -> tuple[np.ndarray, bool | None]:
     if kind == "npy":
-        return _load_npy(handle, size, source)
+        return _load_npy(handle, size, source), None
     if kind == "ply":
         return read_ply(handle, size, source)
     try:
@@ -476,7 +446,8 @@ def _read_binary(handle: IO[bytes], kind: str, size: int, source: str,
                               f"{str(err)[:200]})") from None
 
 
-def _read_npz(handle: IO[bytes], source: str, key: str | None) -> np.ndarray:
+def _read_npz(handle: IO[bytes], source: str, key: str | None
+              ) -> tuple[np.ndarray, bool | None]:
     archive = zipfile.ZipFile(handle)
     with archive:
         members = [m for m in archive.infolist() if m.filename.endswith(".npy")]
@@ -486,13 +457,26 @@ def _read_npz(handle: IO[bytes], source: str, key: str | None) -> np.ndarray:
         if key is not None and key not in names:
             raise PointsFileError(f"{source}: no array {key!r} in the .npz file; it holds "
                                   f"{', '.join(names[:10])}")
-        member = members[0 if key is None else names.index(key)]
+        closed = None
+        if "closed" in names:  # the flag subdiv writes (one boolean), not points
+            flag = members[names.index("closed")]
+            if flag.file_size > 4096:
+                raise PointsFileError(f"{source}: the 'closed' array must hold one "
+                                      "true/false value")
+            with archive.open(flag) as stream:
+                closed = npz_flag(np.lib.format.read_array(stream, allow_pickle=False),
+                                  f"{source}:closed")
+            if key is None and len(members) > 1:
+                del members[names.index("closed")]
+        member = members[0] if key is None else members[names.index(key)]
         with archive.open(member) as stream:
             return _load_npy(stream, member.file_size,  # type: ignore[arg-type]
-                             f"{source}:{member.filename[:-4]}")
+                             f"{source}:{member.filename[:-4]}"), closed
 
 
-def _check(arr: np.ndarray, source: str) -> np.ndarray:
+def _check(read: tuple[np.ndarray, bool | None], source: str
+           ) -> tuple[np.ndarray, bool | None]:
+    arr = read[0]
     if arr.ndim not in (2, 3):
         raise InvalidPointsError(
             f"{source}: points must form an (n, d) table or a (b, n, d) batch; got shape "
@@ -502,7 +486,7 @@ def _check(arr: np.ndarray, source: str) -> np.ndarray:
         raise InvalidPointsError(f"{source}: no points")
     if not _all_finite(arr):
         raise InvalidPointsError(f"{source}: points contain NaN or infinite values")
-    return arr
+    return read
 
 
 def _all_finite(arr: np.ndarray) -> bool:
@@ -618,7 +602,7 @@ def write_points(
     fmt: str | None = None,
     *,
     control: np.ndarray | None = None,
-    closed: bool = True,
+    closed: bool | None = None,
     parameters: np.ndarray | None = None,
     columns: list[str] | None = None,
     stdout: IO[Any] | None = None,
@@ -641,8 +625,13 @@ def write_points(
         Batches need JSON, .npy, .npz, OBJ, PLY or SVG.
     control : ndarray, optional
         SVG only: the control polygon to draw beneath the curve.
-    closed : bool
-        SVG, OBJ, PLY: whether the curve closes (a last segment back to the start).
+    closed : bool, optional
+        Whether the curve (every curve of a batch) closes, recorded in the format's own
+        way: CSV, TSV and .npy repeat each curve's first point (row) at its end; JSON and
+        .npz get a ``closed`` field; OBJ repeats the first index at the end of the ``l``
+        line; PLY gets the edge from the last vertex back to the first; SVG draws a
+        ``<polygon>``. None (the default) records nothing: the points as given, open
+        polylines, no field. :func:`read_polygon` reads it back.
     parameters : ndarray, optional
         CSV/TSV/JSON/.npz: the parameter of each point, written as an extra first
         column/key.
@@ -682,7 +671,7 @@ def write_points(
     target = _path(path)
     fmt = _format(fmt)
     control = None if control is None else _numeric(control, "control")
-    closed = check_bool(closed, "closed", InvalidPointsError)
+    closed = None if closed is None else check_bool(closed, "closed", InvalidPointsError)
     if parameters is not None:
         parameters = _numeric(parameters, "parameters", ndims=(1,))
         if parameters.shape[0] != points.shape[-2]:
@@ -723,16 +712,19 @@ def write_points(
         _refuse_binary_to_terminal(target, kind, stdout)
     chunks = _chunks(kind, points, control, closed, parameters, columns, precision)
     with open_output(target, stdout) as handle:
-        if kind == "npy" and points.flags.c_contiguous:
+        if kind == "npy" and (points.flags.c_contiguous or closed):
             # chunked writes, also to a pipe: np.save's tofile turns a closed pipe into an
             # OSError without errno ("N requested and M written"), not a BrokenPipeError
-            _write_npy_checked(handle, points, allow_nan, target)
+            _write_npy_checked(handle, np.ascontiguousarray(points), allow_nan, target,
+                               bool(closed) and points.shape[-2] > 1)
         elif kind == "npy":
             np.save(handle, points, allow_pickle=False)
         elif kind == "npz":
             arrays = {"points": points}
             if parameters is not None:
                 arrays["parameters"] = parameters
+            if closed is not None:
+                arrays["closed"] = np.array(closed)
             np.savez(handle, **arrays)  # type: ignore[arg-type]
         else:
             written = 0
@@ -756,19 +748,25 @@ def _not_finite(target: str) -> InvalidPointsError:
 
 
 def _write_npy_checked(handle: IO[bytes], points: np.ndarray, allow_nan: bool,
-                       target: str) -> None:
-    """``np.save``'s bytes for a C-contiguous array, each chunk checked while in cache."""
+                       target: str, closed: bool = False) -> None:
+    """``np.save``'s bytes for a C-contiguous array, each chunk checked while in cache;
+    ``closed`` writes each curve's first row again after its last (one more row)."""
     header = _io.BytesIO()
-    np.lib.format.write_array_header_1_0(header,
-                                         np.lib.format.header_data_from_array_1_0(points))
+    data = np.lib.format.header_data_from_array_1_0(points)
+    if closed:
+        data["shape"] = (*points.shape[:-2], points.shape[-2] + 1, points.shape[-1])
+    np.lib.format.write_array_header_1_0(header, data)
     handle.write(header.getvalue())
-    flat = points.reshape(-1)
     step = max(1, CHUNK_BYTES // max(points.itemsize, 1))
-    for start in range(0, flat.size, step):
-        part = flat[start:start + step]
-        if not _writable_values(part, allow_nan):
-            raise _not_finite(target)
-        handle.write(memoryview(part).cast("B"))
+    for curve in (points[None] if points.ndim == 2 else points) if closed else (points,):
+        flat = curve.reshape(-1)
+        for start in range(0, flat.size, step):
+            part = flat[start:start + step]
+            if not _writable_values(part, allow_nan):
+                raise _not_finite(target)
+            handle.write(memoryview(part).cast("B"))
+        if closed:
+            handle.write(memoryview(np.ascontiguousarray(curve[0])).cast("B"))
 
 
 def _refuse_binary_to_terminal(target: str, kind: str, stdout: IO[Any] | None) -> None:
@@ -784,7 +782,7 @@ def _refuse_binary_to_terminal(target: str, kind: str, stdout: IO[Any] | None) -
                               "file name with -o")
 
 
-def _chunks(kind: str, points: np.ndarray, control: np.ndarray | None, closed: bool,
+def _chunks(kind: str, points: np.ndarray, control: np.ndarray | None, closed: bool | None,
             parameters: np.ndarray | None, columns: list[str] | None,
             precision: int | None) -> Iterator[bytes]:
     d = points.shape[-1]
@@ -796,42 +794,14 @@ def _chunks(kind: str, points: np.ndarray, control: np.ndarray | None, closed: b
         header = names if parameters is None else [lead, *names]
         yield (delimiter.join(header) + "\n").encode("utf-8")
         yield from table_chunks(points, delimiter, precision=precision, leading=parameters)
+        if closed and points.shape[0] > 1:  # the closing rule: the first row once more
+            yield from table_chunks(points[:1], delimiter, precision=precision,
+                                    leading=None if parameters is None else parameters[:1])
     elif kind == "json":
-        yield from _json_chunks(points, parameters, precision)
+        yield from json_chunks(points, parameters, precision, closed)
     elif kind == "obj":
-        yield from obj_chunks(points, closed, precision)
+        yield from obj_chunks(points, bool(closed), precision)
     elif kind == "ply":
-        yield from ply_chunks(points, closed, precision)
+        yield from ply_chunks(points, bool(closed), precision)
     elif kind == "svg":
-        yield render_svg(points, control, closed).encode("utf-8")
-
-
-def _json_list(table: np.ndarray, precision: int | None, scalar: bool = False
-               ) -> Iterator[bytes]:
-    """``[a, b, ...]`` of a (n, d) table (rows as lists) or of a (n, 1) column (scalars)."""
-    start, end = (", ", "") if scalar else (", [", "]")
-    yield b"["
-    first = True
-    for chunk in table_chunks(table, ", ", row_start=start, row_end=end, precision=precision):
-        yield chunk[2:] if first else chunk
-        first = False
-    yield b"]"
-
-
-def _json_chunks(points: np.ndarray, parameters: np.ndarray | None,
-                 precision: int | None) -> Iterator[bytes]:
-    """The JSON ``json.dumps`` would give, without building it in memory."""
-    yield b'{"points": '
-    if points.ndim == 2:
-        yield from _json_list(points, precision)
-    else:
-        yield b"["
-        for k, curve in enumerate(points):
-            if k:
-                yield b", "
-            yield from _json_list(curve, precision)
-        yield b"]"
-    if parameters is not None:
-        yield b', "parameters": '
-        yield from _json_list(parameters.reshape(-1, 1), precision, scalar=True)
-    yield b"}\n"
+        yield render_svg(points, control, bool(closed)).encode("utf-8")

@@ -44,6 +44,7 @@ from subdiv.core.atomic import open_output
 from subdiv.core.catalog import scheme
 from subdiv.core.errors import PointsFileError
 from subdiv.data import load
+from subdiv.io.formats import special_file
 from subdiv.plotting.curves import (
     BAND_TOLERANCE,
     legend_outside,
@@ -349,6 +350,10 @@ def save_figure(fig: Any, path: str | os.PathLike[str], dpi: float = DEFAULT_DPI
     dpi = check_dpi(dpi)
     target = Path(path)
     fmt = target.suffix.lstrip(".").lower()
+    kind = special_file(target) if fmt not in FORMATS else None
+    if kind:  # a folder, /dev/null, a FIFO: their names give no figure format
+        raise PointsFileError(f"{str(target)!r} is {kind}, not a figure file name; give a "
+                              f"name ending in .{', .'.join(FORMATS)}")
     if not isinstance(fmt, str) or fmt not in FORMATS:
         raise PointsFileError(f"unknown figure format {fmt!r}; use {', '.join(FORMATS)}")
     if str(path) != "-" and not target.parent.is_dir():

@@ -73,8 +73,8 @@ def alpha_samples(scheme: SchemeLike, parameter: str, window: Any = None, points
     >>> values, special = alpha_samples("wang-li-2018", "t", ("-1", "5/2"), 8)
     >>> [str(p.value) for p in special if p.member]
     ['1/2', '1']
-    >>> len(values)  # 8 grid points, 1/2 and 1 among them, and 6 irrational range ends
-    14
+    >>> len(values)  # 8 grid points (0, 1/2 and 1 among them) and 5 irrational range ends
+    13
     """
     from subdiv.analysis.regularity import exact_grid
 

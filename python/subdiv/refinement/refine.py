@@ -22,7 +22,6 @@ from __future__ import annotations
 import functools
 import os
 import warnings
-from fractions import Fraction
 from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
@@ -295,42 +294,38 @@ def extra_bytes(plan: RefinementPlan, return_parameters: bool) -> int:
     return 8 * plan.sizes[-1] if return_parameters else 0
 
 
-def _short(value: Any) -> str:
-    """A sub-mask sum as a person would read it: exact when short, else 6 digits."""
-    exact = isinstance(value, Fraction) or getattr(value, "is_Rational", False)
-    text = str(value) if exact else f"{float(value):.6g}"
-    return text if len(text) <= 24 else f"{float(value):.6g}"
+def _label(scheme: Any) -> str | None:
+    """The name a convergence warning gives: a Scheme's label (the command line's
+    RationalMask carries its catalogue label), short mask text as given, else None."""
+    label = getattr(scheme, "label", None)
+    if isinstance(label, str):
+        return label
+    if isinstance(scheme, str) and len(scheme) <= 60:
+        return " ".join(scheme.split())
+    return None
 
 
-@functools.lru_cache(maxsize=512)
-def _convergence_warning(mask: Mask) -> str | None:
-    sums = mask.submask_sums()
-    values = [float(s) for s in sums]
-    if all(abs(v - 1.0) <= 1e-12 for v in values):
-        return None
-    text = ", ".join(_short(s) for s in sums)
-    if all(abs(v - values[0]) <= 1e-12 * max(1.0, abs(values[0])) for v in values) \
-            and values[0] != 0:
-        total = _short(sums[0])
-        return (f"the mask is not normalised: its sub-mask sums are {text}, not 1 (divide the "
-                f"mask by {total}); refining with it does not converge")
-    return (f"the mask fails the sum rules: its sub-mask sums {text} are not all 1, so "
-            "refining with it does not converge to a continuous limit")
+def _convergence_warning(mask: Mask | RationalMask, label: str | None = None) -> str | None:
+    from subdiv.core.convergence import check_mask, convergence_note
+
+    return convergence_note(check_mask(mask), label)  # the verdict is cached per mask
 
 
 def convergence_warning(scheme: Scheme | Mask | str) -> str | None:
-    """Why refining with this bound scheme cannot converge (the sub-mask sums are not all 1),
-    or None. Cached per mask; :func:`refine` issues it as a :class:`SubdivWarning`.
+    """Why refining with this bound scheme does not converge, or that its convergence is
+    not certified, or None when it is certified convergent (the checks and their budget:
+    :mod:`subdiv.core.convergence`). Cached per mask; :func:`refine` issues it as a
+    :class:`SubdivWarning`.
 
     Examples
     --------
     >>> convergence_warning("[1, 4, 6, 4, 1]")
-    'the mask is not normalised: its sub-mask sums are 8, 8, not 1 (divide the mask by 8); \
-refining with it does not converge'
+    '[1, 4, 6, 4, 1] does not converge: it is not normalised: its 2 sub-mask sums are all \
+8, not 1 (divide the mask by 8)'
     >>> convergence_warning("chaikin") is None
     True
     """
-    return _convergence_warning(_as_mask(scheme))
+    return _convergence_warning(_as_mask(scheme), _label(scheme))
 
 
 def check_memory_limit(limit: Any) -> int:
@@ -542,8 +537,10 @@ def refine(
     Warns
     -----
     SubdivWarning
-        The mask fails the sum rules or is not normalised (:func:`convergence_warning`):
-        the points are refined as asked, but the refinement has no limit.
+        The scheme is certified not to converge (the sum rules fail, or its difference
+        scheme is not contractive), or its convergence is not certified within the cheap
+        check's budget (:func:`convergence_warning`, :mod:`subdiv.core.convergence`): the
+        points are refined as asked, but they may have no limit.
 
     All checks happen before any work is done, except the overflow check, which happens
     after it (only where a bound on the mask's growth cannot exclude overflow).
@@ -578,7 +575,7 @@ def refine(
     if out is not None:
         _check_out(out, shape, kind, arr)
     mask.to_numpy()  # refuses coefficients beyond the float range (cached by the mask)
-    note = _convergence_warning(mask)  # after every check: a refused call only errors
+    note = _convergence_warning(mask, _label(scheme))  # after every check: a refusal only errors
     if note:
         warnings.warn(note, SubdivWarning, stacklevel=2)
     use_rust = backend == "rust" or (backend == "auto" and _kernel is not None)
