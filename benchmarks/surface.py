@@ -1,7 +1,9 @@
 """Tensor-product surface refinement: ``subdiv.surface.refine`` against the alternatives.
 
-For each case (a control net refined k levels, about 10^7 output points, 3-D) it times, best
-of ``repeat`` warm runs in the same process, the contenders taken in turn:
+For each case (a control net refined k levels, about 1.6 * 10^7 output points, 3-D: the
+net shapes 1000 x 1000 x 2 levels, 250 x 250 x 4 and 63 x 63 x 6 of the target, and two
+open cases) it times, best of ``repeat`` warm runs in the same process, the contenders
+taken in turn:
 
 * ``surface``       ``subdiv.surface.refine`` into a fresh array;
 * ``surface out=``  the same into a preallocated ``out=`` buffer;
@@ -16,8 +18,8 @@ of ``repeat`` warm runs in the same process, the contenders taken in turn:
   bandwidth bound for producing the output (it reads as much as it writes).
 
 It prints output points/s, the ratios ``surface out= / axis-by-axis`` and
-``copyto time / surface out= time`` (the fraction of write bandwidth reached), and whether
-the target (>= 50 % of write bandwidth with ``out=`` at 10^7 points) was met.
+``copyto time / surface out= time`` (the fraction of copy bandwidth reached), and whether
+the target (>= 50 % of copy bandwidth with ``out=`` at every net shape) was met.
 
 Run: ``python benchmarks/surface.py`` (``--smoke``: tiny nets, one repeat, for the tests;
 ``--repeat N``; ``--threads N``).
@@ -120,9 +122,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.smoke:
         cases = [("torus wang-li", (wl, wl), (12, 10), 2, (True, True)),
                  ("patch four-point x ternary", (four, tern), (9, 8), 1, (False, False))]
-    else:
-        cases = [("torus wang-li", (wl, wl), (50, 50), 6, (True, True)),
-                 ("patch wang-li", (wl, wl), (51, 51), 6, (False, False)),
+    else:  # the net shapes of the target: 16M output points each, 2, 4 and 6 levels
+        cases = [("torus wang-li", (wl, wl), (1000, 1000), 2, (True, True)),
+                 ("torus wang-li", (wl, wl), (250, 250), 4, (True, True)),
+                 ("torus wang-li", (wl, wl), (63, 63), 6, (True, True)),
+                 ("patch wang-li", (wl, wl), (250, 250), 4, (False, False)),
                  ("cylinder four-point x ternary", (four, tern), (400, 125), 3,
                   (True, False))]
     print(f"# subdiv.surface.refine, best of {repeat} interleaved warm runs, "
@@ -132,8 +136,8 @@ def main(argv: list[str] | None = None) -> int:
     if big:
         worst = min(r["bandwidth"] for r in big)
         met = "met" if worst >= TARGET else "NOT met"
-        print(f"target >= {TARGET:.0%} of write bandwidth with out= at >= 10^7 points: {met} "
-              f"(worst case {worst:.0%})")
+        print(f"target >= {TARGET:.0%} of copy bandwidth with out= at every net shape "
+              f"(>= 10^7 points): {met} (worst case {worst:.0%})")
     else:
         print("target >= 50% of write bandwidth at 10^7 points: not measured (smoke sizes)")
     return 0

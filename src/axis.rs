@@ -74,8 +74,9 @@ pub(crate) struct Axis<T: Real> {
     pub(crate) first: i128,
     pub(crate) rows: usize,
     /// `log2` of the largest factor by which the refinement may grow magnitudes
-    /// (mask gain and ghost points, all levels).
+    /// (mask gain and ghost points, all levels), and of each level.
     pub(crate) log2_growth: f64,
+    level_growth: Vec<f64>,
 }
 
 /// The mask of level `l`: one mask for all levels, or one per level.
@@ -127,10 +128,13 @@ impl<T: Real> Axis<T> {
         }
         rows.checked_mul(d)
             .ok_or_else(|| KernelError::new(format!("output size overflows ({rows} * {d})")))?;
+        let level_growth: Vec<f64> = (0..levels)
+            .map(|l| mask_of(masks, l).gain().log2())
+            .collect();
         let growth = if masks.len() == 1 {
             levels as f64 * masks[0].gain().log2()
         } else {
-            masks.iter().map(|mk| mk.gain().log2()).sum()
+            level_growth.iter().sum()
         };
         let (stencils, of_level) = stencils_for(masks, levels, d)?;
         Ok(Axis {
@@ -143,6 +147,7 @@ impl<T: Real> Axis<T> {
             first: 0,
             rows,
             log2_growth: growth,
+            level_growth,
         })
     }
 
@@ -170,13 +175,14 @@ impl<T: Real> Axis<T> {
             Some(lv) => (lv.out_first, lv.out_count),
             None => (0, n),
         };
-        let growth = levels
+        let level_growth: Vec<f64> = levels
             .iter()
             .enumerate()
             .map(|(l, lv)| {
                 mask_of(masks, l).gain().log2() + ghost_log2_growth(ghost, lv.gl.max(lv.gr))
             })
-            .sum();
+            .collect();
+        let growth = level_growth.iter().sum();
         let (stencils, of_level) = stencils_for(masks, levels.len(), d)?;
         Ok(Axis {
             stencils,
@@ -188,7 +194,36 @@ impl<T: Real> Axis<T> {
             first,
             rows,
             log2_growth: growth,
+            level_growth,
         })
+    }
+
+    /// Levels `l0 .. l1` of this refinement as one of their own: from the real rows of
+    /// level `l0` (its control points) to those of level `l1`.
+    pub(crate) fn slice(&self, l0: usize, l1: usize) -> Self {
+        let k = self.steps.len();
+        let real = |l: usize| -> (i128, usize) {
+            if l == k {
+                (self.first, self.rows)
+            } else {
+                let st = self.steps[l];
+                (st.in_first, (st.in_last - st.in_first + 1) as usize)
+            }
+        };
+        let (_, n) = real(l0);
+        let (first, rows) = real(l1);
+        Axis {
+            stencils: self.stencils.clone(),
+            of_level: self.of_level[l0..l1].to_vec(),
+            closed: self.closed,
+            ghost: self.ghost,
+            n,
+            steps: self.steps[l0..l1].to_vec(),
+            first,
+            rows,
+            log2_growth: self.level_growth[l0..l1].iter().sum(),
+            level_growth: self.level_growth[l0..l1].to_vec(),
+        }
     }
 
     /// Levels (refinement steps).

@@ -185,6 +185,11 @@ impl<T: Real> Fused<T> {
         self.axis.rows
     }
 
+    /// The axis and the values per row.
+    pub(crate) fn into_parts(self) -> (Axis<T>, usize) {
+        (self.axis, self.d)
+    }
+
     /// Switch the run-time SIMD dispatch off (tests of the portable loops).
     #[cfg(test)]
     pub(crate) fn portable(&mut self) {

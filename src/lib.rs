@@ -13,6 +13,7 @@ pub mod format;
 pub mod fused;
 pub mod refine;
 pub mod stencil;
+pub mod surface;
 #[cfg(test)]
 mod test_util;
 
@@ -20,6 +21,7 @@ mod test_util;
 mod python {
     use crate::fused::{effective_threads, Fused, Real, Stencils};
     use crate::refine::{self, ErrorKind, KernelError as RustError, PlanRow, MAX_ARITY, MAX_TAPS};
+    use crate::surface::Surface;
     use numpy::ndarray::{Array2, ArrayView1, ArrayView2};
     use numpy::{
         BorrowError, Element, IntoPyArray, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1,
@@ -362,6 +364,71 @@ mod python {
         })
     }
 
+    /// One direction of a surface: `(coeffs, start, arity, levels, plan, ghost_mode, closed)`.
+    type Direction<'py> = (
+        PyReadonlyArray1<'py, f64>,
+        i64,
+        i64,
+        i64,
+        PyReadonlyArray2<'py, i64>,
+        i64,
+        bool,
+    );
+
+    fn direction(a: &Direction<'_>) -> PyResult<FusedArgs> {
+        FusedArgs::new(&a.0, a.1, a.2, a.3, &a.4, a.5, a.6)
+    }
+
+    /// Fused tensor-product refinement of a batch of nets into `out` (see the stub).
+    #[pyfunction]
+    #[pyo3(signature = (points, out, d, u, v, threads, budget=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn refine_surface_into(
+        py: Python<'_>,
+        points: &Bound<'_, PyAny>,
+        out: &Bound<'_, PyAny>,
+        d: usize,
+        u: Direction<'_>,
+        v: Direction<'_>,
+        threads: usize,
+        budget: Option<u64>,
+    ) -> PyResult<()> {
+        guard(|| {
+            let f64s = check_3d(points, out)?;
+            let (u, v) = (direction(&u)?, direction(&v)?);
+            fn go<T: Real>(
+                m: usize,
+                nd: usize,
+                d: usize,
+                p: &[T],
+                o: &mut [T],
+                (u, v): (&FusedArgs, &FusedArgs),
+                threads: usize,
+                budget: Option<u64>,
+            ) -> refine::Result<()> {
+                if d == 0 || nd % d != 0 {
+                    return Err(RustError::new(format!(
+                        "rows of {nd} values are not points of d = {d} values"
+                    )));
+                }
+                let s = Surface::new(u.build::<T>(m, nd)?, v.build::<T>(nd / d, d)?)?;
+                let b = p.len() / (m * nd).max(1);
+                check_workspace(s.workspace_bytes(b, threads), budget)?;
+                s.run(p, o, threads)
+            }
+            let uv = (&u, &v);
+            if f64s {
+                with_arrays::<f64>(py, points, out, |m, nd, p, o| {
+                    go(m, nd, d, p, o, uv, threads, budget)
+                })
+            } else {
+                with_arrays::<f32>(py, points, out, |m, nd, p, o| {
+                    go(m, nd, d, p, o, uv, threads, budget)
+                })
+            }
+        })
+    }
+
     /// Bytes `refine_into` allocates beyond `points` and `out` (see the stub).
     #[pyfunction]
     #[pyo3(signature = (n, d, b, coeffs, start, arity, levels, plan, ghost_mode, closed, threads, itemsize))]
@@ -467,6 +534,7 @@ mod python {
         m.add_function(wrap_pyfunction!(refine_closed, m)?)?;
         m.add_function(wrap_pyfunction!(refine_open, m)?)?;
         m.add_function(wrap_pyfunction!(refine_into, m)?)?;
+        m.add_function(wrap_pyfunction!(refine_surface_into, m)?)?;
         m.add_function(wrap_pyfunction!(workspace_bytes, m)?)?;
         m.add_function(wrap_pyfunction!(apply_stencils, m)?)?;
         m.add_function(wrap_pyfunction!(default_threads, m)?)?;

@@ -304,6 +304,9 @@ impl<T: Real> Stencil<T> {
     /// rows of `d` values.
     pub(crate) fn apply(&self, op: &LevelOp, src: &[T], d: usize, out: &mut [T]) {
         let m = self.m;
+        if d >= WIDE {
+            return self.apply_wide(op, src, d, out);
+        }
         if op.groups == 0 {
             return rows_sparse(self, src, d, op.k0, op.idx, out);
         }
@@ -317,6 +320,104 @@ impl<T: Real> Stencil<T> {
         }
         dense_any(self, src, d, op.w0 + bsteps * self.bg, rest_groups);
         rows_sparse(self, src, d, op.tail_k0, op.tail_idx, tail);
+    }
+
+    /// [`Stencil::apply`] for wide rows: each output row in one pass over its values with
+    /// all terms in registers (the same sums in the same order as the dense and sparse
+    /// loops, so the same bits).
+    fn apply_wide(&self, op: &LevelOp, src: &[T], d: usize, out: &mut [T]) {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: `avx2` is set only where the CPU has AVX2 and FMA.
+            return unsafe { apply_wide_avx2(self, op, src, d, out) };
+        }
+        apply_wide_portable(self, op, src, d, out)
+    }
+}
+
+/// Rows of at least this many values take the one-pass wide loop.
+const WIDE: usize = 16;
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn apply_wide_avx2<T: Real>(s: &Stencil<T>, op: &LevelOp, src: &[T], d: usize, out: &mut [T]) {
+    apply_wide_portable(s, op, src, d, out)
+}
+
+#[inline(always)]
+fn apply_wide_portable<T: Real>(s: &Stencil<T>, op: &LevelOp, src: &[T], d: usize, out: &mut [T]) {
+    let (h, rest) = out.split_at_mut(op.head.min(op.rows) * d);
+    if op.groups == 0 {
+        return rows_wide(s, src, d, op.k0, op.idx, false, out);
+    }
+    rows_wide(s, src, d, op.k0, op.idx, false, h);
+    let (body, tail) = rest.split_at_mut(op.groups * s.m * d);
+    // Whole groups sum in window order (source rows ascending), as `dense_groups_dyn`.
+    rows_wide(s, src, d, 0, (op.w0 + s.t1) as isize, true, body);
+    rows_wide(s, src, d, op.tail_k0, op.tail_idx, false, tail);
+}
+
+/// Rows one by one from residue `k0` and source row `idx` on, each in one pass; terms in
+/// rule order (source rows descending), or reversed.
+#[inline(always)]
+fn rows_wide<T: Real>(
+    s: &Stencil<T>,
+    src: &[T],
+    d: usize,
+    mut k0: usize,
+    mut idx: isize,
+    reverse: bool,
+    out: &mut [T],
+) {
+    let m = s.m;
+    for row in out.chunks_exact_mut(d) {
+        let rule = &s.rules[k0];
+        let at = |t: usize| {
+            let b = (idx - t as isize) as usize * d;
+            &src[b..b + d]
+        };
+        let tap = |k: usize| {
+            let (t, c) = rule[if reverse { rule.len() - 1 - k } else { k }];
+            (at(t), c)
+        };
+        match rule.len() {
+            0 => row.fill(T::default()),
+            1 => combine::<T, 1>(row, [tap(0)]),
+            2 => combine::<T, 2>(row, [tap(0), tap(1)]),
+            3 => combine::<T, 3>(row, [tap(0), tap(1), tap(2)]),
+            4 => combine::<T, 4>(row, [tap(0), tap(1), tap(2), tap(3)]),
+            5 => combine::<T, 5>(row, [tap(0), tap(1), tap(2), tap(3), tap(4)]),
+            6 => combine::<T, 6>(row, [tap(0), tap(1), tap(2), tap(3), tap(4), tap(5)]),
+            len => {
+                row.fill(T::default());
+                for k in 0..len {
+                    let (x, c) = tap(k);
+                    for (o, &v) in row.iter_mut().zip(x) {
+                        *o += c * v;
+                    }
+                }
+            }
+        }
+        k0 += 1;
+        if k0 == m {
+            k0 = 0;
+            idx += 1;
+        }
+    }
+}
+
+/// `row[q] = 0 + c_0 x_0[q] + c_1 x_1[q] + ...`, summed left to right.
+#[inline(always)]
+fn combine<T: Real, const K: usize>(row: &mut [T], taps: [(&[T], T); K]) {
+    let n = row.len();
+    let xs: [&[T]; K] = std::array::from_fn(|k| &taps[k].0[..n]);
+    let cs: [T; K] = std::array::from_fn(|k| taps[k].1);
+    for (q, o) in row.iter_mut().enumerate() {
+        let mut acc = T::default();
+        for k in 0..K {
+            acc += cs[k] * xs[k][q];
+        }
+        *o = acc;
     }
 }
 

@@ -150,6 +150,35 @@ def refine_into(
             holds unspecified values); BufferBusyError when another call is writing ``out``.
     """
 
+Direction = tuple[npt.NDArray[np.float64], int, int, int, npt.NDArray[np.int64], int, bool]
+
+def refine_surface_into(
+    points: npt.NDArray[np.float64] | npt.NDArray[np.float32],
+    out: npt.NDArray[np.float64] | npt.NDArray[np.float32],
+    d: int,
+    u: Direction,
+    v: Direction,
+    threads: int,
+    budget: int | None = None,
+) -> None:
+    """Fused tensor-product refinement of a batch of nets, written into ``out``.
+
+    Both directions and all levels (in stages of at most two levels per direction) are
+    computed per cache-sized tile of the output; threads take strips of tiles. Same
+    results as ``refine_into`` along u then along v (up to rounding).
+
+    Args:
+        points: C-contiguous array ``(b, m, n * d)``: nets of m x n points of d values.
+        out: C-contiguous writeable array ``(b, M, N * d)`` of the same dtype.
+        d: values per point.
+        u, v: each direction as ``(coeffs, start, arity, levels, plan, ghost_mode,
+            closed)``, the arguments of ``refine_into``.
+        threads, budget: as for ``refine_into``.
+
+    Raises:
+        As ``refine_into``.
+    """
+
 def workspace_bytes(
     n: int,
     d: int,

@@ -151,7 +151,7 @@ def test_checks_happen_before_work_and_name_the_problem() -> None:
     with pytest.raises(OutputBufferError, match="shares memory"):
         big = np.zeros((8, 8, 3))
         refine("chaikin", big[:4, :4], out=big)
-    with pytest.raises(MemoryBudgetError, match="temporary"):
+    with pytest.raises(MemoryBudgetError, match=r"output plus the (kernel's buffers|u-refined)"):
         refine("chaikin", net, levels=8, memory_limit=10**6)
     with pytest.raises(InvalidArgumentError, match="dtype"):
         refine("chaikin", net, dtype=np.int32)

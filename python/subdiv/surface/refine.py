@@ -3,16 +3,19 @@
 A control net ``P`` of shape (m, n, d) has rows ``i`` (direction **u**, m points) and
 columns ``j`` (direction **v**, n points). The tensor-product scheme of a u-scheme with
 subdivision matrix ``S_u`` and a v-scheme with ``S_v`` maps it to ``S_u P S_v^T``
-(coordinate by coordinate). The product is separable, so it is done as two batches of curve
-refinements with the fused kernel of :func:`subdiv.refine`:
+(coordinate by coordinate). The product is separable and the two directions commute, so
+the compiled kernel refines both directions and all levels per cache-sized tile of the
+output (threads over tiles), the way the curve kernel fuses levels: no intermediate level
+leaves the cache and the output is written once. Without the compiled kernel it is done
+as two batches of curve refinements with :func:`subdiv.refine`:
 
 1. all levels along u: the net is one curve of m points whose "coordinates" are the n * d
    numbers of a row, so the (m, n*d) array refines as it lies in memory, no transpose;
 2. all levels along v: the u-refined array (M, n, d) is a batch of M curves of n points,
    refined straight into the output (M, N, d).
 
-No intermediate level is materialised in Python; the one u-refined array (M * n * d values)
-is the only temporary, and it counts against ``memory_limit`` together with the output.
+The kernel's tile buffers, or else the one u-refined array (M * n * d values), count
+against ``memory_limit`` together with the output.
 Each direction is closed (periodic) or open with one of the curve boundary modes
 (:mod:`subdiv.plan`): open-open is a plane patch, closed-open a cylinder, closed-closed a
 torus.
@@ -30,17 +33,28 @@ Examples
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
 from subdiv.core.convert import SchemeLike, as_mask
-from subdiv.core.errors import InvalidArgumentError, OutputBufferError
+from subdiv.core.errors import InvalidArgumentError, OutputBufferError, SubdivWarning
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
-from subdiv.refinement.plan import RefinementPlan, make_plan
-from subdiv.refinement.refine import check_allocation, check_memory_limit
+from subdiv.refinement.plan import GHOST_MODE_CODES, RefinementPlan, make_plan
+from subdiv.refinement.refine import (
+    _check_threads,
+    _convergence_warning,
+    _kernel,
+    _kernel_error,
+    _label,
+    _plan_rows,
+    check_allocation,
+    check_kernel_caps,
+    check_memory_limit,
+)
 from subdiv.refinement.refine import refine as refine_curves
 from subdiv.surface.errors import NetError
 
@@ -229,9 +243,10 @@ def refine(
     dtype : float64 or float32, optional
         Floating-point type of the computation and the result (default float64).
     memory_limit : int, optional
-        Byte budget for what the call allocates, checked before any work: the u-refined
-        temporary (M * n * d values) plus the output (M * N * d values) unless ``out`` is
-        given (default :data:`subdiv.DEFAULT_MEMORY_LIMIT`).
+        Byte budget for what the call allocates, checked before any work: the output
+        (M * N * d values) unless ``out`` is given, plus the compiled kernel's tile buffers
+        (without the kernel: the u-refined temporary, M * n * d values) (default
+        :data:`subdiv.DEFAULT_MEMORY_LIMIT`).
 
     Returns
     -------
@@ -278,16 +293,21 @@ def refine(
     shape = (b, big_m, big_n, d) if batched else (big_m, big_n, d)
     if out is not None:
         _check_out(out, shape, kind, arr)
-    temporary = b * big_m * n * d * kind.itemsize if lu > 0 else 0
+    fused = _kernel is not None
+    temporary = b * big_m * n * d * kind.itemsize if lu > 0 and not fused else 0
     result = 0 if out is not None else b * big_m * big_n * d * kind.itemsize
     # the budget, and what the machine can hold whatever the budget says, before allocating
-    check_allocation(
+    left = check_allocation(
         temporary + result, budget,
         f"refining a {m} x {n} net by ({lu}, {lv}) level(s) gives {big_m:,} x {big_n:,} "
         f"points x {d * b} coordinates", hint="use fewer levels, pass out=, or raise "
-        "memory_limit", detail=" (output plus the u-refined temporary)")
+        "memory_limit", detail=" (output plus the kernel's buffers)" if fused else
+        " (output plus the u-refined temporary)")
     if out is None:
         out = np.empty(shape, dtype=kind)
+    if fused:
+        _refine_fused(masks, arr4, out, (plan_u, plan_v), threads, left)
+        return out
     # Along u: each net of the batch is one curve of m points with n * d coordinates.
     if lu > 0:
         along_u = refine_curves(masks[0], arr4.reshape(b, m, n * d), lu, closed=cu,
@@ -303,3 +323,29 @@ def refine(
     else:
         rows_out[...] = rows_in
     return out
+
+
+def _refine_fused(masks: tuple[Mask, Mask], arr4: np.ndarray, out: np.ndarray,
+                  plans: tuple[RefinementPlan, RefinementPlan], threads: int | None,
+                  budget: int) -> None:
+    """Both directions and all levels per tile in the compiled kernel, into ``out``; the
+    kernel refuses tile buffers over ``budget`` bytes before allocating them."""
+    nthreads = _check_threads(threads)
+    directions = []
+    for mask, plan in zip(masks, plans, strict=True):
+        levels = len(plan.sizes) - 1
+        check_kernel_caps(mask)
+        coeffs = mask.to_numpy()  # refuses coefficients beyond the float range
+        if levels > 0 and (note := _convergence_warning(mask, _label(mask))):
+            warnings.warn(note, SubdivWarning, stacklevel=3)
+        directions.append((coeffs, mask.start, mask.arity, levels, _plan_rows(plan),
+                           GHOST_MODE_CODES.get(plan.boundary, 0), plan.closed))
+    b, m, n, d = arr4.shape
+    big_m, big_n = plans[0].output_size, plans[1].output_size
+    target = out if type(out) is np.ndarray else out.view(np.ndarray)
+    try:
+        _kernel.refine_surface_into(np.ascontiguousarray(arr4).reshape(b, m, n * d),
+                                    target.reshape(b, big_m, big_n * d), d, *directions,
+                                    nthreads, min(budget, 2**63))
+    except _kernel.KernelError as err:
+        raise _kernel_error(err) from None
