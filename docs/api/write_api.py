@@ -118,10 +118,22 @@ def module_text(page: Module, entries: dict[str, Entry], pages: set[str]) -> str
     index = "" if page.name not in entries else "   :no-index:\n"
     out.append(f".. automodule:: {page.name}\n   :no-members:\n{index}")
     out.append(f".. currentmodule:: {page.name}\n")
-    if page.own:
+    code = [name for name in page.own if entries[name].kind != "data"]
+    data = [name for name in page.own if entries[name].kind == "data"]
+    if code:
         out.append(_title("Documented here", "-"))
         out.append(".. autosummary::\n   :nosignatures:\n")
-        out.extend(f"   {name.rsplit('.', 1)[1]}" for name in page.own)
+        out.extend(f"   {name.rsplit('.', 1)[1]}" for name in code)
+        out.append("")
+    if data:  # autosummary would show the docstring of the value's type (int, tuple)
+        out.append(_title("Constants", "-"))
+        for name in data:
+            lines = attribute_doc(entries[name]).split("\n\n")[0].splitlines()
+            plain_text_docstring(lines)
+            summary = " ".join(line.strip() for line in lines) or "(undocumented)"
+            out.append(f"* :doc:`{name.rsplit('.', 1)[1]} <{name}>`: {summary}")
+        out.append("")
+    if page.own:
         out.append("\n.. toctree::\n   :hidden:\n")
         out.extend(f"   {name}" for name in page.own)
         out.append("")
