@@ -146,6 +146,53 @@ def test_d1_new_file_gets_the_umask_mode(tmp_path: Path) -> None:
     assert stat.S_IMODE((tmp_path / "new.csv").stat().st_mode) == 0o640
 
 
+@pytest.mark.parametrize("named_temporary", [False, True], ids=["O_TMPFILE", "mkstemp"])
+def test_d2_data_and_rename_are_synced(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                       named_temporary: bool) -> None:
+    """Durable writes: the file is fsynced before the rename, its folder after it, so a
+    power loss after "wrote ..." cannot leave an empty file (both temporary kinds)."""
+    import subdiv.core.atomic as atomic
+
+    if named_temporary:  # the path taken where O_TMPFILE is missing
+        monkeypatch.delattr(atomic.os, "O_TMPFILE", raising=False)
+    events: list[str] = []
+    real_fsync, real_replace = os.fsync, os.replace
+
+    def fsync(fd: int) -> None:
+        events.append("fsync dir" if stat.S_ISDIR(os.fstat(fd).st_mode) else "fsync file")
+        real_fsync(fd)
+
+    def replace(src: str, dst: str) -> None:
+        events.append("rename")
+        real_replace(src, dst)
+
+    monkeypatch.setattr(atomic.os, "fsync", fsync)
+    monkeypatch.setattr(atomic.os, "replace", replace)
+    target = tmp_path / "out.csv"
+    write_points(target, np.array([[0.0, 1.0], [2.0, 3.0]]))
+    assert events == ["fsync file", "rename", "fsync dir"]
+    assert read_points(target).shape == (2, 2)
+
+
+def test_d2_failed_sync_is_an_error_and_keeps_the_old_file(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import errno
+
+    import subdiv.core.atomic as atomic
+
+    target = tmp_path / "out.csv"
+    target.write_text("x,y\n9,9\n")
+
+    def failing(fd: int) -> None:
+        raise OSError(errno.EIO, "Input/output error")
+
+    monkeypatch.setattr(atomic.os, "fsync", failing)
+    with pytest.raises(PointsFileError, match="Input/output error"):
+        write_points(target, np.array([[0.0, 1.0], [2.0, 3.0]]))
+    assert target.read_text() == "x,y\n9,9\n"
+    assert os.listdir(tmp_path) == ["out.csv"]
+
+
 def test_d1_dev_stdout_and_dash_write_to_stdout(tmp_path: Path) -> None:
     """`-o /dev/stdout` failed or replaced the node; `-` is stdout."""
     from subdiv.core.atomic import output_kind

@@ -13,6 +13,12 @@
   through symbolic links, are opened and written directly, with no rename, like the shell's
   ``>``.
 
+Durability: before the rename the file's data are flushed to the disk (``fsync`` of the
+file), and after it the folder is synced (``fsync`` of the directory), so once "wrote ..."
+is printed a power loss leaves the new file whole, never an empty or partial one; until the
+rename completes it leaves the old file. A failed sync is an error like a failed write.
+Files written directly (FIFOs, devices, standard output) are not synced.
+
 On Linux the temporary file is unnamed (``O_TMPFILE``): it has no directory entry until
 it is linked under a temporary name at the very end and renamed over the target, so even
 SIGKILL during the write leaves nothing behind. Elsewhere, or where the file system does
@@ -247,17 +253,35 @@ def _replace(target: str) -> Iterator[BinaryIO]:
                 os.fchmod(fd, 0o666 & ~_current_umask())
             with os.fdopen(fd, "wb", closefd=False) as handle:
                 yield handle
+            os.fsync(fd)  # the data reach the disk before any name points at them
             if linked is None:
                 linked = os.path.join(folder, f".{os.path.basename(real)}."
                                               f"{secrets.token_hex(6)}.tmp")
                 _link_unnamed(fd, folder, linked)
             os.replace(linked, real)
             linked = None
+            _sync_folder(folder)  # ... and the rename itself survives a power loss
         finally:
             os.close(fd)
             if linked is not None:
                 with suppress(FileNotFoundError):
                     os.unlink(linked)
+
+
+def _sync_folder(folder: str) -> None:
+    """``fsync`` a directory, so a rename in it is on the disk (POSIX: the entry is data of
+    the directory). File systems or platforms that cannot sync a directory are skipped."""
+    try:
+        folder_fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+    except OSError:  # pragma: no cover - e.g. Windows cannot open a directory
+        return
+    try:
+        os.fsync(folder_fd)
+    except OSError as err:  # pragma: no cover - a file system without directory sync
+        if err.errno not in (errno.EINVAL, errno.ENOTSUP, errno.EBADF):
+            raise
+    finally:
+        os.close(folder_fd)
 
 
 def _link_unnamed(fd: int, folder: str, name: str) -> None:
