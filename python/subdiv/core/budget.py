@@ -53,6 +53,7 @@ from __future__ import annotations
 import contextlib
 import math
 import signal
+import sys
 import threading
 import time
 from collections.abc import Iterable, Iterator
@@ -246,8 +247,23 @@ def symbolic(what: str) -> Iterator[None]:
         budget.labels.pop()
 
 
+def _importing(frame: Any) -> bool:
+    """Whether the thread stopped at ``frame`` is inside an ``import``.
+
+    The interrupt waits until the import is done: an exception raised while a compiled
+    extension (numpy's core, gmpy2) initialises leaves it half made, and Python refuses to
+    load it again in that process ("cannot load module more than once per process").
+    """
+    while frame is not None:
+        if frame.f_code.co_filename.startswith("<frozen importlib._bootstrap"):
+            return True
+        frame = frame.f_back
+    return False
+
+
 class _Interrupt:
-    """Raises :class:`_Expired` in the arming thread after a delay, again every 50 ms."""
+    """Raises :class:`_Expired` in the arming thread after a delay, again every 50 ms
+    (never inside an import: :func:`_importing`)."""
 
     def __init__(self, budget: _Budget) -> None:
         self.budget = budget
@@ -271,7 +287,7 @@ class _Interrupt:
             self._start_timer(seconds)
 
     def _on_alarm(self, signum: int, frame: Any) -> None:
-        if self.active:
+        if self.active and not _importing(frame):  # else the next alarm, 50 ms on
             raise _Expired
 
     def _start_timer(self, seconds: float) -> None:
@@ -284,6 +300,9 @@ class _Interrupt:
 
         with self.lock:
             if not self.active:
+                return
+            if _importing(sys._current_frames().get(self.thread_id)):
+                self._start_timer(_REPEAT)  # an import in progress: try again shortly
                 return
             ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(self.thread_id),
                                                        ctypes.py_object(_Expired))
