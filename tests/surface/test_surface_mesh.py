@@ -144,6 +144,18 @@ def test_net_files_round_trip(tmp_path) -> None:
         np.testing.assert_array_equal(read_net(str(tmp_path / name)), net)
 
 
+def test_net_csv_writes_the_shortest_round_trip_decimals(tmp_path) -> None:
+    """Each coordinate as Python's repr (the shortest text that reads back to the same
+    float), as the curve writers do; 17 digits (0.57629734082637596) were written before."""
+    net = torus_net(5, 4) + 1e-3 * np.random.default_rng(0).normal(size=(5, 4, 3))
+    write_net(str(tmp_path / "n.csv"), net)
+    lines = (tmp_path / "n.csv").read_text().splitlines()
+    assert lines[0] == "i,j,x,y,z" and len(lines) == 1 + 5 * 4
+    for line in lines[1:]:
+        i, j, *xyz = line.split(",")
+        assert xyz == [repr(float(v)) for v in net[int(i), int(j)]], line
+
+
 def test_grid_csv_any_order_whitespace_and_comments(tmp_path) -> None:
     path = tmp_path / "g.txt"
     path.write_text("# a 2 x 3 net of 2-D points\n1 2 5 6\n0 0 0 0\n0 1 0 1\n0 2 0 2\n"

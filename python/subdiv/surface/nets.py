@@ -33,6 +33,7 @@ import numpy as np
 
 from subdiv.core._checks import check_path, check_real
 from subdiv.core.atomic import open_output
+from subdiv.core.floattext import format_rows
 from subdiv.surface.errors import MeshError, NetError
 from subdiv.surface.refine import validate_net
 
@@ -208,13 +209,17 @@ def write_net(path: str | os.PathLike[str], net: Any, format: str | None = None)
                 np.save(handle, arr)
     else:
         m, n, d = arr.shape
-        i, j = np.meshgrid(np.arange(m), np.arange(n), indexing="ij")
-        table = np.column_stack([i.ravel(), j.ravel(), arr.reshape(m * n, d)])
         header = ",".join(["i", "j", *("xyz"[k] if d <= 3 else f"x{k}" for k in range(d))])
 
         def writer(tmp: str) -> None:
-            np.savetxt(tmp, table, delimiter=",", header=header, comments="",
-                       fmt=["%d", "%d", *["%.17g"] * d])
+            # coordinates as the shortest text that reads back to the same float, as every
+            # other text writer (core/floattext.py); the indices as integers
+            with open(tmp, "wb") as handle:
+                handle.write(f"{header}\n".encode("ascii"))
+                for i in range(m):
+                    rows = format_rows(arr[i], ",").split(b"\n")
+                    handle.write(b"".join(b"%d,%d,%s\n" % (i, j, row)
+                                          for j, row in enumerate(rows[:n])))
     with atomic_path(path) as tmp:
         writer(tmp)
 
