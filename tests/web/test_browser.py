@@ -194,7 +194,9 @@ def test_export_csv_and_json_then_import_restores_the_design(page, tmp_path):
     with page.expect_download() as info:
         page.click("#export-csv")
     csv = Path(info.value.path()).read_text()
-    assert csv.splitlines()[0] == "x,y" and len(csv.splitlines()) == 6
+    rows = csv.splitlines()
+    # 5 points of a closed polygon: the first repeated last, as subdiv writes a closed one
+    assert rows[0] == "x,y" and len(rows) == 7 and rows[-1] == rows[1]
     with page.expect_download() as info:
         page.click("#export-json")
     design = tmp_path / "design.json"

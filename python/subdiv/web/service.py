@@ -42,10 +42,11 @@ from subdiv.analysis.shape import check as shape_check
 from subdiv.analysis.shape import verify as shape_verify
 from subdiv.analysis.symbols import analyse_symbol
 from subdiv.core.catalog import entries, entry
+from subdiv.core.convergence import check_mask, convergence_note
 from subdiv.core.errors import InvalidPointsError, ParameterError, ParseError, SubdivError
 from subdiv.core.parse import to_text
 from subdiv.core.scheme import Scheme
-from subdiv.io import read_points, write_points
+from subdiv.io import read_polygon, write_points
 from subdiv.refinement.refine import refine, validate_points
 
 __all__ = [
@@ -127,7 +128,7 @@ class DesignRequest:
     levels: int = 5
     closed: bool = True
     boundary: str = "reflect"
-    lmax: int = DEFAULT_LMAX
+    lmax: int | None = None
     regularity: bool = True
     over: tuple[str, ...] = ()
     count: int = 36
@@ -178,7 +179,12 @@ def _points_field(value: Any) -> tuple[tuple[float, ...], ...]:
         elif len(row) != width:
             raise RequestError(f'"points"[{i}] has {len(row)} coordinates, the first point '
                                f"{width}; all points need the same number")
-        rows.append(tuple(float(x) for x in row))
+        try:
+            rows.append(tuple(float(x) for x in row))
+        except OverflowError:  # an integer such as 2**1024: beyond every float
+            raise InvalidPointsError(f'"points"[{i}] has a number too large for a float '
+                                     "(at most about 1.8e308); points must be finite "
+                                     "numbers") from None
     arr = np.asarray(rows, dtype=np.float64)
     if not np.all(np.isfinite(arr)):
         raise InvalidPointsError("points must be finite numbers")
@@ -276,7 +282,8 @@ def parse_request(body: bytes | str | dict[str, Any]) -> DesignRequest:
         params=tuple(sorted((str(k), _param_value(str(k), v)) for k, v in params.items())),
         points=None if points is None else _points_field(points),
         levels=_int_field(data, "levels", 5, 0, 64), closed=closed, boundary=boundary,
-        lmax=_int_field(data, "lmax", DEFAULT_LMAX, 1, 64),
+        lmax=(None if data.get("lmax") is None  # None: the arity's default
+              else _int_field(data, "lmax", DEFAULT_LMAX, 1, 64)),
         regularity=want_regularity, over=tuple(over),
         count=_int_field(data, "count", 36, 2, MAX_SWEEP_POINTS), grid=(grid[0], grid[1]),
         format=fmt, text=text)
@@ -416,9 +423,15 @@ def _bind(family: Scheme, params: tuple[tuple[str, Any], ...]) -> Scheme:
         x = _value_float(value)
         lo, hi = win[name]
         if not lo <= x <= hi:
+            # a scheme certified not to converge says so in the words of `subdiv refine`
+            bound = family.bind(dict(params))
+            verdict = check_mask(bound.mask)
+            said = f"{convergence_note(verdict, bound.label)}; " \
+                if verdict.status == "divergent" else ""
             raise ParameterError(
-                f"{name}={value} is outside the window [{lo:g}, {hi:g}] of {family.label} "
-                "(the norm criterion's C^0 set, padded); choose a value inside it")
+                f"{said}{name}={value} is outside the window [{lo:g}, {hi:g}] of "
+                f"{family.label} (the norm criterion's C^0 set, padded); choose a value "
+                "inside it")
     return family.bind(dict(params)) if params else family
 
 
@@ -506,7 +519,15 @@ def stencil(request: DesignRequest) -> dict[str, Any]:
                   "note": dict(scheme.parameter_notes).get(p, "")}
                  for p in family.parameters],
         "params": {k: str(v) for k, v in {**options, **values}.items()},
+        "warnings": _warnings(scheme),
     }
+
+
+def _warnings(scheme: Scheme) -> list[str]:
+    """What ``subdiv refine`` warns for this bound scheme (it does not converge, or its
+    convergence is not certified), as a list; the check is cached per scheme."""
+    note = convergence_note(check_mask(scheme.mask), scheme.label)
+    return [note] if note else []
 
 
 # ---------------------------------------------------------------------------------------
@@ -521,7 +542,9 @@ def _points(request: DesignRequest) -> np.ndarray:
 
 def refine_curve(request: DesignRequest) -> dict[str, Any] | str | bytes:
     """The refined curve: ``{"points", "parameters"}`` as ``subdiv refine --format json
-    --parameters`` writes it, plus ``scheme``, ``levels``, ``closed`` and ``count``.
+    --parameters`` writes it, plus ``scheme``, ``levels``, ``closed``, ``count`` and
+    ``warnings`` (the lines ``subdiv refine`` warns: the scheme does not converge, or its
+    convergence is not certified).
 
     With ``"format": "csv"`` or ``"svg"`` the file text ``subdiv refine`` writes instead
     (the SVG draws the control polygon beneath the curve); with ``"f64"`` the points as
@@ -541,31 +564,33 @@ def refine_curve(request: DesignRequest) -> dict[str, Any] | str | bytes:
                      stdout=out)
         return out.getvalue()
     return {"points": curve.tolist(), "parameters": params.tolist(), "scheme": scheme.label,
-            "levels": request.levels, "closed": request.closed, "count": len(curve)}
+            "levels": request.levels, "closed": request.closed, "count": len(curve),
+            "warnings": _warnings(scheme)}
 
 
 def import_points(request: DesignRequest) -> dict[str, Any]:
-    """Control points from file text (``"text"``, ``"format"``: csv or json) read by
-    :func:`subdiv.io.read_points`, the reader of ``subdiv refine -i``.
+    """Control points from file text (``"text"``, ``"format"``: csv or json) and whether
+    they close, read by :func:`subdiv.io.read_polygon`, the reader of ``subdiv refine -i``
+    (a ``"closed"`` field, else a last point repeating the first; the repeat is dropped).
 
     Examples
     --------
     >>> import_points(parse_request({"text": "x,y\\n0,0\\n1,2\\n", "format": "csv"}))
-    {'points': [[0.0, 0.0], [1.0, 2.0]]}
+    {'points': [[0.0, 0.0], [1.0, 2.0]], 'closed': False}
     """
     _check_request(request)
     if request.text is None:
         raise RequestError('give the file text as "text" and its "format" (csv or json)')
     if request.format not in ("csv", "json"):
         raise RequestError(f'import reads "csv" or "json" text, not {request.format}')
-    pts = read_points("-", request.format, stdin=text_io.StringIO(request.text))
+    pts, closed = read_polygon("-", request.format, stdin=text_io.StringIO(request.text))
     if pts.ndim != 2 or not 1 <= pts.shape[1] <= 3:
         raise InvalidPointsError(f"expected one polygon of 1 to 3 columns, got shape "
                                  f"{pts.shape}")
     if len(pts) > MAX_POINTS:
         raise RequestError(f"the file has {len(pts):,} points; at most {MAX_POINTS:,}",
                            status=413)
-    return {"points": pts.tolist()}
+    return {"points": pts.tolist(), "closed": closed}
 
 
 # ---------------------------------------------------------------------------------------
@@ -591,7 +616,10 @@ def _regularity(scheme: Scheme) -> dict[str, Any]:
     reg = hoelder_regularity(scheme, WEB_JSR_BUDGET)
     out = reg.to_dict()
     out.update({"alpha": _finite(reg.alpha), "alpha_lower": _finite(reg.lower),
-                "alpha_upper": _finite(reg.upper), "alpha_exact": reg.exact,
+                "alpha_upper": _finite(reg.upper), "certified": reg.certified,
+                "alpha_bounds": list(reg.alpha_bounds or (_finite(reg.lower),
+                                                          _finite(reg.upper))),
+                "alpha_exact": reg.alpha_exact, "exact": reg.exact,
                 "verdict": reg.message,
                 "spectrum_maximising_product": list(reg.product)})
     out["reproduction"] = reproduction_report(scheme).to_dict()
@@ -741,7 +769,7 @@ def uv_map(request: DesignRequest) -> dict[str, Any]:
                              f"parameters of {family.label}")
     if request.grid[0] * request.grid[1] > MAX_MAP_POINTS:
         raise RequestError(f"the grid has more than {MAX_MAP_POINTS} points")
-    lmax = check_lmax(min(request.lmax, 4), family.arity)
+    lmax = check_lmax(min(request.lmax or 4, 4), family.arity)
     win = windows(family)
     u, v = request.over
     return _uv_map(family, (u, v), lmax, request.grid, (win[u], win[v]))

@@ -101,6 +101,8 @@ async function loadStencil() {
   if (mine !== generation) return;
   acceptedGeneration = mine;
   clearError();
+  // the server's convergence check, in the words of `subdiv refine`
+  if (answer.warnings && answer.warnings.length) showError(`warning: ${answer.warnings.join("; ")}`);
   const rebuild = !stencil || stencil.scheme_key !== schemeKey()
     || JSON.stringify(stencil.free.map((f) => f.name)) !== JSON.stringify(answer.free.map((f) => f.name));
   stencil = {
@@ -735,7 +737,9 @@ function setupFiles() {
   $("export-csv").addEventListener("click", () => {
     const d = state.points[0].length;
     const head = ["x", "y", "z"].slice(0, d).join(",");
-    download("polygon.csv", `${head}\n${state.points.map((p) => p.join(",")).join("\n")}\n`, "text/csv");
+    // a closed polygon repeats its first point as its last row, as subdiv writes it
+    const rows = state.closed ? [...state.points, state.points[0]] : state.points;
+    download("polygon.csv", `${head}\n${rows.map((p) => p.join(",")).join("\n")}\n`, "text/csv");
   });
   $("export-json").addEventListener("click", () => {
     download("design.json", `${JSON.stringify(designJSON(), null, 1)}\n`, "application/json");
@@ -761,8 +765,9 @@ function setupFiles() {
     e.target.value = "";
     const format = file.name.toLowerCase().endsWith(".json") ? "json" : "csv";
     try {
-      const { points } = await post("/api/import", { text, format });
+      const { points, closed } = await post("/api/import", { text, format });
       state.points = points.map((p) => (p.length === 1 ? [0, p[0]] : p.slice(0, 2)));
+      state.closed = closed; // what the file records, else its last point repeating the first
       if (format === "json") {
         const design = JSON.parse(text);
         if (design && typeof design === "object" && !Array.isArray(design)) applyDesign(design);
