@@ -8,8 +8,6 @@ library's message, never a 500.
 from __future__ import annotations
 
 import json
-import threading
-import time
 
 import numpy as np
 import pytest
@@ -27,7 +25,7 @@ from subdiv.analysis.ranges import one_parameter_ranges, two_parameter_regions
 from subdiv.analysis.regularity import exact_grid, regularity_sweep
 from subdiv.analysis.shape import check as shape_check
 from subdiv.cli import main as cli
-from subdiv.web import api, service
+from subdiv.web import service
 from subdiv.web.app import create_app
 
 SQUARE = [[0, 0], [1, 0], [1, 1], [0, 1]]
@@ -217,10 +215,18 @@ def test_sweep_over_two_parameters_is_the_uv_map(client):
 
 def test_import_reads_csv_and_json(client):
     body = client.post("/api/import", json={"text": "x,y\n0,0\n2,1\n", "format": "csv"}).json()
-    assert body == {"points": [[0.0, 0.0], [2.0, 1.0]]}
+    assert body == {"points": [[0.0, 0.0], [2.0, 1.0]], "closed": False}
     body = client.post("/api/import", json={"text": json.dumps({"points": SQUARE}),
                                             "format": "json"}).json()
     assert body["points"] == [[float(x) for x in p] for p in SQUARE]
+    # closedness as subdiv refine -i reads it: the repeated row, or the JSON field
+    loop = "x,y\n" + "\n".join(f"{x},{y}" for x, y in [*SQUARE, SQUARE[0]]) + "\n"
+    body = client.post("/api/import", json={"text": loop, "format": "csv"}).json()
+    assert body["closed"] is True and len(body["points"]) == len(SQUARE)
+    body = client.post("/api/import", json={"text": json.dumps({"points": SQUARE,
+                                                                "closed": True}),
+                                            "format": "json"}).json()
+    assert body["closed"] is True and len(body["points"]) == len(SQUARE)
 
 
 def test_the_page_and_its_modules_are_served(client):
@@ -232,11 +238,12 @@ def test_the_page_and_its_modules_are_served(client):
         assert "http://" not in reply.text.replace("http://www.w3.org", ""), path  # offline
 
 
-def test_results_are_cached_per_exact_mask(client):
+def test_results_are_cached_per_exact_mask():
+    # in each worker process: w=1/16 and w=0.0625 are one exact mask, one entry
     service._certified.cache_clear()
     for value in ("1/16", "0.0625", "1/16"):
-        client.post("/api/analyze", json={"scheme": "four-point", "params": {"w": value},
-                                          "regularity": False})
+        service.analyze(service.parse_request({"scheme": "four-point", "params": {"w": value},
+                                               "regularity": False}))
     info = service._certified.cache_info()
     assert (info.misses, info.hits) == (1, 2)
 
@@ -344,35 +351,7 @@ def test_wrong_method_and_unknown_path_answer_json(client):
     assert reply.status_code == 404 and "/api/refine" in error_of(reply)
 
 
-def test_a_slow_computation_times_out_with_a_422(client, monkeypatch):
-    release = threading.Event()
-
-    def slow(request):
-        release.wait(5)
-        return {}
-
-    monkeypatch.setattr(api, "TIME_LIMIT", 0.2)
-    monkeypatch.setattr(service, "regularity", slow)
-    app = create_app()
-    # the route captured the original function; call the wrapper on the slow one
-    handler = api._endpoint(slow)
-    app.router.routes.insert(0, type(app.router.routes[0])("/api/slow", handler,
-                                                            methods=["POST"]))
-    with TestClient(app, base_url="http://127.0.0.1") as c:
-        start = time.perf_counter()
-        reply = c.post("/api/slow", json={})
-        elapsed = time.perf_counter() - start
-    release.set()
-    assert reply.status_code == 422 and "did not finish within 0.2 s" in error_of(reply)
-    assert elapsed < 4  # answered, not hung until the work ended
-
-
-def test_a_full_server_answers_429(client, monkeypatch):
-    monkeypatch.setattr(api, "_slots", threading.BoundedSemaphore(1))
-    api._slots.acquire()
-    reply = client.post("/api/refine", json={"scheme": "chaikin", "points": SQUARE})
-    api._slots.release()
-    assert reply.status_code == 429 and "busy" in error_of(reply)
+# the time budget, the queue and the workers: tests/web/test_jobs.py
 
 
 JSON_VALUES = st.recursive(

@@ -45,14 +45,20 @@ def test_the_doc_has_an_example_for_every_endpoint():
     assert len(EXAMPLES) == 11
 
 
+@pytest.fixture(scope="module")
+def client():
+    # one app (one pool of worker processes) for every example
+    with TestClient(create_app(), base_url="http://127.0.0.1",
+                    headers={"content-type": "application/json"}) as c:
+        yield c
+
+
 @pytest.mark.parametrize("example", EXAMPLES, ids=[f"{e['path']}-{i}" for i, e in
                                                   enumerate(EXAMPLES)])
-def test_example(example):
-    with TestClient(create_app(), base_url="http://127.0.0.1",
-                    headers={"content-type": "application/json"}) as client:
-        body = (example["body"] or "").rstrip("\n")
-        reply = client.request(example["method"], example["path"],
-                               content=body.encode() if body else None)
+def test_example(example, client):
+    body = (example["body"] or "").rstrip("\n")
+    reply = client.request(example["method"], example["path"],
+                           content=body.encode() if body else None)
     assert reply.status_code == int(example["status"]), reply.text
     if example["kind"] == "ndjson":
         actual: Any = [json.loads(line) for line in reply.text.splitlines() if line]

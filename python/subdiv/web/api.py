@@ -1,14 +1,12 @@
-"""The JSON endpoints of ``subdiv serve`` (starlette handlers over :mod:`.service`).
+"""The JSON endpoints of ``subdiv serve``: thin starlette handlers over :mod:`.jobs`.
 
-Every handler reads a body of at most :data:`.service.MAX_BODY_BYTES`, runs its
-computation in a worker thread under a time limit, and answers either the result or
-``{"error": message}`` with a 4xx status: 400 for bad input (any ``SubdivError``), 413 for
-a body or polygon over the size limits, 422 when the work would exceed its memory, time or
-symbolic size budget (any ``BudgetError``), 429 when :data:`MAX_RUNNING` computations are
-already running. The time limit is enforced inside the worker thread
-(:func:`subdiv.core.budget.symbolic_time_limit`: the work is interrupted at the deadline);
-a thread blocked outside Python code is abandoned one second later (its answer is
-dropped), and the library's own budgets (memory, JSR time) bound how long it can go on.
+Every handler reads a body of at most :data:`.service.MAX_BODY_BYTES` and hands it to the
+app's :class:`.jobs.JobPool`, which answers from its cache, computes cheap requests at once
+and heavy ones in a killable worker process. The answer is the result or
+``{"error": message}`` with a 4xx status: 400 for bad input (any ``SubdivError``), 409 when
+a newer request of the same page (``X-Subdiv-Page``) superseded it, 413 for a body or
+polygon over the size limits, 422 when the work would exceed its memory or time budget,
+429 when too many heavy jobs wait for a worker, 503 when none got free in time.
 
 Examples
 --------
@@ -24,44 +22,20 @@ Examples
 from __future__ import annotations
 
 import json
-import threading
 from collections.abc import AsyncIterator, Callable
 from typing import Any
 
-import anyio
 import anyio.to_thread
 from starlette.requests import ClientDisconnect, Request
 from starlette.responses import JSONResponse, Response, StreamingResponse
 from starlette.routing import Route
 
-from subdiv.core.budget import symbolic, symbolic_time_limit
-from subdiv.core.errors import BudgetError, SubdivError
-from subdiv.web import service
+from subdiv.core.errors import SubdivError
+from subdiv.web import jobs, service
+from subdiv.web.jobs import PAGE_HEADER, JobPool, Reply
 from subdiv.web.service import MAX_BODY_BYTES, RequestError
 
-__all__ = ["MAX_RUNNING", "TIME_LIMIT", "routes"]
-
-MAX_RUNNING = 4
-"""Computations running at once (abandoned ones included); more get a 429."""
-TIME_LIMIT = 15.0
-"""Seconds one computation may take before the request is answered with a 422."""
-_slots = threading.BoundedSemaphore(MAX_RUNNING)
-
-
-class WorkTimeoutError(SubdivError):
-    """A computation ran past :data:`TIME_LIMIT`."""
-
-
-def _status(err: SubdivError) -> int:
-    if isinstance(err, RequestError):
-        return err.status
-    if isinstance(err, BudgetError | WorkTimeoutError):
-        return 422
-    return 400
-
-
-def _error(err: SubdivError) -> JSONResponse:
-    return JSONResponse({"error": " ".join(str(err).split())}, status_code=_status(err))
+__all__ = ["routes"]
 
 
 async def _body(request: Request) -> bytes:
@@ -82,80 +56,70 @@ async def _body(request: Request) -> bytes:
     return b"".join(chunks)
 
 
-async def compute(func: Callable[..., Any], *args: Any, limit: float | None = None) -> Any:
-    """Run ``func(*args)`` in a worker thread; give up after ``limit`` seconds."""
-    slots = _slots  # the semaphore this job holds a place in, released by the job itself
-    if not slots.acquire(blocking=False):
-        raise RequestError(f"the server is busy with {MAX_RUNNING} computations; try again "
-                           "in a moment", status=429)
-
-    def job() -> Any:
-        try:  # the deadline stops the work itself: the thread does not run on unseen
-            with symbolic_time_limit(seconds, option=None, noun="the computation"), \
-                    symbolic("computing the answer"):
-                return func(*args)
-        finally:
-            slots.release()
-
-    seconds = TIME_LIMIT if limit is None else limit
-    try:  # a thread stuck outside Python code is abandoned a second after its deadline
-        with anyio.fail_after(seconds + 1):
-            return await anyio.to_thread.run_sync(job, abandon_on_cancel=True)
-    except TimeoutError:
-        raise WorkTimeoutError(f"the computation did not finish within {seconds:g} s; use a "
-                               "shorter mask, fewer levels or fewer sweep points") from None
+def _pool(request: Request) -> JobPool:
+    return request.app.state.jobs  # type: ignore[no-any-return]
 
 
-def _endpoint(func: Callable[[service.DesignRequest], Any]) -> Callable[..., Any]:
+def _response(reply: Reply) -> Response:
+    headers = {"retry-after": "1"} if reply.status in (429, 503) else None
+    return Response(reply.body, status_code=reply.status, media_type=reply.media,
+                    headers=headers)
+
+
+def _endpoint(kind: str, doc: str) -> Callable[..., Any]:
     async def handler(request: Request) -> Response:
+        pool = _pool(request)
+        ticket = pool.claim(request.headers.get(PAGE_HEADER), kind)
         try:
-            parsed = service.parse_request(await _body(request))
-            result = await compute(func, parsed)
+            body = await _body(request)
+            reply = await jobs.guarded(pool, ticket, request.receive,
+                                       lambda: pool.run(kind, body))
         except SubdivError as err:
-            return _error(err)
-        if isinstance(result, str | bytes):
-            kind = {"csv": "text/csv", "svg": "image/svg+xml",
-                    "f64": "application/octet-stream"}[parsed.format]
-            return Response(result, media_type=kind)
-        return JSONResponse(result)
+            reply = jobs.error_reply(err)
+        finally:
+            pool.release(ticket)
+        return _response(reply)
 
-    handler.__name__ = func.__name__
-    handler.__doc__ = func.__doc__
+    handler.__name__ = kind
+    handler.__doc__ = doc
     return handler
 
 
 async def schemes(request: Request) -> Response:
     """GET /api/schemes: the catalogue (``subdiv schemes --json`` rows, extended)."""
-    try:
-        return JSONResponse(await compute(service.scheme_list))
-    except SubdivError as err:
-        return _error(err)
-
-
-def _line(data: dict[str, Any]) -> bytes:
-    return (json.dumps(data) + "\n").encode()
+    return _response(await _pool(request).run("schemes", service.DesignRequest()))
 
 
 async def sweep(request: Request) -> Response:
     """POST /api/sweep: alpha(t) streamed as NDJSON, or the (u, v) C^k map as JSON."""
+    pool = _pool(request)
+    ticket = pool.claim(request.headers.get(PAGE_HEADER), "sweep")
+    parsed = None
     try:
-        parsed = service.parse_request(await _body(request))
+        body = await _body(request)
+        parsed = await anyio.to_thread.run_sync(service.parse_request, body)
         if len(parsed.over) == 2:
-            return JSONResponse(await compute(service.uv_map, parsed, limit=30.0))
-        header, line, grid = await compute(service.sweep_header, parsed)
+            reply = await jobs.guarded(pool, ticket, request.receive,
+                                       lambda: pool.run("uv_map", parsed,
+                                                        seconds=jobs.MAP_TIME))
+        else:
+            reply = await jobs.guarded(pool, ticket, request.receive,
+                                       lambda: pool.run("sweep_header", parsed))
     except SubdivError as err:
-        return _error(err)
+        reply = jobs.error_reply(err)
+    if parsed is None or len(parsed.over) == 2 or reply.status != 200:
+        pool.release(ticket)
+        return _response(reply)
+    header = reply
+    count = int(json.loads(header.body)["count"])
 
     async def lines() -> AsyncIterator[bytes]:
-        yield _line(header)
-        for value in grid:
-            try:
-                point = await compute(service.sweep_point, line, header["parameter"], value)
-            except SubdivError as err:
-                yield _line({"error": " ".join(str(err).split())})
+        yield header.body + b"\n"
+        async for reply in jobs.lines_of(pool, ticket, parsed, count):
+            yield reply.body + b"\n"
+            if reply.status != 200:
                 return
-            yield _line(point)
-        yield _line({"done": True})
+        yield b'{"done": true}\n'
 
     return StreamingResponse(lines(), media_type="application/x-ndjson")
 
@@ -174,12 +138,17 @@ async def not_found(request: Request) -> Response:
 
 routes = [
     Route("/api/schemes", schemes, methods=["GET"]),
-    Route("/api/stencil", _endpoint(service.stencil), methods=["POST"]),
-    Route("/api/refine", _endpoint(service.refine_curve), methods=["POST"]),
-    Route("/api/analyze", _endpoint(service.analyze), methods=["POST"]),
-    Route("/api/regularity", _endpoint(service.regularity), methods=["POST"]),
+    Route("/api/stencil", _endpoint("stencil", service.stencil.__doc__ or ""),
+          methods=["POST"]),
+    Route("/api/refine", _endpoint("refine", service.refine_curve.__doc__ or ""),
+          methods=["POST"]),
+    Route("/api/analyze", _endpoint("analyze", service.analyze.__doc__ or ""),
+          methods=["POST"]),
+    Route("/api/regularity", _endpoint("regularity", service.regularity.__doc__ or ""),
+          methods=["POST"]),
     Route("/api/sweep", sweep, methods=["POST"]),
-    Route("/api/import", _endpoint(service.import_points), methods=["POST"]),
+    Route("/api/import", _endpoint("import", service.import_points.__doc__ or ""),
+          methods=["POST"]),
 ]
 routes.append(Route("/api/{rest:path}", not_found,
                     methods=["GET", "POST", "PUT", "DELETE", "PATCH"]))

@@ -17,7 +17,7 @@ from __future__ import annotations
 import contextlib
 import socket
 import threading
-from collections.abc import Iterable, Iterator
+from collections.abc import AsyncIterator, Iterable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +30,7 @@ from starlette.routing import Mount
 from starlette.staticfiles import StaticFiles
 
 from subdiv.web.api import routes
+from subdiv.web.jobs import JobPool
 from subdiv.web.security import LocalOnly
 
 __all__ = ["STATIC", "background_server", "create_app"]
@@ -50,17 +51,32 @@ async def _internal_error(request: Request, exc: Exception) -> Response:
                         status_code=500)
 
 
-def create_app(hosts: Iterable[str] = ()) -> Starlette:
+def create_app(hosts: Iterable[str] = (), jobs: JobPool | None = None) -> Starlette:
     """The ASGI app: ``/api/...`` (see ``docs/web.md``) and the page at ``/``.
 
     ``hosts``: names besides the local ones the server answers to (the ``--host`` value),
-    checked by :class:`.security.LocalOnly`.
+    checked by :class:`.security.LocalOnly`. ``jobs``: the pool that computes (a new
+    :class:`.jobs.JobPool` by default); its workers start with the app and are killed
+    when it stops.
     """
+    pool = JobPool() if jobs is None else jobs
+
+    @contextlib.asynccontextmanager
+    async def lifespan(app: Starlette) -> AsyncIterator[None]:
+        await pool.ready()  # the server answers once its workers have started
+        try:
+            yield
+        finally:
+            pool.close()
+
     app_routes: list[Any] = [*routes, Mount("/", StaticFiles(directory=STATIC, html=True))]
-    return Starlette(routes=app_routes,
-                     middleware=[Middleware(LocalOnly, hosts=tuple(hosts))],
-                     exception_handlers={HTTPException: _http_error,
-                                         Exception: _internal_error})
+    app = Starlette(routes=app_routes,
+                    middleware=[Middleware(LocalOnly, hosts=tuple(hosts))],
+                    exception_handlers={HTTPException: _http_error,
+                                        Exception: _internal_error},
+                    lifespan=lifespan)
+    app.state.jobs = pool
+    return app
 
 
 def _free_port(host: str) -> int:
@@ -90,7 +106,8 @@ def background_server(host: str = "127.0.0.1", **settings: Any) -> Iterator[str]
     from subdiv.web.server import server_config
 
     port = _free_port(host)
-    server = uvicorn.Server(server_config(host, port, **settings))
+    config = server_config(host, port, **settings)
+    server = uvicorn.Server(config)
     thread = threading.Thread(target=server.run, daemon=True)
     thread.start()
     waited = 0.0
@@ -103,4 +120,5 @@ def background_server(host: str = "127.0.0.1", **settings: Any) -> Iterator[str]
         yield f"http://{f'[{host}]' if ':' in host else host}:{port}/"
     finally:
         server.should_exit = True
+        config.app.state.jobs.close()  # its workers, even if a request held up the shutdown
         thread.join(timeout=10)

@@ -154,10 +154,11 @@ def _connection_cap(wanted: int) -> int:
 def server_config(host: str = "127.0.0.1", port: int = 0, *, log_level: str = "warning",
                   request_timeout: float = REQUEST_TIMEOUT, keep_alive: int = KEEP_ALIVE,
                   max_connections: int = MAX_CONNECTIONS,
-                  log_interval: float = LOG_INTERVAL) -> uvicorn.Config:
+                  log_interval: float = LOG_INTERVAL, jobs: Any = None) -> uvicorn.Config:
     """The uvicorn config of the designer on ``host:port`` (the app included).
 
-    The keyword arguments exist for tests, which use short timeouts.
+    The keyword arguments exist for tests, which use short timeouts; ``jobs`` is the
+    app's :class:`.jobs.JobPool` (a default one if None).
 
     Examples
     --------
@@ -169,7 +170,7 @@ def server_config(host: str = "127.0.0.1", port: int = 0, *, log_level: str = "w
     cap = _connection_cap(max_connections)
     protocol = type("LocalProtocol", (LocalProtocol,), {"request_timeout": request_timeout,
                                                         "max_connections": cap})
-    config = uvicorn.Config(create_app(hosts=[host]), host=host, port=port,
+    config = uvicorn.Config(create_app(hosts=[host], jobs=jobs), host=host, port=port,
                             log_level=log_level, http=protocol, ws="none",
                             lifespan="on", timeout_keep_alive=keep_alive, backlog=BACKLOG,
                             limit_concurrency=cap + 64, timeout_graceful_shutdown=5)
