@@ -42,8 +42,12 @@ from typing import Any
 import numpy as np
 import sympy
 
-from subdiv.analysis.jsr import JSRBudget, JSRResult, _SymmetricHull, check_budget
+from subdiv.analysis.errors import AnalysisError
+from subdiv.analysis.jsr import JSRBudget, JSRError, JSRResult, _SymmetricHull, check_budget
+from subdiv.analysis.norms import check_lmax
 from subdiv.checker import FORMAT, VERSION, Verdict, verify
+from subdiv.core._checks import check_int, check_text
+from subdiv.core.convert import SchemeLike, as_mask
 from subdiv.core.mask import Mask
 
 __all__ = ["CertificateAttempt", "hoelder_certificate", "jsr_certificate", "norm_certificate",
@@ -67,6 +71,59 @@ class CertificateAttempt:
     def ok(self) -> bool:
         """True when the checker verified the certificate."""
         return self.verdict is not None and self.verdict.ok
+
+
+MAX_MATRIX_ENTRIES = 1_000_000
+"""Entries (all matrices together) :func:`jsr_certificate` accepts at most."""
+
+
+def _mask(mask: Any) -> Mask:
+    """The mask of a Scheme, a Mask, a catalogue name or mask text (parameters may be free:
+    a mask that is not rational gets a reason, not an error)."""
+    return as_mask(mask, bound=False)
+
+
+def _result(result: Any) -> JSRResult | None:
+    if result is not None and not isinstance(result, JSRResult):
+        raise JSRError(f"result must be a JSRResult (from joint_spectral_radius) or None, "
+                       f"got {type(result).__name__}")
+    return result
+
+
+def _entry(x: Any) -> Fraction:
+    if isinstance(x, bool) or not isinstance(x, int | Fraction | float | str | np.integer
+                                             | np.floating):
+        raise JSRError(f"matrix entries must be rational numbers (ints, Fractions, floats or "
+                       f"text such as '1/2'), got {x!r}")
+    try:
+        out = Fraction(int(x)) if isinstance(x, np.integer) else Fraction(x)
+    except (ValueError, OverflowError, ZeroDivisionError):
+        raise JSRError(f"matrix entries must be finite rational numbers, got {x!r}") from None
+    return out
+
+
+def _rational_matrices(matrices: Any) -> list[list[list[Fraction]]]:
+    """A non-empty stack of square matrices of one size, with exact rational entries."""
+    def rows_of(obj: Any, what: str) -> list[Any]:
+        if isinstance(obj, str | bytes) or not hasattr(obj, "__len__") or \
+                not hasattr(obj, "__iter__"):
+            raise JSRError(f"matrices must be a stack of square matrices (a list of lists of "
+                           f"rows), but {what} is {type(obj).__name__}")
+        return list(obj)
+
+    stack = rows_of(matrices, "matrices")
+    if not stack:
+        raise JSRError("matrices must hold at least one matrix, got none")
+    mats = [[rows_of(row, "a row") for row in rows_of(t, "a matrix")] for t in stack]
+    n = len(mats[0])
+    if n == 0 or any(len(t) != n or any(len(row) != n for row in t) for t in mats):
+        shapes = sorted({(len(t), *sorted({len(r) for r in t})) for t in mats})
+        raise JSRError(f"matrices must be square and all of one size, got shapes "
+                       f"{shapes[:3]}")
+    if len(mats) * n * n > MAX_MATRIX_ENTRIES:
+        raise JSRError(f"matrices hold {len(mats) * n * n:,} entries; at most "
+                       f"{MAX_MATRIX_ENTRIES:,} are accepted")
+    return [[[_entry(x) for x in row] for row in t] for t in mats]
 
 
 def _text(x: Fraction) -> str:
@@ -433,9 +490,10 @@ def jsr_certificate(matrices: Sequence[Sequence[Sequence[Any]]],
     >>> found.ok, [round(float(Fraction(x)), 6) for x in found.certificate["jsr_bounds"]]
     (True, [1.618034, 1.618034])
     """
+    mats = _rational_matrices(matrices)
+    result = _result(result)
     budget = check_budget(budget)
     deadline = time.monotonic() + budget.max_time
-    mats = [[[Fraction(x) for x in row] for row in t] for t in matrices]
     result = result or _float_jsr(mats, budget)
     reasons: list[str] = []
     for fields, mu, p_lo, _exact in _attempts(mats, tuple(result.product), budget, deadline,
@@ -454,7 +512,7 @@ def jsr_certificate(matrices: Sequence[Sequence[Sequence[Any]]],
     return CertificateAttempt(None, None, _why(reasons))
 
 
-def hoelder_certificate(mask: Mask, result: JSRResult | None = None,
+def hoelder_certificate(mask: SchemeLike, result: JSRResult | None = None,
                         budget: JSRBudget | None = None, label: str = "custom"
                         ) -> CertificateAttempt:
     """A checked certificate of alpha for a bound rational mask, or why there is none.
@@ -469,6 +527,9 @@ def hoelder_certificate(mask: Mask, result: JSRResult | None = None,
     >>> found.ok, found.certificate["alpha_bounds"]
     (True, [2.0, 2.0])
     """
+    mask = _mask(mask)
+    result = _result(result)
+    label = check_text(label, "label", error=AnalysisError)
     budget = check_budget(budget)
     deadline = time.monotonic() + budget.max_time
     coeffs = _fractions(mask)
@@ -506,7 +567,7 @@ def hoelder_certificate(mask: Mask, result: JSRResult | None = None,
     return CertificateAttempt(None, None, _why(reasons))
 
 
-def norm_certificate(mask: Mask, n: int, levels: int, label: str = "custom"
+def norm_certificate(mask: SchemeLike, n: int, levels: int, label: str = "custom"
                      ) -> CertificateAttempt:
     """A checked certificate of C^n by ``||((1/m) S_{n+1})^L||_inf < 1``, or why not.
 
@@ -517,6 +578,10 @@ def norm_certificate(mask: Mask, n: int, levels: int, label: str = "custom"
     >>> found.ok, found.certificate["norm"]
     (True, '3/4')
     """
+    mask = _mask(mask)
+    n = check_int(n, "n", lo=0, error=AnalysisError)
+    levels = check_lmax(levels, mask.arity)
+    label = check_text(label, "label", error=AnalysisError)
     coeffs = _fractions(mask)
     if coeffs is None:
         return CertificateAttempt(None, None, "the mask is not exact rational")
@@ -551,7 +616,7 @@ def norm_certificate(mask: Mask, n: int, levels: int, label: str = "custom"
                               "" if verdict.ok else verdict.summary)
 
 
-def sum_rules_certificate(mask: Mask, label: str = "custom") -> CertificateAttempt:
+def sum_rules_certificate(mask: SchemeLike, label: str = "custom") -> CertificateAttempt:
     """A checked certificate of the number of sum rules, ``a = sigma^N b``.
 
     Examples
@@ -560,6 +625,8 @@ def sum_rules_certificate(mask: Mask, label: str = "custom") -> CertificateAttem
     >>> sum_rules_certificate(scheme("b-spline", degree=3).mask).certificate["sum_rules"]
     4
     """
+    mask = _mask(mask)
+    label = check_text(label, "label", error=AnalysisError)
     coeffs = _fractions(mask)
     if coeffs is None:
         return CertificateAttempt(None, None, "the mask is not exact rational")

@@ -17,12 +17,29 @@ True
 
 from __future__ import annotations
 
+from numbers import Integral
+from typing import Any
+
+from subdiv.analysis.errors import LmaxError
+
 __all__ = ["DEFAULT_LMAX", "LMAX_CAP", "default_lmax", "lmax_cap"]
 
 DEFAULT_LMAX = 8
 """Default largest L tried (binary and ternary schemes; less where the cap is lower)."""
 LMAX_CAP = 14
 """Largest L accepted for binary schemes: ``arity**L <= 2**LMAX_CAP`` for every arity."""
+
+
+MAX_ARITY = 65_536
+"""Largest arity accepted (the largest a mask may have)."""
+
+
+def _arity(arity: Any) -> int:
+    if isinstance(arity, bool) or not isinstance(arity, Integral):
+        raise LmaxError(f"arity must be an integer, got {arity!r}")
+    if not 2 <= arity <= MAX_ARITY:
+        raise LmaxError(f"arity must be between 2 and {MAX_ARITY:,}, got {arity!r}")
+    return int(arity)
 
 
 def lmax_cap(arity: int) -> int:
@@ -33,8 +50,7 @@ def lmax_cap(arity: int) -> int:
     >>> lmax_cap(2), lmax_cap(4), lmax_cap(16384), lmax_cap(16385)
     (14, 7, 1, 1)
     """
-    if arity < 2:
-        return LMAX_CAP
+    arity = _arity(arity)
     cap = 1
     while arity ** (cap + 1) <= 2**LMAX_CAP:
         cap += 1

@@ -30,7 +30,7 @@ import numpy as np
 import sympy
 
 from subdiv.analysis.errors import AnalysisError, LmaxError
-from subdiv.analysis.lmax import DEFAULT_LMAX, LMAX_CAP, default_lmax, lmax_cap
+from subdiv.analysis.lmax import DEFAULT_LMAX, LMAX_CAP, MAX_ARITY, default_lmax, lmax_cap
 from subdiv.analysis.symbols import analyse_symbol, difference_mask
 from subdiv.core._checks import check_int
 from subdiv.core.budget import symbolic
@@ -78,7 +78,7 @@ def lstep_norm_values(coeffs: Sequence[Number], start: int, arity: int, levels: 
     >>> lstep_norm_values([Fraction(1, 2), Fraction(1, 2)], 0, 2, 1)
     Fraction(1, 2)
     """
-    arity = check_int(arity, "arity", lo=2, error=AnalysisError)
+    arity = check_int(arity, "arity", lo=2, hi=MAX_ARITY, error=AnalysisError)
     levels = check_lmax(levels, arity)
     start = check_int(start, "start", error=AnalysisError)
     if isinstance(coeffs, str) or not isinstance(coeffs, Sequence | np.ndarray) or not all(

@@ -80,7 +80,10 @@ import warnings
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from numbers import Integral, Real
 from typing import Any
+
+from subdiv.core.errors import InvalidArgumentError
 
 __all__ = ["ConvergenceVerdict", "check_mask", "convergence_note", "convergence_verdict",
            "lstep_norms", "warn_if_not_convergent"]
@@ -98,7 +101,54 @@ MAX_NOTE = 200
 FLOAT_MARGIN = 1e-9
 """A float norm or spectral radius within this of 1 decides nothing."""
 
+MAX_ARITY = 65_536
+"""Largest arity accepted (the largest a :class:`~subdiv.core.mask.Mask` may have)."""
+MAX_START = 2**31 - 1
+"""Largest ``|start|`` accepted (as for a Mask)."""
+STEP_CAP = 65_536
+""":func:`lstep_norms` computes at most ``levels`` with ``arity**levels`` up to this."""
+
 Number = Fraction | float
+
+
+def _whole(value: Any, name: str, lo: int | None = None, hi: int | None = None) -> int:
+    """An integer (not a bool) within ``lo .. hi``; checked without importing numpy."""
+    if isinstance(value, bool) or not isinstance(value, Integral):
+        raise InvalidArgumentError(f"{name} must be an integer, got {value!r}")
+    if (lo is not None and value < lo) or (hi is not None and value > hi):
+        allowed = f"between {lo:,} and {hi:,}" if lo is not None and hi is not None else \
+            f">= {lo:,}" if lo is not None else f"<= {hi:,}"
+        raise InvalidArgumentError(f"{name} must be an integer {allowed}, got {value!r}")
+    return int(value)
+
+
+def _coefficients(coeffs: Any, name: str) -> tuple[list[Any], bool]:
+    """The coefficients as a list, and whether they are all exact (int or Fraction).
+
+    A non-empty sequence of ints, Fractions or finite real numbers (floats, numpy
+    scalars); anything else is an :class:`~subdiv.core.errors.InvalidArgumentError`.
+    One pass of ``isinstance`` tests: cheap enough for every refinement.
+    """
+    if isinstance(coeffs, str | bytes) or not hasattr(coeffs, "__len__") \
+            or not hasattr(coeffs, "__iter__"):
+        raise InvalidArgumentError(f"{name} must be a sequence of numbers, got "
+                                   f"{type(coeffs).__name__}")
+    values = list(coeffs)
+    if not values:
+        raise InvalidArgumentError(f"{name} must hold at least one coefficient, got none")
+    exact = True
+    for c in values:
+        if isinstance(c, Fraction | int) and not isinstance(c, bool):
+            continue
+        if isinstance(c, bool) or not isinstance(c, Real):
+            raise InvalidArgumentError(f"{name} must hold real numbers (ints, Fractions or "
+                                       f"floats), got {c!r}")
+        if not math.isfinite(float(c)):
+            raise InvalidArgumentError(f"{name} must hold finite numbers, got {c!r}")
+        exact = False
+    if not exact:
+        values = [float(c) for c in values]
+    return values, exact
 
 
 def _convolve_dilated(acc: Sequence[Any], base: Sequence[Any], step: int) -> list[Any]:
@@ -121,15 +171,29 @@ def lstep_norms(coeffs: Sequence[Number | int], start: int, arity: int, levels: 
     ``b^[L](z) = b(z) b(z^m) ... b(z^{m^{L-1}})`` for the Laurent polynomial ``b`` with
     these coefficients from exponent ``start``: the norm ``||S_b^L||_inf`` of the L-fold
     scheme of mask ``b``. Exact (a Fraction) when every coefficient is an int or a
-    Fraction, computed on integers over one common denominator; float otherwise. A
-    generator: each level reuses the previous product. No argument checks (the callers
-    check): :func:`subdiv.analysis.norms.lstep_norm_values` is the public form.
+    Fraction, computed on integers over one common denominator; float otherwise. An
+    iterator: each level reuses the previous product. The arguments are checked before
+    the first value (``arity**levels`` at most :data:`STEP_CAP`);
+    :func:`subdiv.analysis.norms.lstep_norm_values` gives the last norm only.
 
     Examples
     --------
     >>> list(lstep_norms([Fraction(1, 2), Fraction(1, 2)], 0, 2, 2))
     [Fraction(1, 2), Fraction(1, 4)]
     """
+    values, _ = _coefficients(coeffs, "coeffs")
+    start = _whole(start, "start", -MAX_START, MAX_START)
+    arity = _whole(arity, "arity", 2, MAX_ARITY)
+    levels = _whole(levels, "levels", 1)
+    if levels > 1 and (levels > STEP_CAP.bit_length() or arity**levels > STEP_CAP):
+        raise InvalidArgumentError(f"levels={levels} is too many for arity {arity}: "
+                                   f"arity**levels must be at most {STEP_CAP:,}")
+    return _lstep_norms(values, start, arity, levels)
+
+
+def _lstep_norms(coeffs: Sequence[Any], start: int, arity: int, levels: int
+                 ) -> Iterator[Number]:
+    """:func:`lstep_norms` without the checks (for callers that checked)."""
     scale: int | None = None
     values: list[Any] = list(coeffs)
     if all(isinstance(c, Fraction | int) for c in values):
@@ -327,7 +391,7 @@ def _verdict(coeffs: tuple[Any, ...], arity: int, exact: bool) -> ConvergenceVer
     while arity ** (levels + 1) <= NORM_BIG_CAP and \
             len(diff) * arity ** (levels + 1) // (arity - 1) <= NORM_TAPS_CAP:
         levels += 1
-    norms = enumerate(lstep_norms(diff, 0, arity, levels), start=1)
+    norms = enumerate(_lstep_norms(diff, 0, arity, levels), start=1)
     tested = 0
     # the cheap norms first (m^L <= PRODUCT_CAP), then the products, then the long norms
     for phase in ("short", "products", "long"):
@@ -382,12 +446,11 @@ def convergence_verdict(coefficients: Sequence[Any], start: int, arity: int
     >>> convergence_verdict([0.25, 0.75, 0.75, 0.25], -2, 2).exact
     False
     """
-    del start  # the verdict does not depend on where the support starts
-    exact = all(isinstance(c, Fraction | int) and not isinstance(c, bool)
-                for c in coefficients)
-    values = tuple(Fraction(c) for c in coefficients) if exact else \
-        tuple(float(c) for c in coefficients)
-    return _verdict(values, int(arity), exact)
+    values, exact = _coefficients(coefficients, "coefficients")
+    _whole(start, "start", -MAX_START, MAX_START)  # the verdict does not depend on it
+    arity = _whole(arity, "arity", 2, MAX_ARITY)
+    return _verdict(tuple(Fraction(c) for c in values) if exact else tuple(values), arity,
+                    exact)
 
 
 def check_mask(mask: Any) -> ConvergenceVerdict:
@@ -401,7 +464,10 @@ def check_mask(mask: Any) -> ConvergenceVerdict:
     >>> check_mask(scheme("chaikin").mask).status
     'convergent'
     """
-    coefficients = mask.coefficients
+    coefficients = getattr(mask, "coefficients", None)
+    if coefficients is None or not hasattr(mask, "to_numpy") or isinstance(mask, type):
+        raise InvalidArgumentError(f"mask must be a Mask (for example scheme('chaikin')"
+                                   f".mask), got {type(mask).__name__}")
     exact: list[Any] = []
     for c in coefficients:
         if isinstance(c, Fraction | int):
@@ -426,6 +492,11 @@ def convergence_note(verdict: ConvergenceVerdict, label: str | None) -> str | No
     >>> convergence_note(ConvergenceVerdict("unknown", "budget spent", True), "x(t=1)")
     'x(t=1): convergence not certified: budget spent'
     """
+    if not isinstance(verdict, ConvergenceVerdict):
+        raise InvalidArgumentError(f"verdict must be a ConvergenceVerdict (from "
+                                   f"convergence_verdict), got {type(verdict).__name__}")
+    if label is not None and not isinstance(label, str):
+        raise InvalidArgumentError(f"label must be text or None, got {type(label).__name__}")
     if verdict.status == "convergent":
         return None
     name = "the mask" if label in (None, "", "custom") else str(label)
@@ -456,6 +527,10 @@ def warn_if_not_convergent(mask: Any, label: str | None, stacklevel: int = 2,
     """
     from subdiv.core.errors import SubdivWarning
 
+    stacklevel = _whole(stacklevel, "stacklevel", 1, 1000)
+    if not isinstance(divergent_only, bool):
+        raise InvalidArgumentError(f"divergent_only must be True or False, got "
+                                   f"{divergent_only!r}")
     verdict = check_mask(mask)
     if divergent_only and verdict.status != "divergent":
         return None

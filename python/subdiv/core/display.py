@@ -40,8 +40,9 @@ b  x
 from __future__ import annotations
 
 import html
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from numbers import Integral
 from typing import Any
 
 from subdiv.core.errors import InvalidArgumentError
@@ -119,6 +120,15 @@ def latex_math(expr: Any) -> str:
 def _text(value: Any, name: str) -> None:
     if not isinstance(value, str):
         raise InvalidArgumentError(f"{name} must be text, got {type(value).__name__}")
+
+
+def _count(value: Any, name: str, lo: int = 0) -> int:
+    """A whole number ``>= lo`` (not a bool), checked without importing numpy."""
+    if isinstance(value, bool) or not isinstance(value, Integral):
+        raise InvalidArgumentError(f"{name} must be a whole number, got {value!r}")
+    if value < lo:
+        raise InvalidArgumentError(f"{name} must be >= {lo}, got {value!r}")
+    return int(value)
 
 
 def _table(value: Any) -> None:
@@ -207,6 +217,8 @@ def count_text(count: int) -> str:
     >>> count_text(1048576), count_text(7)
     ('1,048,576', '7')
     """
+    if isinstance(count, bool) or not isinstance(count, Integral):
+        raise InvalidArgumentError(f"count must be a whole number, got {count!r}")
     return f"{int(count):,}"
 
 
@@ -225,6 +237,12 @@ def listing(items: Sequence[Any], total: int | None = None, shown: int = LISTED)
     >>> listing(range(5000))
     '0, 1, 2, ... (5,000 in all)'
     """
+    if isinstance(items, str | bytes) or not isinstance(items, Iterable):
+        raise InvalidArgumentError(f"items must be a list (or other iterable) of items, "
+                                   f"got {type(items).__name__}")
+    if total is not None:
+        total = _count(total, "total")
+    shown = _count(shown, "shown")
     items = list(items)
     head = ", ".join(str(x) for x in items[:shown]) + (", ..." if len(items) > shown else "")
     if total is not None:

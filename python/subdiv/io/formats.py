@@ -31,7 +31,17 @@ def special_file(path: str | os.PathLike[str]) -> str | None:
     """What an existing path is when it is not a regular file: ``"a directory"``,
     ``"a device"``, ``"a named pipe"`` or ``"a socket"``; None otherwise (a regular file, a
     path that does not exist). Errors about a format no suffix gives name it.
+
+    Raises
+    ------
+    PointsFileError
+        When ``path`` is not a file name (text or an ``os.PathLike``).
     """
+    if not isinstance(path, str | os.PathLike):
+        from subdiv.core.errors import PointsFileError
+
+        raise PointsFileError(f"path must be a file name (text or a path), got "
+                              f"{type(path).__name__}")
     try:
         mode = os.stat(path).st_mode
     except (OSError, ValueError, TypeError):
