@@ -25,6 +25,10 @@ Two parameters, L = 1
 
 All of this is a **sufficient** condition for C^n.
 
+This module holds the one-parameter reports and the float L-step norms; the exact L = 1
+sets are in :mod:`.ranges_exact` and the two-parameter regions in :mod:`.ranges_regions`
+(their names are importable from here too).
+
 Examples
 --------
 >>> from subdiv.core.catalog import scheme
@@ -35,25 +39,32 @@ Examples
 
 from __future__ import annotations
 
-import itertools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import sympy
 
 from subdiv.analysis.errors import RangeError
 from subdiv.analysis.norms import check_lmax, lstep_norm, lstep_norm_values
+from subdiv.analysis.ranges_exact import (
+    ExactInterval,
+    _float,
+    _horner,
+    _pieces,
+    _poly_fracs,
+    exact_l1_set,
+)
 from subdiv.analysis.symbols import analyse_symbol, difference_mask, exact_text
-from subdiv.core._checks import check_callable, check_int, check_names, check_text
+from subdiv.core._checks import check_callable, check_int, check_text
 from subdiv.core.convert import SchemeLike, as_mask, label_of
 from subdiv.core.display import Display, Table
 from subdiv.core.errors import SubdivError
 from subdiv.core.mask import Mask, exact_value
-from subdiv.core.parse import parse_expression, to_text
+from subdiv.core.parse import parse_expression
 
 __all__ = [
     "BRACKET",
@@ -79,204 +90,26 @@ cut into rows (a 10^5-point ternary scan at L = 8 would otherwise need about 16 
 
 Progress = Callable[[int, int], None]
 """``progress(done, total)``: called as the scans of a range computation finish."""
-_PREC = 60
+
+# the two-parameter regions (:mod:`.ranges_regions`), which import this module: loaded on
+# first use (PEP 562)
+_LATER: dict[str, str] = dict.fromkeys(
+    ("Polygon", "TwoParameterRegions", "two_parameter_regions"),
+    "subdiv.analysis.ranges_regions")
 
 
-# ---------------------------------------------------------------------------------------
-# exact one-parameter L = 1 sets
+def __getattr__(name: str) -> Any:
+    if name in _LATER:
+        import importlib
 
-def _num(x: sympy.Expr) -> sympy.Float:
-    return sympy.N(x, _PREC)
-
-
-@dataclass(frozen=True)
-class ExactInterval:
-    """An open interval ``lo < x < hi`` with exact endpoints (``-oo``/``oo`` allowed)."""
-
-    lo: sympy.Expr
-    hi: sympy.Expr
-    name: str = "t"
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form: exact text beside floats; open at both ends."""
-        return {
-            "lower": exact_text(self.lo), "lower_float": _float(self.lo),
-            "upper": exact_text(self.hi), "upper_float": _float(self.hi),
-            "open": True,
-        }
-
-    def contains(self, x: Any) -> bool:
-        """Exact membership test for a constant."""
-        x = exact_value(x)  # text is parsed by our grammar, never sympified
-        return bool(self.lo < x) and bool(x < self.hi)
-
-    def __str__(self) -> str:
-        if self.lo == -sympy.oo and self.hi == sympy.oo:
-            return f"all {self.name}"
-        if self.lo == -sympy.oo:
-            return f"{self.name} < {exact_text(self.hi)}"
-        if self.hi == sympy.oo:
-            return f"{self.name} > {exact_text(self.lo)}"
-        return f"{exact_text(self.lo)} < {self.name} < {exact_text(self.hi)}"
+        value = getattr(importlib.import_module(_LATER[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def _float(x: sympy.Expr) -> float | None:
-    if x == sympy.oo:
-        return math.inf
-    if x == -sympy.oo:
-        return -math.inf
-    return float(x)
-
-
-def _poly_fracs(p: sympy.Poly) -> list[Fraction]:
-    return [Fraction(int(c.p), int(c.q)) for c in p.all_coeffs()]
-
-
-def _horner(coeffs: Sequence[Fraction], x: Fraction) -> Fraction:
-    acc = Fraction(0)
-    for c in coeffs:
-        acc = acc * x + c
-    return acc
-
-
-def _rational_between(a: sympy.Expr | None, b: sympy.Expr | None) -> Fraction:
-    if a is None and b is None:
-        return Fraction(0)
-    if a is None:
-        return Fraction(math.floor(float(_num(b))) - 1)
-    if b is None:
-        return Fraction(math.ceil(float(_num(a))) + 1)
-    lo, hi = _num(a), _num(b)
-    lo_q = sympy.Rational(lo + (hi - lo) / 4)
-    hi_q = sympy.Rational(hi - (hi - lo) / 4)
-    lo_f, hi_f = Fraction(int(lo_q.p), int(lo_q.q)), Fraction(int(hi_q.p), int(hi_q.q))
-    mid = (lo_f + hi_f) / 2
-    den = 1
-    while True:
-        cand = mid.limit_denominator(den)
-        if lo_f <= cand <= hi_f:
-            return cand
-        den *= 2
-
-
-def _irreducible_factors(polys: Sequence[sympy.Poly]) -> list[sympy.Poly]:
-    seen: dict[Any, sympy.Poly] = {}
-    for p in polys:
-        if p.degree() <= 0:
-            continue
-        for f, _ in p.factor_list()[1]:
-            f = f.monic()
-            seen.setdefault(tuple(f.all_coeffs()), f)
-    return list(seen.values())
-
-
-def _roots(factors: Sequence[sympy.Poly]) -> list[tuple[sympy.Expr, sympy.Poly]]:
-    out = []
-    for f in factors:
-        for r in f.real_roots():
-            out.append((r, f))
-    return out
-
-
-def exact_l1_set(pieces: Sequence[Sequence[sympy.Poly]], bound: int,
-                 name: str = "t") -> tuple[ExactInterval, ...]:
-    """The open set ``{t : sum_j |p_{r,j}(t)| < bound for every r}``, exactly.
-
-    Parameters
-    ----------
-    pieces : sequence of sequences of sympy.Poly
-        ``pieces[r]`` are the polynomials (rational coefficients, one variable) of residue r.
-    bound : int
-        The arity m.
-
-    Examples
-    --------
-    >>> t = sympy.Symbol("t")
-    >>> [str(i) for i in exact_l1_set([[sympy.Poly(t, t)]], 1)]
-    ['-1 < t < 1']
-    """
-    bound = check_int(bound, "bound", lo=1, error=RangeError)
-    name = check_text(name, "name", RangeError)
-    if isinstance(pieces, str) or not isinstance(pieces, Sequence) or not all(
-            isinstance(row, Sequence) and not isinstance(row, str)
-            and all(isinstance(p, sympy.Poly) and len(p.gens) == 1 for p in row)
-            for row in pieces):
-        raise RangeError("pieces must be a sequence of rows of one-variable sympy.Poly")
-    flat = [p for row in pieces for p in row]
-    fr = [[_poly_fracs(p) for p in row] for row in pieces]
-
-    def member(x: Fraction) -> bool:
-        return all(sum(abs(_horner(c, x)) for c in row) < bound for row in fr)
-
-    def h_polys(sample: Fraction) -> list[sympy.Poly]:
-        gen = flat[0].gens[0] if flat else sympy.Symbol(name)
-        out = []
-        for row, crow in zip(pieces, fr, strict=True):
-            g = sympy.Poly(-bound, gen, domain="QQ")
-            for p, c in zip(row, crow, strict=True):
-                g = g + p if _horner(c, sample) >= 0 else g - p
-            out.append(g)
-        return out
-
-    # stage 1: roots of the pieces
-    stage1 = sorted(_roots(_irreducible_factors(flat)), key=lambda rf: _num(rf[0]))
-    bounds1: list[sympy.Expr | None] = [None] + [r for r, _ in stage1] + [None]
-    cands = list(stage1)
-    for a, b in itertools.pairwise(bounds1):
-        hs = h_polys(_rational_between(a, b))
-        for r, f in _roots(_irreducible_factors(hs)):
-            v = _num(r)
-            if (a is None or v > _num(a) + sympy.Float(10) ** (-_PREC + 10)) and (
-                    b is None or v < _num(b) - sympy.Float(10) ** (-_PREC + 10)):
-                cands.append((r, f))
-    # de-duplicate (same irreducible factor and same root) and sort
-    uniq: dict[tuple[Any, str], tuple[sympy.Expr, sympy.Poly]] = {}
-    for r, f in cands:
-        uniq.setdefault((tuple(f.all_coeffs()), str(_num(r))), (r, f))
-    points = sorted(uniq.values(), key=lambda rf: _num(rf[0]))
-    edges: list[sympy.Expr | None] = [None] + [r for r, _ in points] + [None]
-    gaps = []
-    samples = []
-    for a, b in itertools.pairwise(edges):
-        s = _rational_between(a, b)
-        samples.append(s)
-        gaps.append(member(s))
-    # points between two accepted gaps
-    point_ok = []
-    for i, (_r, f) in enumerate(points):
-        if not (gaps[i] and gaps[i + 1]):
-            point_ok.append(False)
-            continue
-        hs = h_polys(samples[i])
-        point_ok.append(not any(h.rem(f.set_domain(h.domain)).is_zero for h in hs))
-    # merge runs
-    intervals: list[ExactInterval] = []
-    lo: sympy.Expr | None = None
-    inside = False
-    for i, ok in enumerate(gaps):
-        if ok and not inside:
-            lo = -sympy.oo if i == 0 else points[i - 1][0]
-            inside = True
-        if inside:
-            closing = i == len(points) or not point_ok[i]
-            if closing:
-                hi = sympy.oo if i == len(points) else points[i][0]
-                intervals.append(ExactInterval(_tidy(lo), _tidy(hi), name))
-                inside = False
-    return tuple(intervals)
-
-
-def _tidy(x: sympy.Expr | None) -> sympy.Expr:
-    assert x is not None
-    if x.is_infinite or x.is_Rational:
-        return x
-    if isinstance(x, sympy.CRootOf):
-        return x
-    return sympy.radsimp(x)
-
-
-# ---------------------------------------------------------------------------------------
-# L > 1 sampled and bracketed intervals
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LATER))
 
 @dataclass(frozen=True)
 class BracketedInterval:
@@ -589,21 +422,6 @@ def _check_window(window: tuple[Any, Any] | None) -> tuple[float, float] | None:
     return lo, hi
 
 
-def _pieces(diff: Mask, gens: Sequence[sympy.Symbol]) -> list[list[sympy.Poly]]:
-    m = diff.arity
-    rows: list[list[sympy.Poly]] = [[] for _ in range(m)]
-    for e, c in diff.items():
-        try:
-            rows[e % m].append(sympy.Poly(c, *gens, domain="QQ"))
-        except (sympy.polys.polyerrors.PolynomialError, sympy.polys.polyerrors.CoercionFailed):
-            raise RangeError(
-                f"the exact ranges need coefficients that are polynomials in "
-                f"{', '.join(map(str, gens))} with rational coefficients; the difference mask "
-                f"has {to_text(c)[:200]} (rescale or bind the parameter so that they are, e.g. "
-                "w = s/sqrt(2) for a mask in w*sqrt(2))") from None
-    return rows
-
-
 def one_parameter_ranges(mask: SchemeLike, parameter: str | None = None,
                          lmax: int | None = None,
                          nmax: int | None = None, window: tuple[Any, Any] | None = None,
@@ -730,7 +548,7 @@ def one_parameter_ranges(mask: SchemeLike, parameter: str | None = None,
 
 
 # ---------------------------------------------------------------------------------------
-# two parameters
+# a family restricted to a line (then one parameter)
 
 def restrict_to_line(mask: SchemeLike, line: str) -> tuple[Mask, str]:
     """Substitute a relation ``name = expression`` (e.g. ``"u=1-v"``) into the mask.
@@ -765,274 +583,7 @@ def restrict_to_line(mask: SchemeLike, line: str) -> tuple[Mask, str]:
     return restricted, relation
 
 
-@dataclass(frozen=True)
-class Polygon:
-    """An open convex polygon ``{x : A x < b}`` with exact vertices (counter-clockwise).
-
-    ``bounded`` is False when the region is unbounded (then ``vertices`` are only the
-    finite corners); ``empty`` when no point satisfies all constraints.
-    """
-
-    vertices: tuple[tuple[sympy.Rational, sympy.Rational], ...]
-    bounded: bool
-    empty: bool
-    names: tuple[str, str]
-
-    def contains(self, point: Sequence[Any], constraints: Sequence[Any] = ()) -> bool:
-        """Strictly inside (for a bounded polygon, by the vertex cycle), exact."""
-        if self.empty or not self.bounded:
-            return False
-        x, y = (sympy.nsimplify(p) for p in point)
-        vs = self.vertices
-        for (x1, y1), (x2, y2) in zip(vs, vs[1:] + vs[:1], strict=True):
-            if (x2 - x1) * (y - y1) - (y2 - y1) * (x - x1) <= 0:
-                return False
-        return True
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form."""
-        return {"bounded": self.bounded, "empty": self.empty, "open": True,
-                "vertices": [{self.names[0]: exact_text(a), self.names[1]: exact_text(b),
-                              f"{self.names[0]}_float": float(a),
-                              f"{self.names[1]}_float": float(b)} for a, b in self.vertices]}
-
-    def __str__(self) -> str:
-        if self.empty:
-            return "empty"
-        pts = ", ".join(f"({exact_text(a)}, {exact_text(b)})" for a, b in self.vertices)
-        kind = "open polygon" if self.bounded else "unbounded region, corners"
-        return f"{kind} ({self.names[0]}, {self.names[1]}): {pts}"
 
 
-def _halfplanes(pieces: Sequence[Sequence[sympy.Poly]], m: int
-                ) -> list[tuple[sympy.Rational, sympy.Rational, sympy.Rational]]:
-    """Constraints a*u + b*v < c from every sign choice."""
-    out = set()
-    for row in pieces:
-        lin = []
-        for p in row:
-            u0 = p.coeff_monomial((1, 0))
-            v0 = p.coeff_monomial((0, 1))
-            c0 = p.coeff_monomial((0, 0))
-            lin.append((u0, v0, c0))
-        for signs in itertools.product((1, -1), repeat=len(lin)):
-            a = sum(s * x[0] for s, x in zip(signs, lin, strict=True))
-            b = sum(s * x[1] for s, x in zip(signs, lin, strict=True))
-            c = m - sum(s * x[2] for s, x in zip(signs, lin, strict=True))
-            if a == 0 and b == 0:
-                if c <= 0:
-                    out.add((sympy.Integer(0), sympy.Integer(0), sympy.Integer(-1)))
-                continue
-            out.add((sympy.nsimplify(a), sympy.nsimplify(b), sympy.nsimplify(c)))
-    return sorted(out, key=str)
-
-
-def _polygon(cons: list[tuple[Any, Any, Any]], names: tuple[str, str]) -> Polygon:
-    if any(a == 0 and b == 0 and c <= 0 for a, b, c in cons):
-        return Polygon((), True, True, names)
-    cons = [x for x in cons if not (x[0] == 0 and x[1] == 0)]
-    # recession cone: is some direction d with a.d <= 0 for all constraints?
-    unbounded = False
-    for a, b, _ in cons:
-        for d in ((-b, a), (b, -a)):
-            if all(aa * d[0] + bb * d[1] <= 0 for aa, bb, _ in cons):
-                unbounded = True
-    verts = set()
-    for (a1, b1, c1), (a2, b2, c2) in itertools.combinations(cons, 2):
-        det = a1 * b2 - a2 * b1
-        if det == 0:
-            continue
-        x = (c1 * b2 - c2 * b1) / det
-        y = (a1 * c2 - a2 * c1) / det
-        if all(a * x + b * y <= c for a, b, c in cons):
-            verts.add((x, y))
-    if len(verts) < 3 and not unbounded:
-        return Polygon(tuple(verts), True, True, names)
-    cx = sum(v[0] for v in verts) / len(verts) if verts else 0
-    cy = sum(v[1] for v in verts) / len(verts) if verts else 0
-    ordered = sorted(verts, key=lambda v: math.atan2(float(v[1] - cy), float(v[0] - cx)))
-    return Polygon(tuple(ordered), not unbounded, False, names)
-
-
-@dataclass(frozen=True, repr=False)
-class TwoParameterRegions(Display):
-    """L = 1 regions (exact polygons or grid) and a grid map of certified order."""
-
-    label: str
-    names: tuple[str, str]
-    lmax: int
-    window: tuple[tuple[float, float], tuple[float, float]]
-    polygons: tuple[tuple[int, Polygon | None], ...]
-    special: tuple[tuple[int, str], ...]
-    grid_shape: tuple[int, int]
-    order_map: tuple[tuple[int, ...], ...]
-
-    def polygon(self, n: int) -> Polygon | None:
-        """The exact L = 1 region for C^n (None when not polygonal or not computed)."""
-        for k, p in self.polygons:
-            if k == n:
-                return p
-        return None
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form (schema in docs/analysis-json.md)."""
-        return {
-            "kind": "two-parameter", "scheme": self.label, "parameters": list(self.names),
-            "lmax": self.lmax, "window": [list(w) for w in self.window],
-            "sufficient_condition_only": True,
-            "L1_regions": [{"n": n, "polygon": p.to_dict() if p else None}
-                           for n, p in self.polygons],
-            "special": [{"n": n, "note": s} for n, s in self.special],
-            "grid": {"shape": list(self.grid_shape),
-                     "axis0": self.names[1], "axis1": self.names[0],
-                     "certified_order": [list(r) for r in self.order_map],
-                     "legend": "-1: nothing certified; n: C^n certified by some L <= lmax"},
-        }
-
-    def __str__(self) -> str:
-        lines = [f"{self.label}: regions of ({self.names[0]}, {self.names[1]}) where the "
-                 "norm criterion proves C^n (sufficient condition)"]
-        for n, p in self.polygons:
-            exact = p if p is not None else (
-                "not computed: the coefficients are not affine in the parameters, so no "
-                "exact polygon is given; see the grid map")
-            lines.append(f"C^{n}, L=1 (exact): {exact}")
-        for n, s in self.special:
-            lines.append(f"C^{n}: {s}")
-        (u0, u1), (v0, v1) = self.window
-        lines.append(f"certified order for L <= {self.lmax} on {self.names[0]} in "
-                     f"[{u0:g}, {u1:g}] (columns), {self.names[1]} in [{v0:g}, {v1:g}] "
-                     "(rows, top = high); '.' = none")
-        for row in reversed(self.order_map):
-            lines.append("  " + "".join("." if x < 0 else str(min(x, 9)) for x in row))
-        return "\n".join(lines)
-
-    def _display_summary(self) -> str:
-        return (f"{self.label}: ({self.names[0]}, {self.names[1]}), {len(self.polygons)} "
-                f"L=1 region(s), {self.grid_shape[1]}x{self.grid_shape[0]} grid, "
-                f"L <= {self.lmax}")
-
-
-def _grid_norms(diff: Mask, names: tuple[str, str], us: np.ndarray, vs: np.ndarray,
-                levels: int) -> np.ndarray:
-    su, sv = sympy.Symbol(names[0]), sympy.Symbol(names[1])
-    funcs = [sympy.lambdify((su, sv), c, "numpy") for c in diff.coefficients]
-    base = np.stack([np.broadcast_to(np.asarray(f(us, vs), dtype=float), us.shape)
-                     for f in funcs], axis=1) / diff.arity
-    return _batch_lstep_norms(base, diff.start, diff.arity, levels)
-
-
-def two_parameter_regions(mask: SchemeLike, names: tuple[str, str] | None = None,
-                          lmax: int = 4, grid: tuple[int, int] = (41, 21),
-                          window: tuple[tuple[Any, Any], tuple[Any, Any]] | None = None,
-                          label: str = "custom", progress: Progress | None = None,
-                          ) -> TwoParameterRegions:
-    """Exact L = 1 regions (polygons when affine) and a certified-order grid map.
-
-    Parameters
-    ----------
-    mask : Scheme, Mask or str
-        A scheme with exactly two free parameters.
-    names : (str, str), optional
-        The parameter order (u, v); checked against the mask.
-    lmax : int
-        Largest L used for the grid map.
-    grid : (int, int)
-        Grid points along the first and second parameter.
-    window : ((u0, u1), (v0, v1)), optional
-        Grid window; default from the C^0 polygon (or [-2, 2]^2).
-    label : str
-        Name in the report; default: the Scheme's label.
-    progress : callable, optional
-        Called as ``progress(done, total)`` before the first and after each grid pass (one
-        per order n and level L).
-
-    Examples
-    --------
-    >>> from subdiv.core.catalog import scheme
-    >>> r = two_parameter_regions(scheme("tan-wang-shi-2017").mask, lmax=1, grid=(5, 5))
-    >>> r.polygon(0).bounded
-    True
-    """
-    label = label_of(mask, label) if label == "custom" else check_text(label, "label",
-                                                                        RangeError)
-    mask = as_mask(mask, bound=False)
-    lmax = check_lmax(lmax, mask.arity)
-    params = mask.parameters
-    if names is None:
-        names = tuple(params)  # type: ignore[assignment]
-    names = check_names(names, "names", error=RangeError)  # type: ignore[assignment]
-    if isinstance(grid, str) or not isinstance(grid, Sequence) or len(grid) != 2:
-        raise RangeError(f"grid must be a pair of point counts (nu, nv), got {grid!r}")
-    grid = (check_int(grid[0], "grid[0]", error=RangeError),
-            check_int(grid[1], "grid[1]", error=RangeError))
-    check_callable(progress, "progress", error=RangeError)
-    if window is not None and (isinstance(window, str) or not isinstance(window, Sequence)
-                               or len(window) != 2):
-        raise RangeError(f"window must be ((u0, u1), (v0, v1)), got {window!r}")
-    missing = [p for p in names if p not in params]
-    if missing:
-        raise RangeError(f"the scheme has no parameter(s) {missing}; its free parameters are "
-                         f"{list(params) or 'none'}")
-    if len(params) != 2 or len(set(names)) != 2:
-        raise RangeError(f"a two-parameter region needs exactly two free parameters; this "
-                         f"mask has {list(params) or 'none'}")
-    if grid[0] < 2 or grid[1] < 2 or grid[0] * grid[1] > 200_000:
-        raise RangeError(f"grid must be at least 2x2 and at most 200000 points, got {grid}")
-    win = None
-    if window is not None:
-        win = (_check_window(window[0]), _check_window(window[1]))
-    info = analyse_symbol(mask)
-    if not info.sum_rules_hold:
-        raise RangeError(str(info.convergence_reason))
-    gens = [sympy.Symbol(names[0]), sympy.Symbol(names[1])]
-    m = mask.arity
-    polygons: list[tuple[int, Polygon | None]] = []
-    for n in range(info.multiplicity):
-        diff = difference_mask(mask, n + 1)
-        pieces = _pieces(diff, gens)
-        if all(p.total_degree() <= 1 for row in pieces for p in row):
-            polygons.append((n, _polygon(_halfplanes(pieces, m), names)))
-        else:
-            polygons.append((n, None))
-    special = []
-    for s in info.higher:  # curves without real points are already left out there
-        where = ", ".join(f"{k} = {exact_text(v)}" for k, v in s.values)
-        where += f", {s.domain}" if s.domain else ""
-        how = "bind it with -p" if all(v.is_number for _, v in s.values) else \
-            "restrict with --line"
-        special.append((s.multiplicity - 1,
-                        f"S_{s.multiplicity} exists where {where}"
-                        f" (C^{s.multiplicity - 1} can be tested there; {how})"))
-    if win is None:
-        p0 = polygons[0][1] if polygons else None
-        if p0 is not None and p0.bounded and not p0.empty:
-            us_ = [float(a) for a, _ in p0.vertices]
-            vs_ = [float(b) for _, b in p0.vertices]
-            pu, pv = (max(us_) - min(us_)) * 0.1, (max(vs_) - min(vs_)) * 0.1
-            win = ((min(us_) - pu, max(us_) + pu), (min(vs_) - pv, max(vs_) + pv))
-        else:
-            win = ((-2.0, 2.0), (-2.0, 2.0))
-    assert win[0] is not None and win[1] is not None
-    u_axis = np.linspace(win[0][0], win[0][1], grid[0])
-    v_axis = np.linspace(win[1][0], win[1][1], grid[1])
-    uu, vv = np.meshgrid(u_axis, v_axis)
-    flat_u, flat_v = uu.ravel(), vv.ravel()
-    order = np.full(flat_u.shape, -1)
-    alive = np.ones(flat_u.shape, dtype=bool)
-    total, done = info.multiplicity * lmax, 0
-    if progress is not None:
-        progress(done, total)
-    for n in range(info.multiplicity):
-        diff = difference_mask(mask, n + 1)
-        ok = np.zeros(flat_u.shape, dtype=bool)
-        for lv in range(1, lmax + 1):
-            ok |= _grid_norms(diff, names, flat_u, flat_v, lv) < 1 - 1e-12
-            done += 1
-            if progress is not None:
-                progress(done, total)
-        alive &= ok
-        order[alive] = n
-    omap = tuple(tuple(int(x) for x in row) for row in order.reshape(uu.shape))
-    return TwoParameterRegions(label, names, lmax, win, tuple(polygons), tuple(special),
-                               (grid[1], grid[0]), omap)
+if TYPE_CHECKING:  # static checkers see the names loaded on first use
+    from subdiv.analysis.ranges_regions import Polygon, TwoParameterRegions, two_parameter_regions
