@@ -75,6 +75,7 @@ def register(main: click.Group) -> None:
     @_one_line_errors
     def serve_command(port: int, host: str, open_browser: bool) -> None:
         """Start the interactive scheme designer and print its URL (Ctrl+C stops it)."""
+        import contextlib
         import threading
         import webbrowser
 
@@ -98,6 +99,10 @@ def register(main: click.Group) -> None:
                     webbrowser.open(url)
 
         threading.Thread(target=announce, daemon=True).start()
-        server.run()
+        # uvicorn turns Ctrl+C (SIGINT) and SIGTERM into a clean shutdown, then raises the
+        # signal again once it has stopped: for the server that is the way to stop
+        with contextlib.suppress(KeyboardInterrupt):
+            server.run()
         if not server.started:
             sys.exit(2)
+        click.echo("subdiv designer stopped", err=True)  # exit status 0: asked to stop
