@@ -1,0 +1,90 @@
+"""The command line's words (issue 20, item 4), as a user meets them through a subprocess:
+fit picks the family's default member like refine and names only flags it has; unknown
+commands and data names get the real command or the nearest name; limit says why tangents
+are left out; arity >= 4 analyses pick an Lmax their cap allows and word the cap."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+ENV = {**os.environ, "PYTHONPATH": str(ROOT / "python"), "MPLBACKEND": "Agg"}
+
+
+def run(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "subdiv", *args], capture_output=True,
+                          text=True, env=ENV, timeout=300)
+
+
+def error_line(done: subprocess.CompletedProcess[str]) -> str:
+    lines = done.stderr.strip().splitlines()
+    assert done.returncode == 2 and lines and lines[-1].startswith("error:"), done.stderr
+    return lines[-1]
+
+
+def test_fit_uses_the_default_member_with_the_refine_note(tmp_path: Path) -> None:
+    fit = run("fit", "four-point", "-i", "star", "-o", str(tmp_path / "c.csv"))
+    refine = run("refine", "four-point", "-i", "star", "-o", str(tmp_path / "r.csv"))
+    assert fit.returncode == 0 and refine.returncode == 0, fit.stderr
+    note = "(using the default w=1/16; -p w=... to change)"
+    assert fit.stderr.strip().endswith(note), fit.stderr
+    assert refine.stderr.strip().endswith(note), refine.stderr
+    assert "four-point(w=1/16)" in fit.stderr
+
+
+def test_fit_names_no_flag_it_lacks(tmp_path: Path) -> None:
+    line = error_line(run("fit", "four-point", "-p", "w=5", "-i", "star", "-o",
+                          str(tmp_path / "c.csv")))
+    assert "--force" not in line and "force=True" not in line, line
+    assert "no continuous limit" in line
+    # plot has --force, so it is named there
+    plot = run("plot", "four-point", "-p", "w=1/16", "-i", "star", "--kind", "curvature",
+               "-o", str(tmp_path / "p.png"))
+    assert "--force" in error_line(plot)
+
+
+@pytest.mark.parametrize(("typed", "suggested"), [
+    ("sweep", "`subdiv regularity --over NAME"),
+    ("refin", "`subdiv refine`"),
+    ("analyse", "`subdiv analyze`"),
+])
+def test_an_unknown_command_suggests_the_real_one(typed: str, suggested: str) -> None:
+    line = error_line(run(typed))
+    assert f"no command '{typed}'" in line and suggested in line, line
+    assert "serve" not in line or typed == "serve"
+
+
+def test_an_unknown_data_name_gets_did_you_mean(tmp_path: Path) -> None:
+    assert "did you mean star?" in error_line(run("data", "sta"))
+    line = error_line(run("refine", "chaikin", "-i", "sta", "-o", str(tmp_path / "a.csv")))
+    assert "did you mean star?" in line and "-i" in line
+
+
+def test_input_naming_a_directory_says_so(tmp_path: Path) -> None:
+    line = error_line(run("refine", "chaikin", "-i", str(tmp_path), "-o",
+                          str(tmp_path / "a.csv")))
+    assert "is a directory" in line and "unknown format" not in line, line
+
+
+def test_limit_says_why_tangents_are_left_out(tmp_path: Path) -> None:
+    out = tmp_path / "l.csv"
+    done = run("limit", "four-point", "-p", "w=1/5", "-i", "star", "-o", str(out))
+    assert done.returncode == 0, done.stderr
+    assert out.read_text().splitlines()[0] == "x,y"  # no tangent columns
+    assert "note: tangents left out: the limit is not certified C^1" in done.stderr
+    assert "C^1 needs alpha > 1" in done.stderr
+    smooth = run("limit", "four-point", "-p", "w=1/16", "-i", "star", "-o", str(out))
+    assert "left out" not in smooth.stderr and out.read_text().startswith("x,y,dx,dy")
+
+
+def test_analyze_of_arity_four_picks_an_lmax_its_cap_allows() -> None:
+    done = run("analyze", "b-spline", "-p", "arity=4")
+    assert done.returncode == 0, done.stderr
+    assert "no L <= 7" in done.stdout  # the default for arity 4 (4**7 = 2**14)
+    line = error_line(run("analyze", "b-spline", "-p", "arity=4", "--lmax", "9"))
+    assert "for arity 4: at most 7" in line and "--lmax 7" in line, line
