@@ -11,6 +11,9 @@ Writes stream the text in chunks with a fast formatter (shortest round-trip, or
 a regular file is replaced atomically only when the write succeeded, keeping its mode;
 read-only files are refused; symlinks, FIFOs and devices are written through.
 
+The ``.npy``/``.npz`` readers are in :mod:`.binary`, the SVG drawing in :mod:`.svg` (its
+names are exported here too) and the argument checks in :mod:`.values`.
+
 Examples
 --------
 >>> import numpy as np, tempfile, os
@@ -24,68 +27,32 @@ Examples
 from __future__ import annotations
 
 import io as _io
-import math
 import os
-import re
 import stat
 import sys
-import zipfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import IO, Any
 
 import numpy as np
 
-from subdiv.core._checks import check_bool, check_int
+from subdiv.core._checks import check_bool
 from subdiv.core.atomic import open_output, output_kind
 from subdiv.core.errors import InvalidPointsError, PointsFileError
-from subdiv.io.closing import npz_flag, polygon_from_file, with_closing_repeat
+from subdiv.io.binary import MAX_ARRAY_BYTES, _read_binary  # noqa: F401 (MAX_ARRAY_BYTES: its old home)
+from subdiv.io.closing import polygon_from_file, with_closing_repeat
 from subdiv.io.formats import FORMATS, READ_FORMATS, special_file
 from subdiv.io.jsonfile import json_chunks, read_json
-from subdiv.io.meshes import obj_chunks, ply_chunks, read_obj, read_ply
+from subdiv.io.meshes import obj_chunks, ply_chunks, read_obj
+from subdiv.io.svg import render_svg, svg_projection_note
 from subdiv.io.text import CHUNK_BYTES, TableReader, check_precision, table_chunks
-
-_STROKE = re.compile(r"#?[A-Za-z0-9]{1,32}")
-
-
-def _path(path: Any) -> str:
-    """A file name (str or os.PathLike), or ``"-"``."""
-    if not isinstance(path, str | os.PathLike):
-        raise PointsFileError(f"a file name must be text or a path, got {type(path).__name__}")
-    return os.fspath(path)
-
-
-def _format(fmt: Any, name: str = "fmt") -> str | None:
-    if fmt is not None and not isinstance(fmt, str):
-        raise PointsFileError(f"{name} must be a format name such as 'csv', got {fmt!r}")
-    return fmt
-
-
-def _numeric(values: Any, name: str, ndims: tuple[int, ...] = (2, 3),
-             finite: bool = True) -> np.ndarray:
-    """A float array of one of the given dimensions (NaN allowed unless ``finite``)."""
-    try:
-        if isinstance(values, str) or np.iscomplexobj(values):
-            raise TypeError
-        arr = np.asarray(values, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise InvalidPointsError(f"{name} must be a numeric array, got {values!r:.80}"
-                                 ) from None
-    if arr.ndim not in ndims or arr.size == 0:
-        raise InvalidPointsError(f"{name} must be a non-empty array with "
-                                 f"{' or '.join(map(str, ndims))} dimensions, got shape "
-                                 f"{arr.shape}")
-    if finite and not np.all(np.isfinite(arr)):
-        raise InvalidPointsError(f"{name} contain NaN or infinite values")
-    return arr
+from subdiv.io.values import _all_finite, _format, _numeric, _path
 
 __all__ = ["FORMATS", "READ_FORMATS", "WRITE_OVERHEAD_BYTES", "column_names", "detect_format",
            "read_points", "read_polygon", "render_svg", "svg_projection_note", "write_points"]
 
 MAX_INPUT_BYTES = 1024**3
 """Largest input accepted (1 GiB), a file or standard input."""
-MAX_ARRAY_BYTES = 4 * 1024**3
-"""Largest float64 array a binary input may expand to (4 GiB)."""
 WRITE_OVERHEAD_BYTES = 4 * CHUNK_BYTES
 """Memory a CSV/TSV/JSON/OBJ/PLY write needs beyond the array itself (16 MiB): a chunk of
 text, its bytes and one chunk of the array. The CLI's memory budget reserves it."""
@@ -390,90 +357,6 @@ def _read_stdin(stream: IO[Any], fmt: str | None, key: str | None
         raise PointsFileError(f"{source} is not UTF-8 text") from None
 
 
-def _npy_header(handle: IO[bytes], source: str) -> tuple[tuple[int, ...], bool, np.dtype]:
-    fmt = np.lib.format
-    try:
-        version = fmt.read_magic(handle)
-        if version == (1, 0):
-            return fmt.read_array_header_1_0(handle)
-        if version == (2, 0):
-            return fmt.read_array_header_2_0(handle)
-    except Exception as err:  # numpy's header parser raises ValueError, SyntaxError,
-        # tokenize.TokenError, TypeError ... for malformed headers: all mean "not .npy"
-        raise PointsFileError(f"{source}: not a valid .npy file ({err})") from None
-    # 3.0 differs only by a UTF-8 header, which numpy writes for structured field names
-    raise PointsFileError(f"{source}: .npy format version {version[0]}.{version[1]} holds "
-                          "structured data; points need a plain numeric array (version 1 or 2)")
-
-
-def _load_npy(handle: IO[bytes], available: int, source: str) -> np.ndarray:
-    """An .npy array, its header checked against the bytes that follow before any read."""
-    start = handle.tell()
-    shape, fortran, dtype = _npy_header(handle, source)
-    if dtype.hasobject or dtype.kind not in "iuf" or dtype.fields is not None:
-        raise PointsFileError(f"{source}: .npy data must be a numeric array (integers or "
-                              f"floats), not {dtype}")
-    count = math.prod(shape)
-    need = count * dtype.itemsize
-    follows = available - (handle.tell() - start)
-    if need > follows:
-        raise PointsFileError(f"{source}: the .npy header claims shape {shape} "
-                              f"({need:,} bytes) but only {follows:,} bytes of data follow")
-    if count * 8 > MAX_ARRAY_BYTES:
-        raise PointsFileError(f"{source}: {count:,} values would take {count * 8:,} bytes as "
-                              f"float64; at most {MAX_ARRAY_BYTES:,}")
-    data = handle.read(need)
-    if len(data) != need:
-        raise PointsFileError(f"{source}: the .npy data end early")
-    flat = np.frombuffer(data, dtype=dtype, count=count)
-    arr = flat.reshape(shape[::-1]).T if fortran else flat.reshape(shape)
-    return arr.astype(np.float64)
-
-
-def _read_binary(handle: IO[bytes], kind: str, size: int, source: str,
-                 key: str | None) -> tuple[np.ndarray, bool | None]:
-    if kind == "npy":
-        return _load_npy(handle, size, source), None
-    if kind == "ply":
-        return read_ply(handle, size, source)
-    try:
-        return _read_npz(handle, source, key)
-    except PointsFileError:
-        raise
-    except Exception as err:  # zipfile/zlib raise BadZipFile, ValueError, struct.error,
-        # zlib.error, EOFError, OverflowError, ... on damaged archives: all mean "not .npz"
-        raise PointsFileError(f"{source}: not a valid .npz file ({type(err).__name__}: "
-                              f"{str(err)[:200]})") from None
-
-
-def _read_npz(handle: IO[bytes], source: str, key: str | None
-              ) -> tuple[np.ndarray, bool | None]:
-    archive = zipfile.ZipFile(handle)
-    with archive:
-        members = [m for m in archive.infolist() if m.filename.endswith(".npy")]
-        names = [m.filename[:-4] for m in members]
-        if not members:
-            raise PointsFileError(f"{source}: the .npz file holds no arrays")
-        if key is not None and key not in names:
-            raise PointsFileError(f"{source}: no array {key!r} in the .npz file; it holds "
-                                  f"{', '.join(names[:10])}")
-        closed = None
-        if "closed" in names:  # the flag subdiv writes (one boolean), not points
-            flag = members[names.index("closed")]
-            if flag.file_size > 4096:
-                raise PointsFileError(f"{source}: the 'closed' array must hold one "
-                                      "true/false value")
-            with archive.open(flag) as stream:
-                closed = npz_flag(np.lib.format.read_array(stream, allow_pickle=False),
-                                  f"{source}:closed")
-            if key is None and len(members) > 1:
-                del members[names.index("closed")]
-        member = members[0] if key is None else members[names.index(key)]
-        with archive.open(member) as stream:
-            return _load_npy(stream, member.file_size,  # type: ignore[arg-type]
-                             f"{source}:{member.filename[:-4]}"), closed
-
-
 def _check(read: tuple[np.ndarray, bool | None], source: str
            ) -> tuple[np.ndarray, bool | None]:
     arr = read[0]
@@ -489,112 +372,7 @@ def _check(read: tuple[np.ndarray, bool | None], source: str
     return read
 
 
-def _all_finite(arr: np.ndarray) -> bool:
-    flat = arr.reshape(-1)
-    with np.errstate(over="ignore", invalid="ignore"):
-        if math.isfinite(float(np.sum(flat))):  # NaN and inf would make the sum non-finite
-            return True
-    step = 1 << 20  # the sum overflowed or a value is not finite: look, a chunk at a time
-    return all(np.isfinite(flat[i:i + step]).all() for i in range(0, flat.size, step))
-
-
 # writing -------------------------------------------------------------------------------
-
-def svg_projection_note(dims: int) -> str | None:
-    """What an SVG of points with ``dims`` coordinates leaves out, or None (1-D and 2-D).
-
-    SVG is a plane: 3-D (or higher) points are drawn as their orthographic projection onto
-    the first two coordinates. :func:`render_svg` writes this note into the file (as a
-    ``<desc>`` and as a visible caption) and ``subdiv refine`` / ``subdiv fit`` print it on
-    stderr, so the dropped coordinates are never dropped silently.
-
-    Examples
-    --------
-    >>> svg_projection_note(3)
-    'SVG is 2-D: drawn is the projection onto (x, y); z is not drawn'
-    >>> svg_projection_note(2) is None
-    True
-    """
-    dims = check_int(dims, "dims", lo=1, hi=1 << 20, error=PointsFileError)
-    if dims <= 2:
-        return None
-    if dims == 3:
-        return "SVG is 2-D: drawn is the projection onto (x, y); z is not drawn"
-    return f"SVG is 2-D: drawn is the projection onto (x0, x1); x2..x{dims - 1} are not drawn"
-
-
-def render_svg(curves: np.ndarray, control: np.ndarray | None = None, closed: bool = True,
-               size: int = 800, stroke: str = "#1f4e9c") -> str:
-    """An SVG document drawing each curve as a polyline (first two coordinates).
-
-    ``control`` (optional) is drawn as a dashed grey polygon with its vertices marked.
-    One-dimensional data are drawn against the point index. Points with more than two
-    coordinates are projected onto the first two, and the file says so
-    (:func:`svg_projection_note`) in a ``<desc>`` and in a caption under the drawing.
-
-    Examples
-    --------
-    >>> svg = render_svg(np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]))
-    >>> svg.count("<polygon"), svg.rstrip().endswith("</svg>")
-    (1, True)
-    >>> "z is not drawn" in render_svg(np.array([[0.0, 0, 0], [1, 0, 2], [0, 1, 4]]))
-    True
-    """
-    curves = _numeric(curves, "curves")
-    control = None if control is None else _numeric(control, "control")
-    closed = check_bool(closed, "closed", InvalidPointsError)
-    size = check_int(size, "size", lo=16, hi=100_000, error=PointsFileError)
-    if not isinstance(stroke, str) or not _STROKE.fullmatch(stroke):
-        raise PointsFileError(f"stroke must be a colour such as '#1f4e9c' or 'black', got "
-                              f"{stroke!r}")
-    batch = curves if curves.ndim == 3 else curves[None]
-    ctrl = None if control is None else (control if control.ndim == 3 else control[None])
-
-    def planar(arr: np.ndarray) -> np.ndarray:
-        if arr.shape[-1] >= 2:
-            return arr[..., :2]
-        idx = np.linspace(0.0, 1.0, arr.shape[-2]) * max(1.0, float(np.ptp(arr)) or 1.0)
-        return np.stack([np.broadcast_to(idx, arr.shape[:-1]), arr[..., 0]], axis=-1)
-
-    shapes = [planar(batch)] + ([planar(ctrl)] if ctrl is not None else [])
-    stacked = np.concatenate([s.reshape(-1, 2) for s in shapes])
-    lo, hi = stacked.min(axis=0), stacked.max(axis=0)
-    span = float(max(hi[0] - lo[0], hi[1] - lo[1])) or 1.0
-    margin = 0.05 * span
-    scale = size / (span + 2 * margin)
-
-    def coords(poly: np.ndarray) -> str:
-        x = (poly[:, 0] - lo[0] + margin) * scale
-        y = (hi[1] - poly[:, 1] + margin) * scale  # SVG's y axis points down
-        return " ".join(f"{a:.3f},{b:.3f}" for a, b in zip(x, y, strict=True))
-
-    width = (float(hi[0] - lo[0]) + 2 * margin) * scale
-    height = (float(hi[1] - lo[1]) + 2 * margin) * scale
-    note = svg_projection_note(max(batch.shape[-1], 0 if ctrl is None else ctrl.shape[-1]))
-    caption = 22.0 if note else 0.0  # a strip under the drawing for the note
-    tag = "polygon" if closed else "polyline"
-    parts = [
-        '<?xml version="1.0" encoding="UTF-8"?>',
-        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0f}" '
-        f'height="{height + caption:.0f}" viewBox="0 0 {width:.3f} {height + caption:.3f}">',
-    ]
-    if note:
-        parts.append(f"<desc>{note}</desc>")
-        parts.append(f'<text x="4" y="{height + caption - 6:.3f}" font-family="sans-serif" '
-                     f'font-size="12" fill="#444444">{note}</text>')
-    if ctrl is not None:
-        for poly in planar(ctrl):
-            parts.append(f'<{tag} points="{coords(poly)}" fill="none" stroke="#888888" '
-                         'stroke-width="1" stroke-dasharray="4 3"/>')
-            for pt in coords(poly).split():
-                x, y = pt.split(",")
-                parts.append(f'<circle cx="{x}" cy="{y}" r="3" fill="#888888"/>')
-    for poly in planar(batch):
-        parts.append(f'<{tag} points="{coords(poly)}" fill="none" stroke="{stroke}" '
-                     'stroke-width="1.5"/>')
-    parts.append("</svg>")
-    return "\n".join(parts) + "\n"
-
 
 def write_points(
     path: str | os.PathLike[str],
