@@ -215,7 +215,7 @@ def test_sweep_over_two_parameters_is_the_uv_map(client):
 
 def test_import_reads_csv_and_json(client):
     body = client.post("/api/import", json={"text": "x,y\n0,0\n2,1\n", "format": "csv"}).json()
-    assert body == {"points": [[0.0, 0.0], [2.0, 1.0]], "closed": False}
+    assert body == {"points": [[0.0, 0.0], [2.0, 1.0]], "closed": False, "note": ""}
     body = client.post("/api/import", json={"text": json.dumps({"points": SQUARE}),
                                             "format": "json"}).json()
     assert body["points"] == [[float(x) for x in p] for p in SQUARE]

@@ -22,6 +22,7 @@ Examples
 from __future__ import annotations
 
 import json
+import re
 from collections.abc import AsyncIterator, Callable
 from typing import Any
 
@@ -35,7 +36,13 @@ from subdiv.web import jobs, service
 from subdiv.web.jobs import PAGE_HEADER, JobPool, Reply
 from subdiv.web.service import MAX_BODY_BYTES, RequestError
 
-__all__ = ["routes"]
+__all__ = ["ANSWERS_HEADER", "REQUEST_HEADER", "routes"]
+
+REQUEST_HEADER = "x-subdiv-request"
+"""A request id the page chooses; the answer's :data:`ANSWERS_HEADER` repeats it."""
+ANSWERS_HEADER = "x-subdiv-answers"
+"""Header of every API answer: JSON of what it answers (:func:`.jobs.describe`) and
+``id``, the request's :data:`REQUEST_HEADER`."""
 
 
 async def _body(request: Request) -> bytes:
@@ -60,10 +67,21 @@ def _pool(request: Request) -> JobPool:
     return request.app.state.jobs  # type: ignore[no-any-return]
 
 
-def _response(reply: Reply) -> Response:
-    headers = {"retry-after": "1"} if reply.status in (429, 503) else None
+_REQUEST_ID = re.compile(r"[A-Za-z0-9._:-]{1,64}")
+
+
+def _headers(reply: Reply, request: Request | None) -> dict[str, str]:
+    headers = {"retry-after": "1"} if reply.status in (429, 503) else {}
+    if request is not None:  # what this answers: the page shows it only if it is current
+        rid = request.headers.get(REQUEST_HEADER, "")
+        echo = {**(reply.echo or {}), "id": rid if _REQUEST_ID.fullmatch(rid) else None}
+        headers[ANSWERS_HEADER] = json.dumps(echo, separators=(",", ":"))
+    return headers
+
+
+def _response(reply: Reply, request: Request | None = None) -> Response:
     return Response(reply.body, status_code=reply.status, media_type=reply.media,
-                    headers=headers)
+                    headers=_headers(reply, request))
 
 
 def _endpoint(kind: str, doc: str) -> Callable[..., Any]:
@@ -78,7 +96,7 @@ def _endpoint(kind: str, doc: str) -> Callable[..., Any]:
             reply = jobs.error_reply(err)
         finally:
             pool.release(ticket)
-        return _response(reply)
+        return _response(reply, request)
 
     handler.__name__ = kind
     handler.__doc__ = doc
@@ -109,7 +127,7 @@ async def sweep(request: Request) -> Response:
         reply = jobs.error_reply(err)
     if parsed is None or len(parsed.over) == 2 or reply.status != 200:
         pool.release(ticket)
-        return _response(reply)
+        return _response(reply, request)
     header = reply
     count = int(json.loads(header.body)["count"])
 
@@ -121,7 +139,8 @@ async def sweep(request: Request) -> Response:
                 return
         yield b'{"done": true}\n'
 
-    return StreamingResponse(lines(), media_type="application/x-ndjson")
+    return StreamingResponse(lines(), media_type="application/x-ndjson",
+                             headers=_headers(header, request))
 
 
 async def not_found(request: Request) -> Response:

@@ -34,6 +34,7 @@ from __future__ import annotations
 import atexit
 import contextlib
 import ctypes
+import dataclasses
 import functools
 import json
 import math
@@ -41,7 +42,10 @@ import multiprocessing
 import os
 import resource
 import signal
+import sys
+import threading
 import weakref
+import zlib
 from collections import OrderedDict
 from collections.abc import AsyncIterator, Callable
 from dataclasses import dataclass, field
@@ -49,6 +53,7 @@ from typing import Any
 
 import anyio
 import anyio.to_thread
+import numpy as np
 
 from subdiv.core.budget import symbolic_time_limit
 from subdiv.core.errors import BudgetError, SubdivError
@@ -57,7 +62,7 @@ from subdiv.web.service import DesignRequest, RequestError
 
 __all__ = ["CACHE_BYTES", "CACHE_ENTRIES", "JOB_MEMORY", "JOB_TIME", "LIGHT_BODY_BYTES",
            "LIGHT_POINTS", "LIGHT_THREADS", "MAP_TIME", "MAX_WAITING", "WORKERS", "JobPool",
-           "Reply", "Ticket", "encode", "execute"]
+           "Reply", "Ticket", "describe", "encode", "execute", "points_digest"]
 
 WORKERS = max(2, min(4, os.cpu_count() or 2))
 """Worker processes for heavy jobs."""
@@ -88,6 +93,8 @@ class Reply:
     status: int
     body: bytes
     media: str = "application/json"
+    echo: dict[str, Any] | None = None
+    """The request this answers (:func:`describe`); the API sends it as a header."""
 
 
 class _HeavyError(Exception):
@@ -177,13 +184,55 @@ def _light_check(kind: str, request: DesignRequest) -> None:
             raise _HeavyError
 
 
+def points_digest(points: Any) -> str:
+    """CRC-32 (8 hex digits) of the points as little-endian float64, row by row.
+
+    The page computes the same digest of the points it sent, to know which polygon an
+    answer belongs to.
+
+    Examples
+    --------
+    >>> points_digest([[0, 0], [1, 0]])
+    'f8ced637'
+    """
+    data = np.ascontiguousarray(np.asarray(points, dtype="<f8")).tobytes()
+    return f"{zlib.crc32(data):08x}"
+
+
+def describe(request: DesignRequest, kind: str = "") -> dict[str, Any]:
+    """What a reply answers: the scheme or mask, the bound label, the parameters as sent
+    (exact text), the points' count and digest, levels, closed, end treatment.
+
+    Examples
+    --------
+    >>> echo = describe(service.parse_request({"scheme": "four-point",
+    ...                                        "params": {"w": "1/16"}}))
+    >>> echo["label"], echo["params"]
+    ('four-point(w=1/16)', {'w': '1/16'})
+    """
+    out: dict[str, Any] = {
+        "kind": kind, "scheme": request.scheme, "mask": request.mask,
+        "params": {k: v if isinstance(v, str) else repr(v) for k, v in request.params},
+        "points": None if request.points is None else
+        {"count": len(request.points), "crc32": points_digest(request.points)},
+        "levels": request.levels, "closed": request.closed, "boundary": request.boundary,
+        "label": None,
+    }
+    if kind not in ("schemes", "import", "uv_map", "sweep_header"):
+        with contextlib.suppress(SubdivError):  # memoised by the computation it answers
+            out["label"] = service.resolve(request)[1].label
+    return out
+
+
 def execute(kind: str, payload: DesignRequest | bytes, extra: tuple[Any, ...] = (),
             light: bool = False) -> Reply:
     """Parse (if ``payload`` is the body) and compute one request; never raises.
 
     ``light``: raise :class:`_HeavyError` instead when the request is not cheap. Kind
     ``"parse"`` returns the parsed :class:`.service.DesignRequest` (or the error reply).
+    The reply carries :func:`describe` of the request as ``echo``.
     """
+    request: DesignRequest | None = None
     try:
         request = (payload if isinstance(payload, DesignRequest)
                    else service.parse_request(payload))
@@ -196,18 +245,26 @@ def execute(kind: str, payload: DesignRequest | bytes, extra: tuple[Any, ...] = 
             result = KINDS[kind](request, *extra)
         if isinstance(result, str | bytes):
             data = result.encode() if isinstance(result, str) else result
-            return Reply(200, data, MEDIA[request.format])
-        return encode(result)
+            reply = Reply(200, data, MEDIA[request.format])
+        else:
+            reply = encode(result)
     except _HeavyError:
         raise
     except SubdivError as err:
-        return error_reply(err)
+        reply = error_reply(err)
     except MemoryError:
-        return error_reply(f"the computation ran out of its memory budget of "
-                           f"{JOB_MEMORY / 2**30:g} GiB; use a shorter mask or fewer levels",
-                           422)
+        reply = error_reply(f"the computation ran out of its memory budget of "
+                            f"{JOB_MEMORY / 2**30:g} GiB; use a shorter mask or fewer "
+                            "levels", 422)
     except (OverflowError, RecursionError) as err:
-        return error_reply(f"a number or an expression in the request is out of range: {err}")
+        reply = error_reply(f"a number or an expression in the request is out of range: "
+                            f"{err}")
+    if request is None or kind == "schemes":
+        return reply
+    try:
+        return dataclasses.replace(reply, echo=describe(request, kind))
+    except (SubdivError, MemoryError, OverflowError, RecursionError):
+        return reply
 
 
 # ---------------------------------------------------------------------------------------
@@ -247,13 +304,39 @@ def _worker_main(conn: Any, memory: int) -> None:
             return
 
 
+_START = threading.Lock()
+
+
+@contextlib.contextmanager
+def _without_main() -> Any:
+    """Hide the ``__main__`` module from ``spawn`` while a worker starts.
+
+    A spawned child re-runs the parent's main script (or fails when there is none, as for
+    ``python -``); the worker needs nothing from it, only :func:`_worker_main`, so a
+    script that starts the server needs no ``if __name__ == "__main__"`` guard.
+    """
+    main = sys.modules.get("__main__")
+    saved = {k: main.__dict__[k] for k in ("__file__", "__spec__")
+             if main is not None and k in main.__dict__}
+    with _START:
+        try:
+            if main is not None:
+                main.__dict__.pop("__file__", None)
+                main.__dict__["__spec__"] = None  # spawn reads it; None: nothing to run
+            yield
+        finally:
+            if main is not None:
+                main.__dict__.update(saved)
+
+
 class _Worker:
     def __init__(self, memory: int) -> None:
         ctx = multiprocessing.get_context("spawn")
         self.conn, child = ctx.Pipe()
         self.process = ctx.Process(target=_worker_main, args=(child, memory), daemon=True,
                                    name="subdiv-serve-worker")
-        self.process.start()
+        with _without_main():
+            self.process.start()
         child.close()
         self.ready = False
 

@@ -572,11 +572,13 @@ def import_points(request: DesignRequest) -> dict[str, Any]:
     """Control points from file text (``"text"``, ``"format"``: csv or json) and whether
     they close, read by :func:`subdiv.io.read_polygon`, the reader of ``subdiv refine -i``
     (a ``"closed"`` field, else a last point repeating the first; the repeat is dropped).
+    Always plane points: ``"note"`` says what was done with a third column (dropped) or a
+    single one (drawn over the point number); empty otherwise.
 
     Examples
     --------
     >>> import_points(parse_request({"text": "x,y\\n0,0\\n1,2\\n", "format": "csv"}))
-    {'points': [[0.0, 0.0], [1.0, 2.0]], 'closed': False}
+    {'points': [[0.0, 0.0], [1.0, 2.0]], 'closed': False, 'note': ''}
     """
     _check_request(request)
     if request.text is None:
@@ -590,7 +592,17 @@ def import_points(request: DesignRequest) -> dict[str, Any]:
     if len(pts) > MAX_POINTS:
         raise RequestError(f"the file has {len(pts):,} points; at most {MAX_POINTS:,}",
                            status=413)
-    return {"points": pts.tolist(), "closed": closed}
+    note = ""
+    if pts.shape[1] == 3:  # the page edits plane curves: say what happened to z
+        note = (f"the file has 3 coordinates per point; the designer edits plane curves, so "
+                f"it kept x and y and dropped z (z from {pts[:, 2].min():g} to "
+                f"{pts[:, 2].max():g}); subdiv refine -i refines all three")
+        pts = pts[:, :2]
+    elif pts.shape[1] == 1:
+        note = ("the file has 1 coordinate per point; the designer draws it as y over the "
+                "point number x = 0, 1, 2, ...")
+        pts = np.column_stack([np.arange(len(pts), dtype=float), pts[:, 0]])
+    return {"points": pts.tolist(), "closed": closed, "note": note}
 
 
 # ---------------------------------------------------------------------------------------
