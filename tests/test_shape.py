@@ -13,13 +13,13 @@ import subdiv
 from subdiv.analysis.shape import (
     PAPER_CONVEX_BOUND,
     PAPER_MONOTONE_BOUND,
-    _invariance_constraints,
     check,
     difference_mask,
     induction_bound,
     preservation_bound,
     verify,
 )
+from subdiv.analysis.shape_induction import _invariance_constraints
 from subdiv.core.catalog import scheme
 from subdiv.core.errors import ShapeDataError
 
@@ -171,7 +171,7 @@ def test_verify_whole_extent_exact_equals_float(boundary: str) -> None:
                       boundary="interior").points_per_level[-1]
     assert interior < exact.points_per_level[-1]
     assert exact.preserved == approx.preserved
-    from subdiv.analysis.shape import _exact_levels
+    from subdiv.analysis.shape_verify import _exact_levels
 
     pts = [[Fraction(int(a)), Fraction(int(b))] for a, b in zip(x, f, strict=True)]
     exact_pts = np.array(_exact_levels(FIVE.mask, pts, 3, boundary)[-1], dtype=float)
