@@ -27,7 +27,7 @@ import numpy as np
 
 from subdiv.core._checks import check_bool, check_int
 from subdiv.core.convert import as_mask, label_of
-from subdiv.core.display import Display, Table
+from subdiv.core.display import Display, Table, float_text
 from subdiv.core.errors import (
     InvalidArgumentError,
     InvalidPointsError,
@@ -200,7 +200,8 @@ def _theory(mask: Mask) -> tuple[str, str]:
     cert = certify(mask)
     norm = ("the norm criterion proves nothing for L <= 8" if cert.smoothness is None
             else f"the norm criterion proves C^{cert.smoothness} ({cert.witness})")
-    bounds = f"alpha in [{reg.lower:.4g}, {reg.upper:.4g}]"
+    lo, hi = reg.alpha_bounds or (reg.lower, reg.upper)
+    bounds = f"alpha in [{float_text(lo, 4)}, {float_text(hi, 4)}]"
     if reg.convergent is False:
         return "no continuous limit", f"{bounds} (alpha <= 0); {norm}"
     if reg.convergent is None:

@@ -44,7 +44,7 @@ import sympy
 from subdiv.analysis.errors import AnalysisError
 from subdiv.core._checks import check_bool, check_choice, check_int
 from subdiv.core.convert import SchemeLike, as_mask
-from subdiv.core.display import DISPLAY_ROWS, Display, Table
+from subdiv.core.display import DISPLAY_ROWS, Display, Table, float_text
 from subdiv.core.errors import MemoryBudgetError
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
@@ -164,9 +164,10 @@ def _check_smooth(mask: Mask, n: int) -> None:
     from subdiv.analysis.regularity import hoelder_regularity
 
     reg = hoelder_regularity(mask)
-    if reg.alpha is None or reg.upper <= n:
+    upper = reg.alpha_bounds[1] if reg.alpha_bounds else reg.upper  # rigorous when certified
+    if reg.alpha is None or upper is None or upper <= n:
         got = "no continuous limit" if reg.alpha is None or reg.upper <= 0 else \
-            f"alpha = {reg.alpha:.6g}"
+            f"alpha = {float_text(reg.alpha, 6)}"
         what = _WHAT[n] if n < 3 else f"derivative of order {n}"
         raise LimitError(f"the {what} needs a C^{n} limit (alpha > {n}); this scheme has {got}"
                          " (force=True draws it anyway, titled as unproven)")
@@ -668,8 +669,8 @@ def _alpha_words(lower: Any, upper: Any) -> str:
     lo = math.floor(float(lower) * 1e6) / 1e6
     hi = math.ceil(float(upper) * 1e6) / 1e6
     if lo == hi:
-        return f"alpha = {lo:g}"
-    return f"alpha in [{lo:g}, {hi:g}]"
+        return f"alpha = {float_text(lo, 6)}"
+    return f"alpha in [{float_text(lo, 6)}, {float_text(hi, 6)}]"
 
 
 def basic_limit_function(scheme: SchemeLike, level: int = 4, derivative: int = 0,

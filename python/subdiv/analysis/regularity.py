@@ -67,9 +67,10 @@ import numpy as np
 
 from subdiv.analysis.errors import AnalysisError
 from subdiv.analysis.jsr import JSRBudget, JSRResult, check_budget, joint_spectral_radius
+from subdiv.analysis.symbols import sums_summary
 from subdiv.core._checks import check_bool, check_int
 from subdiv.core.convert import as_mask, label_of
-from subdiv.core.display import Display, Table
+from subdiv.core.display import Display, Table, float_text
 from subdiv.core.mask import Mask
 from subdiv.core.parse import to_text
 from subdiv.core.scheme import Scheme
@@ -308,7 +309,8 @@ class Regularity(Display):
     @property
     def smoothness(self) -> int | None:
         """Largest k with ``alpha > k`` certified (``lower > k``); None when not C^0."""
-        lower = self.alpha_bounds[0] if self.certified else self.lower
+        lower = self.alpha_bounds[0] if self.certified else \
+            None if self.lower is None else self.lower - _margin(self.lower)
         if lower is None or lower <= 0:
             return None
         k = math.ceil(lower) - 1
@@ -347,7 +349,8 @@ class Regularity(Display):
             return f"{self.label}: {self.message}"
         lo, hi = self.alpha_bounds or (self.lower, self.upper)
         prod = "".join(str(d) for d in self.product)
-        return (f"{self.label}: alpha = {self.alpha:.10g} in [{lo:.10g}, {hi:.10g}] "
+        return (f"{self.label}: alpha = {float_text(self.alpha)} in [{float_text(lo)}, "
+                f"{float_text(hi)}] "
                 f"({self._how()}); {self.message}; difference order {self.order}"
                 f"; spectrum-maximising product T_{prod}")
 
@@ -356,8 +359,9 @@ class Regularity(Display):
             return f"{self.label}: {self.message}"
         lo, hi = self.alpha_bounds or (self.lower, self.upper)
         how = ("exact" if self.alpha_exact else
-               f"in [{lo:.6g}, {hi:.6g}] {'certified' if self.certified else 'estimated'}")
-        return f"{self.label}: alpha={self.alpha:.6g} {how}, {self.message}"
+               f"in [{float_text(lo, 6)}, {float_text(hi, 6)}] "
+               f"{'certified' if self.certified else 'estimated'}")
+        return f"{self.label}: alpha={float_text(self.alpha, 6)} {how}, {self.message}"
 
     def _display_title(self) -> str:
         return f"{self.label}: Hoelder exponent (true smoothness)"
@@ -366,8 +370,8 @@ class Regularity(Display):
         if self.alpha is None:
             return None
         lo, hi = self.alpha_bounds or (self.lower, self.upper)
-        return Table([("alpha", f"{self.alpha:.10g}"),
-                      ("bounds", f"[{lo:.10g}, {hi:.10g}]"),
+        return Table([("alpha", float_text(self.alpha)),
+                      ("bounds", f"[{float_text(lo)}, {float_text(hi)}]"),
                       ("certified", self.certified), ("exact", self.alpha_exact or "no"),
                       ("how", self._how()),
                       ("verdict", self.message), ("difference order", self.order),
@@ -375,13 +379,37 @@ class Regularity(Display):
 
 
 def _finite(x: float | None) -> float | str | None:
-    if x is None or math.isfinite(x):
+    if x is None:
         return x
+    if math.isfinite(x):
+        return x + 0.0  # never -0.0 in JSON
     return "inf" if x > 0 else "-inf"
 
 
 def _log(x: float, m: int) -> float:
-    return -math.log(x) / math.log(m) if x > 0 else math.inf
+    # + 0.0: -log(1) is -0.0, which would print as "-0"
+    return -math.log(x) / math.log(m) + 0.0 if x > 0 else math.inf
+
+
+ESTIMATE_MARGIN = 1e-9
+"""Relative margin by which uncertified floating-point bounds are widened before they decide
+a verdict: a float alpha of 3.0000000000000004 (exactly 3) must not read C^3."""
+
+
+def _margin(x: float) -> float:
+    return ESTIMATE_MARGIN * max(1.0, abs(x)) if math.isfinite(x) else 0.0
+
+
+def _verdict(lower: float, upper: float) -> tuple[bool | None, str]:
+    """``(convergent, "C^k")`` from bounds ``lower <= alpha <= upper``: C^k iff
+    ``lower > k`` (strictly: at alpha = k exactly the limit need not be C^k)."""
+    if upper <= 0:
+        return False, f"{NO_LIMIT} (alpha <= 0)"
+    if lower > 0:
+        if not math.isfinite(lower):
+            return True, "C^infinity (the differences vanish)"
+        return True, f"C^{math.ceil(lower) - 1}"
+    return None, "continuity undecided: the bounds straddle alpha = 0"
 
 
 def hoelder_regularity(scheme: Scheme | Mask | str, budget: JSRBudget | None = None,
@@ -414,7 +442,7 @@ def hoelder_regularity(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
     >>> hoelder_regularity(scheme("b-spline", degree=3)).alpha
     3.0
     >>> hoelder_regularity(Mask.from_text("[1, 1, 1]")).message
-    'no continuous limit: the sub-mask sums 1, 2 are not all 1'
+    'no continuous limit: 1 of 2 sub-mask sums is not 1: 2'
     """
     label = label_of(scheme)
     mask = as_mask(scheme)
@@ -423,9 +451,8 @@ def hoelder_regularity(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
     m = mask.arity
     sums = mask.submask_sums()
     if not all(abs(float(s) - 1) < 1e-12 for s in sums):
-        sums_text = ", ".join(to_text(s) for s in sums)
         return Regularity(label, m, None, None, None, False, 0, False, None,
-                          f"{NO_LIMIT}: the sub-mask sums {sums_text} are not all 1")
+                          f"{NO_LIMIT}: {sums_summary(sums)}")
     float_note, rounded = "", False
     if mask.is_exact:
         n, b, exact_b = difference_factor(mask)
@@ -443,16 +470,6 @@ def hoelder_regularity(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
     mats = transition_matrices(b, m)
     res = joint_spectral_radius(mats, budget, hint=hint)
     alpha, lower, upper = _log(res.lower, m), _log(res.upper, m), _log(res.lower, m)
-    if upper <= 0:
-        conv: bool | None = False
-        msg = f"{NO_LIMIT} (alpha <= 0)"
-    elif lower > 0:
-        conv = True
-        k = math.ceil(lower) - 1 if math.isfinite(lower) else None
-        msg = f"C^{k}" if k is not None else "C^infinity (the differences vanish)"
-    else:
-        conv = None
-        msg = "continuity undecided: the bounds straddle alpha = 0"
     dm = tuple(to_text(c) for c in exact_b.coefficients) if exact_b is not None else \
         tuple(repr(float(c)) for c in b)
     cert, note = None, "the mask is not exact (a certificate needs rational coefficients)"
@@ -465,6 +482,12 @@ def hoelder_regularity(scheme: Scheme | Mask | str, budget: JSRBudget | None = N
         cert, note = found.certificate, found.reason
     elif exact_b is not None:
         note = "certification was not asked for"
+    if cert is not None:  # the verdict and the estimate follow the rigorous bounds
+        cert_lo, cert_hi = (float(x) for x in cert["alpha_bounds"])
+        alpha = min(max(alpha, cert_lo), cert_hi)
+        conv, msg = _verdict(cert_lo, cert_hi)
+    else:
+        conv, msg = _verdict(lower - _margin(lower), upper + _margin(upper))
     return Regularity(label, m, alpha, lower, upper, res.exact and not rounded, n, conv, res,
                       msg + float_note, dm, cert, "" if cert is not None else note)
 

@@ -40,7 +40,7 @@ from subdiv.analysis.regularity_sweep import (
 from subdiv.analysis.sweep import run_chunks
 from subdiv.core._checks import check_bool, check_int, check_real, check_text
 from subdiv.core.convert import as_mask
-from subdiv.core.display import Display, Table
+from subdiv.core.display import Display, Table, float_text
 from subdiv.core.errors import ParameterError
 from subdiv.core.mask import Mask
 from subdiv.core.parse import to_text
@@ -84,9 +84,9 @@ class SmoothInterval:
         ...                    False, False, True))
         '(0.364400, 1.215249)'
         """
-        lo = f"[{self.lo[0]:.7g}" if self.lo_at_window_edge else \
+        lo = f"[{float_text(self.lo[0], 7)}" if self.lo_at_window_edge else \
             f"({_inward(self.lo[0], up=True)}"
-        hi = f"{self.hi[0]:.7g}]" if self.hi_at_window_edge else \
+        hi = f"{float_text(self.hi[0], 7)}]" if self.hi_at_window_edge else \
             f"{_inward(self.hi[0], up=False)})"
         mark = "" if self.certified else " (not certified)"
         return f"{lo}, {hi}{mark}"
@@ -166,7 +166,7 @@ class RegularityRanges(Display):
             return f"{self.label}: {self.note}"
         stated = _stated_claims(self.label, self.parameter)
         lines = [f"{self.label}: where the limit is C^k, over {self.parameter} in "
-                 f"[{self.window[0]:g}, {self.window[1]:g}]",
+                 f"[{float_text(self.window[0], 6)}, {float_text(self.window[1], 6)}]",
                  "  true:   alpha > k (joint spectral radius; ends bracketed to 1e-6 and "
                  "printed rounded inwards; [ or ] = window edge)",
                  "  norm:   ||(1/m) S_(k+1)|| < 1, the papers' L = 1 criterion, exact "
@@ -195,8 +195,9 @@ class RegularityRanges(Display):
 
     def _display_summary(self) -> str:
         ks = ", ".join(f"C^{k}" for k in self.intervals)
-        return (f"{self.label}: {ks} over {self.parameter} in [{self.window[0]:g}, "
-                f"{self.window[1]:g}]" + (f" ({self.note})" if self.note else ""))
+        return (f"{self.label}: {ks} over {self.parameter} in "
+                f"[{float_text(self.window[0], 6)}, {float_text(self.window[1], 6)}]"
+                + (f" ({self.note})" if self.note else ""))
 
     def _display_title(self) -> str:
         return self.table().split("\n", 1)[0]

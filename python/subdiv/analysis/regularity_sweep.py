@@ -30,7 +30,7 @@ from subdiv.analysis.regularity import _finite, hoelder_regularity
 from subdiv.analysis.sweep import SweepStore, run_chunks
 from subdiv.core._checks import check_int, check_names, check_path, check_text
 from subdiv.core.convert import as_mask, label_of
-from subdiv.core.display import Display, Table
+from subdiv.core.display import Display, Table, float_text
 from subdiv.core.errors import ParameterError
 from subdiv.core.mask import Mask, exact_value
 from subdiv.core.parse import to_text
@@ -351,7 +351,7 @@ class RegularityGrid(Display):
 
     def _display_table(self) -> Table:
         def cell(a: float, exact: bool) -> str:
-            return "none" if np.isnan(a) else f"{a:.6g}{'' if exact else '*'}"
+            return "none" if np.isnan(a) else f"{float_text(a, 6)}{'' if exact else '*'}"
         rows = [(to_text(u), *(cell(a, e) for a, e in zip(row, ex, strict=True)))
                 for u, row, ex in zip(self.us, self.alpha, self.exact, strict=True)]
         head = (f"{self.parameters[0]} \\ {self.parameters[1]}", *map(to_text, self.vs))

@@ -22,7 +22,7 @@ from subdiv.analysis.regularity import Regularity, hoelder_regularity
 from subdiv.analysis.reproduction import ReproductionReport, reproduction_report
 from subdiv.analysis.symbols import SymbolAnalysis, analyse_symbol
 from subdiv.core.convert import SchemeLike, as_scheme
-from subdiv.core.display import Display
+from subdiv.core.display import Display, float_text
 
 __all__ = ["SchemeReport", "analyze"]
 
@@ -76,7 +76,7 @@ class SchemeReport(Display):
         if self.certificate is not None and self.certificate.smoothness is not None:
             bits.append(f"certified C^{self.certificate.smoothness}")
         if self.regularity is not None and self.regularity.alpha is not None:
-            bits.append(f"alpha={self.regularity.alpha:.6g}")
+            bits.append(f"alpha={float_text(self.regularity.alpha, 6)}")
         return f"{self.label}: " + ", ".join(bits)
 
     def _display_title(self) -> str:

@@ -40,7 +40,7 @@ from subdiv.analysis.errors import AnalysisError, NotConvergentError
 from subdiv.core._checks import check_int
 from subdiv.core.budget import check_symbolic_size, symbolic
 from subdiv.core.convert import SchemeLike, as_mask
-from subdiv.core.display import Display, Table, latex_math
+from subdiv.core.display import Display, Table, count_text, float_text, latex_math, listing
 from subdiv.core.mask import Mask, Z, exact_value
 from subdiv.core.parse import to_text
 
@@ -57,6 +57,68 @@ __all__ = [
 MAX_MULTIPLICITY = 64
 """Largest power of sigma_m that the analysis looks for."""
 
+
+LISTED = 3
+"""Sums a message shows before ``...``."""
+SHORT_TEXT = 30
+"""Characters of one number in a message; a longer one is shown by its value, ``~1.234``."""
+
+
+def short_text(value: sympy.Expr, limit: int = SHORT_TEXT) -> str:
+    """A number for a message: its exact text when short, else ``~`` and 6 digits (an
+    expression in parameters is cut with ``...``).
+
+    Examples
+    --------
+    >>> short_text(sympy.Rational(1, 2)), short_text(sum(sympy.sqrt(k) for k in range(2, 40)))
+    ('1/2', '~164.2912')
+    """
+    text = to_text(value)
+    if len(text) <= limit:
+        return text
+    if not getattr(value, "free_symbols", None):
+        try:
+            return "~" + float_text(float(value), 7)
+        except (TypeError, ValueError, OverflowError):
+            pass
+    return text[: limit - 3] + "..."
+
+
+def _is_one(value: sympy.Expr) -> bool:
+    """Whether a sub-mask sum is 1: exactly for rationals and in the parameters (expanded),
+    to 1e-12 for other numbers (as :func:`.regularity.hoelder_regularity` decides)."""
+    value = sympy.sympify(value)
+    if value.is_Rational:
+        return bool(value == 1)
+    if value.free_symbols:
+        return bool(sympy.expand(value - 1) == 0)
+    try:
+        return abs(complex(value) - 1) < 1e-12
+    except (TypeError, ValueError, OverflowError):
+        return False
+
+
+def sums_summary(sums: Sequence[sympy.Expr]) -> str:
+    """``"k of n sub-mask sums are not 1: s, t, u, ..."``: a failure of the sum rules in a
+    message of bounded length, whatever the arity and the size of the sums. Sums that are
+    all equal get the factor to divide by.
+
+    Examples
+    --------
+    >>> sums_summary([sympy.Integer(1), sympy.Integer(2)])
+    '1 of 2 sub-mask sums is not 1: 2'
+    >>> sums_summary([sympy.Integer(2)] * 600)
+    '600 of 600 sub-mask sums are not 1: 2, 2, 2, ... (all 2: divide the mask by 2)'
+    """
+    bad = [s for s in sums if not _is_one(s)]
+    verb = "is" if len(bad) == 1 else "are"
+    texts = [short_text(s) for s in bad[:LISTED]]
+    shown = listing(texts) + (", ..." if len(bad) > LISTED else "")
+    hint = ""
+    if len(bad) == len(sums) > 1 and all(s == bad[0] for s in bad) and bad[0] != 0:
+        hint = f" (all {texts[0]}: divide the mask by {texts[0]})"
+    return (f"{count_text(len(bad))} of {count_text(len(sums))} sub-mask sums {verb} not "
+            f"1: {shown}{hint}")
 
 def exact_text(value: Any) -> str:
     """Exact value as parseable text; sums over one denominator, e.g. ``(-1 + sqrt(33))/4``.
@@ -123,7 +185,7 @@ def difference_mask(mask: SchemeLike, n: int) -> Mask:
     current = mask
     for k in range(n):
         if not current.divides_by_sum_factor():
-            sums = ", ".join(to_text(s) for s in current.submask_sums())
+            sums = listing([short_text(s) for s in current.submask_sums()])
             raise NotConvergentError(
                 f"S_{k + 1} does not exist: 1+z+...+z^{m - 1} does not divide a^({k})(z) "
                 f"(its sub-mask sums {sums} are not all equal)"
@@ -442,14 +504,13 @@ class SymbolAnalysis(Display):
         """Why the scheme cannot converge (``None`` when the sum rules hold)."""
         if self.sum_rules_hold:
             return None
-        sums = ", ".join(to_text(s) for s in self.submask_sums)
         where = ""
         if self.sum_rule_solutions:
-            where = "; they hold only at " + "; ".join(
-                ", ".join(f"{k} = {exact_text(v)}" for k, v in sol)
-                for sol in self.sum_rule_solutions)
-        return (f"not convergent: the sum rules fail (sub-mask sums {sums}, each must "
-                f"be 1){where}")
+            sols = [", ".join(f"{k} = {short_text(v)}" for k, v in sol)
+                    for sol in self.sum_rule_solutions]
+            more = f"; ... ({count_text(len(sols))} in all)" if len(sols) > 3 else ""
+            where = "; they hold only at " + "; ".join(sols[:3]) + more
+        return f"not convergent: the sum rules fail: {sums_summary(self.submask_sums)}{where}"
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (exact values as text)."""
@@ -476,7 +537,7 @@ class SymbolAnalysis(Display):
     def __str__(self) -> str:
         m = self.mask.arity
         sigma = "(1+z)" if m == 2 else f"(1+z+...+z^{m - 1})"
-        lines = [f"sub-mask sums: {', '.join(to_text(s) for s in self.submask_sums)}"]
+        lines = [f"sub-mask sums: {listing([short_text(s) for s in self.submask_sums], shown=8)}"]
         lines.append("sum rules hold" if self.sum_rules_hold else str(self.convergence_reason))
         lines.append(f"{sigma} divides a(z) {self.multiplicity} time(s) generically")
         for s in self.higher:

@@ -42,14 +42,14 @@ from __future__ import annotations
 import html
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from numbers import Integral
+from numbers import Integral, Real
 from typing import Any
 
 from subdiv.core.errors import InvalidArgumentError
 
 __all__ = ["DISPLAY_ROWS", "MESSAGE_LIMIT", "REPR_LIMIT", "Display", "Table", "cell_text",
-           "count_text", "html_table", "latex_math", "listing", "message_line", "one_line",
-           "pre_block", "text_table"]
+           "count_text", "float_text", "html_table", "latex_math", "listing", "message_line",
+           "one_line", "pre_block", "text_table"]
 
 REPR_LIMIT = 200  # characters of a one-line repr, at most
 MESSAGE_LIMIT = 200
@@ -91,7 +91,7 @@ def cell_text(value: Any) -> str:
     if isinstance(value, bool):
         return "yes" if value else "no"
     if isinstance(value, float):
-        return f"{value:.10g}"
+        return float_text(value)
     if type(value).__module__.startswith("sympy"):
         from subdiv.core.parse import to_text
 
@@ -99,6 +99,31 @@ def cell_text(value: Any) -> str:
     if type(value).__module__ == "numpy" and hasattr(value, "item"):
         return cell_text(value.item())
     return str(value)
+
+
+def float_text(value: Any, digits: int = 10) -> str:
+    """A real number for people: ``digits`` significant digits, and never ``-0``.
+
+    Zero is written ``0`` whatever its sign (Python's ``g`` format prints ``-0.0`` as
+    ``-0``, which reads as a different number); ``inf``, ``-inf`` and ``nan`` are written
+    so.
+
+    Examples
+    --------
+    >>> float_text(-0.0), float_text(3.0000000000000004), float_text(-2 / 3, 4)
+    ('0', '3', '-0.6667')
+    >>> float_text(-4e-17, 6), float_text(float("-inf"))
+    ('-4e-17', '-inf')
+    """
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise InvalidArgumentError(f"value must be a real number, got {value!r}")
+    if isinstance(digits, bool) or not isinstance(digits, Integral) or not 1 <= digits <= 17:
+        raise InvalidArgumentError(f"digits must be an integer from 1 to 17, got {digits!r}")
+    x = float(value)
+    text = f"{x:.{int(digits)}g}"
+    if text.startswith("-") and x == 0:
+        return text[1:]
+    return text
 
 
 def latex_math(expr: Any) -> str:
