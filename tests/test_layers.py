@@ -26,6 +26,7 @@ RANKS: dict[str, int] = {
     "analysis": 3,
     "fit": 4,
     "surface": 4,
+    "design": 4,  # scheme design: asks the analysis for estimates and certificates
     "io": 5,
     "plotting": 6,
     "cli": 7,

@@ -1,0 +1,16 @@
+"""Scheme design: families of masks from linear constraints, and the members with the
+best certified smoothness (issue 24; docs/design.md).
+
+Examples
+--------
+>>> from subdiv.design import family
+>>> family(length=7, symmetric=True, interpolatory=True, sum_rules=2).parameters
+('t',)
+"""
+
+from __future__ import annotations
+
+from subdiv.design.errors import DesignError, InfeasibleDesignError
+from subdiv.design.family import Family, design_family, family
+
+__all__ = ["DesignError", "Family", "InfeasibleDesignError", "design_family", "family"]
