@@ -12,5 +12,7 @@ from __future__ import annotations
 
 from subdiv.design.errors import DesignError, InfeasibleDesignError
 from subdiv.design.family import Family, design_family, family
+from subdiv.design.optimise import DesignResult, optimise
 
-__all__ = ["DesignError", "Family", "InfeasibleDesignError", "design_family", "family"]
+__all__ = ["DesignError", "DesignResult", "Family", "InfeasibleDesignError", "design_family",
+           "family", "optimise"]
