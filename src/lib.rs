@@ -9,6 +9,7 @@
 
 pub mod axis;
 pub mod csr;
+pub mod fit;
 pub mod format;
 pub mod fused;
 pub mod refine;
@@ -66,7 +67,7 @@ mod python {
         "A bug in the kernel, caught at the boundary (a panic), instead of a BaseException."
     );
 
-    fn value_error(e: RustError) -> PyErr {
+    pub(crate) fn value_error(e: RustError) -> PyErr {
         match e.1 {
             ErrorKind::Invalid => KernelError::new_err(e.0),
             ErrorKind::Budget => BudgetError::new_err(e.0),
@@ -539,6 +540,7 @@ mod python {
         m.add_function(wrap_pyfunction!(apply_stencils, m)?)?;
         m.add_function(wrap_pyfunction!(default_threads, m)?)?;
         crate::format::python::register(m)?;
+        crate::fit::python::register(m)?;
         m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
         Ok(())
     }

@@ -13,11 +13,13 @@ SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "fit.py"
 def test_fit_benchmark_smoke() -> None:
     out = subprocess.run([sys.executable, str(SCRIPT), "--smoke"], capture_output=True,
                          text=True, timeout=300, check=True).stdout
-    assert re.search(r"closed interpolation\s+[\d.]+ ms   \(method (fft|recursive)\)", out), out
-    assert re.search(r"interpolation/refine\s+[\d.]+x \(target <= 5x: (met|NOT met)\)", out)
-    assert re.search(r"scipy/ours\s+[\d.]+x", out)
-    assert re.search(r"least squares 10,000 -> 100\s+[\d.]+ s\s+\(target < 5 s: (met|NOT met)\)",
-                     out)
-    factor = float(re.search(r"\(([\d.]+)x lower\)", out).group(1))
-    assert factor > 3  # the fit is much closer to the true helix than the noisy data
-    assert re.search(r"splprep/ours\s+[\d.]+x", out)
+    for name in ("cubic B-spline", "Wang-Li t=1/2"):
+        assert re.search(rf"closed interpolation {re.escape(name)}\s+[\d.]+ ms   \(method "
+                         r"(fft|recursive)", out), out
+    assert len(re.findall(r"interpolation/refine\s+[\d.]+x \(target <= 3x: (met|NOT met)\)",
+                          out)) == 2, out
+    assert re.search(r"least squares 10,000 -> 100 \(open", out), out
+    rms = [float(x) for x in re.findall(r"to the helix ([\d.e-]+)", out)]
+    assert len(rms) == 3 and max(rms) < 0.01 / 3, out  # much closer than the noise (0.01)
+    assert len(re.findall(r"ours/splprep\s+[\d.]+x, splprep/ours\s+[\d.]+x \(target: "
+                          r"faster than splprep: (met|NOT met)\)", out)) == 2, out

@@ -48,9 +48,9 @@ from typing import Any
 import numpy as np
 import scipy.fft
 import scipy.linalg.lapack
-import scipy.signal
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+import scipy.special
 
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
@@ -72,6 +72,11 @@ from ._common import (
     stencil_rows,
 )
 from .errors import FitError, IllConditionedError, TooFewPointsError
+
+try:  # the compiled kernel is optional at import time (without it: the FFT solve)
+    from subdiv import _kernel  # type: ignore[attr-defined]
+except ImportError:  # pragma: no cover - exercised only without the built extension
+    _kernel = None
 
 __all__ = ["DEFAULT_MAX_CONDITION", "InterpolationResult", "interpolate", "symbol_minimum"]
 
@@ -391,49 +396,91 @@ def _sampled_extrema(offsets: tuple[int, ...], weights: tuple[float, ...]) -> np
     return found
 
 
-def _recursive_closed(rows: np.ndarray, offsets: Any, weights: Any
-                      ) -> tuple[np.ndarray, int] | None:
-    """Solve the circulant system by first-order recursive filters, O(n) per root.
+WARM_TOLERANCE = 1e-20
+"""A recursive pass starts this many samples early, from a zero state: where the bound on
+its impulse response falls below this fraction of the first term (see _warm_length)."""
 
-    With E the shift (E P)_j = P_{j+1}, W = sum_o w_o E^o = E^omin p(E) and
-    p(E) = lead * prod (E - rho). Each factor (E - rho) y = x is a stable recursion: forward
-    ``y_{j+1} = rho y_j + x_j`` for |rho| < 1, backward ``y_j = (y_{j+1} - x_j) / rho`` for
-    |rho| > 1 (scipy.signal.lfilter), started from its exact periodic value, a geometric sum
-    cut where its terms fall below 1e-18 of the first. Returns ``(x, shift)`` with
-    ``P_j = x[:, (j - shift) mod n]``, or None when a root lies too close to the unit circle
-    (|1 - |rho|| < 0.1) for the sums to be short.
+
+def _warm_length(radius: float, count: int) -> int:
+    """Samples after which ``binom(k + p - 1, p - 1) r^k``, the bound on the impulse response
+    of ``p`` first-order sections with poles of modulus at most ``r``, stays below
+    ``WARM_TOLERANCE``: the length of the warm-up run that replaces the periodic start."""
+    if count == 0 or radius == 0:
+        return count
+    k = np.arange(1, 200_000, dtype=float)
+    log_term = (scipy.special.gammaln(k + count) - scipy.special.gammaln(count)
+                - scipy.special.gammaln(k + 1) + k * math.log(radius))
+    peak = int(np.argmax(log_term))
+    below = np.flatnonzero(log_term[peak:] < math.log(WARM_TOLERANCE))
+    return int(k[peak + below[0]]) + 1 if below.size else int(k[-1])
+
+
+def _sections(roots: np.ndarray) -> np.ndarray | None:
+    """Real sections ``(b1, b2)`` of ``prod (1 - rho z)``: a real root gives ``(rho, 0)``, a
+    complex pair ``(2 Re rho, -|rho|^2)``; None when the complex roots do not pair up."""
+    real = roots[roots.imag == 0].real
+    upper, lower = roots[roots.imag > 0], roots[roots.imag < 0]
+    if upper.size != lower.size:
+        return None
+    out = [(float(r), 0.0) for r in real]
+    out += [(2 * float(r.real), -float(abs(r)) ** 2) for r in upper]
+    return np.array(out, dtype=float).reshape(-1, 2)
+
+
+@functools.lru_cache(maxsize=256)
+def _filter_plan(offsets: tuple[int, ...], weights: tuple[float, ...]
+                 ) -> tuple[np.ndarray, np.ndarray, float, int, tuple[int, int]] | None:
+    """The factored inverse of the circulant stencil for the kernel's periodic solve.
+
+    With E the shift (E P)_j = P_{j+1}, ``W = sum_o w_o E^o = E^omin p(E)`` and
+    ``p(E) = lead prod (E - rho)``. A root inside the unit circle gives
+    ``E - rho = E (1 - rho E^-1)`` (a causal recursion), one outside
+    ``E - rho = -rho (1 - E / rho)`` (an anti-causal one), so
+    ``W^-1 = gain E^-shift C(E^-1)^-1 A(E)^-1`` with ``shift = omin + #inside`` and
+    ``gain = prod_outside (-1 / rho) / lead``. Returns ``(causal, anti, gain, shift, warm)``,
+    or None when a root lies within 0.1 of the unit circle (the recursions would be long).
     """
-    n = rows.shape[1]
     omin = int(min(offsets))
     poly = np.zeros(int(max(offsets)) - omin + 1)
     for o, w in zip(offsets, weights, strict=True):
         poly[int(o) - omin] += float(w)
     roots = np.roots(poly[::-1])
-    if np.any(np.abs(1 - np.abs(roots)) < 0.1):
+    if roots.size == 0 or np.any(np.abs(1 - np.abs(roots)) < 0.1):
         return None
-    if np.all(roots.imag == 0):
-        roots = roots.real
-    x = rows if roots.dtype == rows.dtype else rows.astype(roots.dtype)
-    shift = omin
-    for rho in roots:
-        r = rho if abs(rho) < 1 else 1 / rho
-        decay = math.log(abs(r)) if abs(r) > 1e-300 else -700.0
-        terms = min(n, math.ceil(math.log(1e-18) / decay) + 1)
-        powers = r ** np.arange(terms)
-        if abs(rho) < 1:
-            # y_0 = sum_k rho^k x_{-1-k} / (1 - rho^n); the filter returns z_j = y_{j+1}
-            start = (x[:, (-1 - np.arange(terms)) % n] @ powers) / (1 - r**n)
-            x = scipy.signal.lfilter([1.0], [1.0, -r], x, axis=1, zi=(r * start)[:, None])[0]
-            shift += 1
-        else:
-            # s = 1/rho: y_j = s y_{j+1} - s x_j, run backwards from
-            # y_0 = -s sum_k s^k x_k / (1 - s^n) (the value after y_{n-1})
-            start = -r * (x[:, np.arange(terms) % n] @ powers) / (1 - r**n)
-            back = scipy.signal.lfilter([-r], [1.0, -r], x[:, ::-1], axis=1,
-                                        zi=(r * start)[:, None])[0]
-            x = back[:, ::-1]
-    x = x.real if np.iscomplexobj(x) else x
-    return x / poly[-1], shift
+    inside, outside = roots[np.abs(roots) < 1], 1 / roots[np.abs(roots) > 1]
+    causal, anti = _sections(inside), _sections(outside)
+    if causal is None or anti is None:
+        return None
+    gain = complex(np.prod(-outside)) / poly[-1] if outside.size else 1 / poly[-1]
+    gain = float(np.real(gain))
+    warm = tuple(_warm_length(float(np.abs(r).max()) if r.size else 0.0, r.size)
+                 for r in (inside, outside))
+    for a in (causal, anti):
+        a.flags.writeable = False
+    return causal, anti, gain, omin + int(inside.size), (warm[0], warm[1])
+
+
+def _recursive_closed(arr: np.ndarray, offsets: Any, weights: Any
+                      ) -> tuple[np.ndarray, float, float] | None:
+    """Solve the circulant system by recursive filters in the compiled kernel, O(n).
+
+    The causal and anti-causal cascades of :func:`_filter_plan` (the recursive-filter
+    interpolation of Unser, Aldroubi and Eden 1991, for any stencil) each run in one pass
+    over the (n, d) points, in blocks on the kernel's threads: a block starts from a zero
+    state ``warm`` samples early (cyclically), which replaces the exact periodic start to
+    well below rounding. Returns ``(control, residual_rms, data_rms)`` with the residual
+    ``W P - Q`` recomputed from the result in the same call, or None when the stencil's
+    roots do not suit recursions.
+    """
+    plan = _filter_plan(tuple(int(o) for o in offsets), tuple(float(w) for w in weights))
+    if plan is None or not hasattr(_kernel, "periodic_solve"):
+        return None
+    causal, anti, gain, shift, warm = plan
+    n = arr.shape[0]
+    control, res, norm = _kernel.periodic_solve(
+        arr, causal, anti, gain, shift, warm, [int(o) for o in offsets],
+        [float(w) for w in weights], 0)
+    return control, math.sqrt(res / n), math.sqrt(norm / n)
 
 
 def _closed(arr: np.ndarray, offsets: Any, weights: Any, method: str, max_condition: float,
@@ -442,18 +489,17 @@ def _closed(arr: np.ndarray, offsets: Any, weights: Any, method: str, max_condit
     low, high = _extreme_eigenvalues(offsets, weights, n)
     cond = math.inf if low == 0 else high / low
     min_sym = min(float(min_sym), low) if min_sym is not None else None
-    # coordinates as contiguous rows, so each pass and the check run over contiguous memory
-    rows = np.ascontiguousarray(arr.T)
-    scale = float(np.sqrt(np.einsum("ij,ij->", rows, rows) / n))
     if cond <= max_condition and n >= RECURSIVE_MIN_POINTS:
-        found = _recursive_closed(rows, offsets, weights)
+        found = _recursive_closed(arr, offsets, weights)
         if found is not None:
-            solved, shift = found
-            residual_rms = _residual_rms(solved, shift, rows, offsets, weights)
+            control, residual_rms, scale = found
             # np.roots of a long stencil can lose digits: the check decides, not the hope
             if residual_rms <= 1e-10 * max(scale, 1e-300):
-                return _closed_result(solved, shift, "recursive", cond, min_sym,
-                                      residual_rms, 0, common)
+                return InterpolationResult(control, method="recursive", condition=cond,
+                                           min_symbol=min_sym, residual_rms=residual_rms,
+                                           exact=False, dropped_modes=0, **common)
+    # coordinates as contiguous rows, so the FFT and the check run over contiguous memory
+    rows = np.ascontiguousarray(arr.T)
     lam = _circulant_eigenvalues(offsets, weights, n)
     mag = np.abs(lam)
     keep = mag >= mag.max() / max_condition

@@ -46,8 +46,10 @@ import scipy.sparse.linalg as spla
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
 
-from ._common import check_boundary, float_data, resolve_mask, rms, scheme_label
-from .basis import _basis, design_matrix, limit_basis
+from ._assemble import Banded, assemble, residual_norms
+from ._assemble import available as assembly_available
+from ._common import check_boundary, float_data, resolve_mask, scheme_label
+from .basis import LimitBasis, _basis, design_matrix, limit_basis
 from .errors import FitDataError, FitError, IllConditionedError, TooFewPointsError
 
 __all__ = [
@@ -304,7 +306,6 @@ def _condition(matrix: sp.csc_matrix, lu: Any) -> float:
 
 @dataclass(frozen=True)
 class _Problem:
-    design: sp.csr_matrix
     gram: sp.csr_matrix
     penalty: sp.csr_matrix
     rhs: np.ndarray
@@ -312,6 +313,17 @@ class _Problem:
     parameters: np.ndarray
     parameterization: str
     basis_error: float
+    basis: LimitBasis
+    banded: Banded | None
+    design: sp.csr_matrix | None  # only without the compiled assembly
+
+    def residual(self, control: np.ndarray) -> tuple[float, float]:
+        """``(sum_i |F(t_i) - q_i|^2, max_i |F(t_i) - q_i|)``."""
+        if self.banded is not None:
+            return residual_norms(self.banded, self.basis, self.parameters, self.data, control)
+        assert self.design is not None
+        dist2 = np.sum((self.design @ control - self.data) ** 2, axis=1)
+        return float(dist2.sum()), float(np.sqrt(dist2.max()))
 
 
 def _problem(scheme: Scheme | Mask | str, data: Any, n_control: Any, order: Any,
@@ -322,10 +334,15 @@ def _problem(scheme: Scheme | Mask | str, data: Any, n_control: Any, order: Any,
     m, k = _check_counts(arr.shape[0], n_control, order, bool(closed))
     t, rule = parameters_for(arr, m, parameterization, bool(closed))
     basis = _basis(mask)  # resolve_mask above has checked (and warned) already
-    A = design_matrix(basis, t, m, bool(closed), mode)
     D = difference_matrix(m, k, bool(closed))
-    return _Problem(A, (A.T @ A).tocsr(), (D.T @ D).tocsr(), A.T @ arr, arr, t, rule,
-                    basis.error), m, k
+    penalty = (D.T @ D).tocsr()
+    if assembly_available():  # banded normal equations in one pass (fit/_assemble.py)
+        banded = assemble(basis, t, arr, m, bool(closed), mode)
+        return _Problem(banded.gram, penalty, banded.rhs, arr, t, rule, basis.error, basis,
+                        banded, None), m, k
+    A = design_matrix(basis, t, m, bool(closed), mode)
+    return _Problem((A.T @ A).tocsr(), penalty, A.T @ arr, arr, t, rule, basis.error, basis,
+                    None, A), m, k
 
 
 def _solve(prob: _Problem, smoothing: float, max_condition: float
@@ -348,10 +365,9 @@ def _solve(prob: _Problem, smoothing: float, max_condition: float
 
 def _result(prob: _Problem, control: np.ndarray, smoothing: float, order: int, cond: float,
             closed: bool, boundary: str | None, label: str) -> LeastSquaresResult:
-    residual = prob.design @ control - prob.data
-    dist = np.sqrt(np.sum(residual**2, axis=1))
-    return LeastSquaresResult(control, prob.parameters, rms(residual), float(dist.max()),
-                              smoothing, order, prob.parameterization, cond,
+    total, worst = prob.residual(control)
+    return LeastSquaresResult(control, prob.parameters, math.sqrt(total / prob.data.shape[0]),
+                              worst, smoothing, order, prob.parameterization, cond,
                               prob.basis_error, closed, boundary, label)
 
 
@@ -495,9 +511,9 @@ def gcv_smoothing(
         except IllConditionedError:
             return math.inf, math.nan
         tr, trace_kind = _trace(prob, lu, m)
-        res = prob.design @ control - prob.data
+        total = prob.residual(control)[0]
         denom = (n - tr) ** 2
-        return (n * float(np.sum(res**2)) / denom if denom > 0 else math.inf), tr
+        return (n * total / denom if denom > 0 else math.inf), tr
 
     scores = np.array([score(float(s))[0] for s in grid])
     if not np.any(np.isfinite(scores)):
