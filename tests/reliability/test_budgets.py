@@ -211,9 +211,11 @@ def test_the_address_space_limit_caps_the_budget(backend: str) -> None:
 
 
 def test_machine_memory_is_known_and_positive() -> None:
-    from subdiv.refinement.refine import machine_memory_bytes
+    from subdiv.core.budget import machine_memory_bytes
+    from subdiv.refinement import refine as refine_module
 
     cap = machine_memory_bytes()
+    assert refine_module.machine_memory_bytes is machine_memory_bytes  # the old name works
     assert cap is not None and cap > 2**26
 
 
@@ -222,14 +224,14 @@ def test_machine_memory_is_known_and_positive() -> None:
 def test_a_container_memory_limit_caps_the_machine(tmp_path, monkeypatch, text: str,
                                                    capped: bool) -> None:
     # a cgroup limit kills the process past it instead of refusing an allocation
-    from subdiv.refinement import refine as refine_module
+    from subdiv.core import budget
 
     limit_file = tmp_path / "memory.max"
     limit_file.write_text(text)
-    refine_module._physical_memory_bytes.cache_clear()
-    monkeypatch.setattr(refine_module, "CGROUP_LIMIT_FILES", (str(limit_file),))
+    budget._physical_memory_bytes.cache_clear()
+    monkeypatch.setattr(budget, "CGROUP_LIMIT_FILES", (str(limit_file),))
     try:
-        physical = refine_module._physical_memory_bytes()
+        physical = budget._physical_memory_bytes()
     finally:
-        refine_module._physical_memory_bytes.cache_clear()
+        budget._physical_memory_bytes.cache_clear()
     assert (physical == 2**30) == capped and physical >= 2**30

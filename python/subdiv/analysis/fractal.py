@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from subdiv.core._checks import check_bool, check_int
+from subdiv.core.budget import SMALL_ALLOCATION, check_memory_limit, machine_memory_bytes
 from subdiv.core.convert import as_mask, label_of
 from subdiv.core.display import Display, Table, float_text
 from subdiv.core.errors import (
@@ -36,13 +37,8 @@ from subdiv.core.errors import (
 )
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
-from subdiv.refinement.refine import (
-    SMALL_ALLOCATION,
-    check_memory_limit,
-    machine_memory_bytes,
-    validate_points,
-)
 from subdiv.refinement.refine import refine as subdiv_refine
+from subdiv.refinement.refine import validate_points
 
 __all__ = ["BoxCounting", "FractalReport", "box_counting_dimension", "fractal_report",
            "subdiv_refine"]

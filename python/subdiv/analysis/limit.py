@@ -440,9 +440,9 @@ def project_to_limit(scheme: Scheme | Mask | str, refined_points: Any, levels: i
     >>> project_to_limit("b-spline", same, out=same) is same
     True
     """
+    from subdiv.core.budget import check_allocation, check_memory_limit
     from subdiv.core.errors import OutputBufferError
     from subdiv.refinement.plan import BOUNDARY_MODES
-    from subdiv.refinement.refine import check_allocation, check_memory_limit
 
     boundary = check_choice(boundary, "boundary", BOUNDARY_MODES, LimitError)
     closed = check_bool(closed, "closed", LimitError)

@@ -1,4 +1,16 @@
-"""Budgets: how much time and size exact (symbolic) work may take.
+"""Budgets: how much memory a computation may allocate, and how much time and size exact
+(symbolic) work may take. Every layer asks this module (refinement, matrices, the fractal
+report, limit tables, surfaces, the command line and the web service); the errors are
+:class:`~subdiv.core.errors.MemoryBudgetError` and
+:class:`~subdiv.core.errors.SymbolicBudgetError`, both :class:`~subdiv.core.errors.BudgetError`.
+
+Memory. :func:`check_allocation` refuses a request over the byte budget
+(``memory_limit=``, ``--memory-limit MIB``; default :data:`DEFAULT_MEMORY_LIMIT`, 2 GiB or
+the environment's ``SUBDIV_MEMORY_LIMIT`` in bytes, read when first used) or over what the
+process can allocate now (:func:`machine_memory_bytes`: ``/proc/meminfo``, the cgroup
+memory limit of a container, ``RLIMIT_AS``/``RLIMIT_DATA``), before anything is allocated.
+
+Exact work.
 
 Exact work on user masks can grow without bound: factorising a symbol with 256 distinct
 square roots, or solving over the number field that six square roots generate, runs for
@@ -51,7 +63,10 @@ distinct radicals
 from __future__ import annotations
 
 import contextlib
+import functools
 import math
+import numbers
+import os
 import signal
 import sys
 import threading
@@ -61,20 +76,26 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
-from subdiv.core.errors import InvalidArgumentError, SymbolicBudgetError
+from subdiv.core.errors import InvalidArgumentError, MemoryBudgetError, SymbolicBudgetError
 
 __all__ = [
+    "DEFAULT_MEMORY_LIMIT",
     "DEFAULT_SYMBOLIC_TIME_LIMIT",
     "FIELD_DEGREE_PER_BUDGET",
     "PYTHON_OPTION",
     "RADICALS_PER_BUDGET",
+    "SMALL_ALLOCATION",
+    "check_memory_limit",
     "check_symbolic_size",
     "check_time_limit",
     "field_degree_bound",
+    "machine_memory_bytes",
     "radicals",
     "symbolic",
     "symbolic_time_limit",
 ]
+# check_allocation is for the layers' own code (their public functions check the numbers
+# they pass it), so it is not in __all__.
 
 DEFAULT_SYMBOLIC_TIME_LIMIT = 10.0
 """Seconds of exact work a command may spend (``--symbolic-time-limit``)."""
@@ -86,6 +107,9 @@ FIELD_DEGREE_PER_BUDGET = 32
 """Bound on the degree of the number field an exact solve may work over, per
 :data:`DEFAULT_SYMBOLIC_TIME_LIMIT` seconds. The field of k square roots has degree up to
 2^k: five (degree 32) take about 4 s, six ran past 20 s."""
+DEFAULT_MEMORY_LIMIT: int
+"""Default byte budget of one computation (2 GiB; env ``SUBDIV_MEMORY_LIMIT``, in bytes,
+read when first used; an unusable value warns once and keeps 2 GiB)."""
 PYTHON_OPTION = "subdiv.core.budget.symbolic_time_limit"
 """How the Python API raises the budget, named in messages outside the command line."""
 _REPEAT = 0.05  # seconds between repeated interrupts while a section has not ended
@@ -452,3 +476,172 @@ def _fewer_or_more(budget: _Budget | None, seconds: float) -> str:
     if budget is not None and budget.option is None:  # a server: only fewer helps
         return f"use fewer distinct radicals ({allow})"
     return f"{allow}, or use fewer distinct radicals"
+
+
+# memory ---------------------------------------------------------------------------------
+
+def _memory_limit_from_environment(default: int = 2 * 1024**3) -> int:
+    """``SUBDIV_MEMORY_LIMIT`` in bytes (``2147483648`` or ``2e9``); an unusable value warns
+    and gives ``default``, so a typo in the environment never stops ``import subdiv``."""
+    text = os.environ.get("SUBDIV_MEMORY_LIMIT", "").strip()
+    if not text:
+        return default
+    try:
+        value = int(text) if text.isdigit() else float(text)
+    except ValueError:
+        value = float("nan")
+    if not (value >= 1 and value < 2**63):  # also refuses nan and inf
+        import warnings
+
+        warnings.warn(f"SUBDIV_MEMORY_LIMIT={text[:40]!r} is not a positive number of bytes; "
+                      f"using the default {default} (2 GiB)", RuntimeWarning, stacklevel=2)
+        return default
+    return int(value)
+
+
+def _default_memory_limit() -> int:
+    value = globals().get("DEFAULT_MEMORY_LIMIT")
+    if value is None:
+        value = globals()["DEFAULT_MEMORY_LIMIT"] = _memory_limit_from_environment()
+    return value
+
+
+def __getattr__(name: str) -> Any:
+    # DEFAULT_MEMORY_LIMIT is read from the environment when first used, not at import:
+    # commands that allocate nothing (``subdiv show``) never warn about an unusable value
+    if name == "DEFAULT_MEMORY_LIMIT":
+        return _default_memory_limit()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def check_memory_limit(limit: Any) -> int:
+    """The byte budget: ``None`` gives :data:`DEFAULT_MEMORY_LIMIT`; else a positive int.
+
+    Examples
+    --------
+    >>> check_memory_limit(2**20)
+    1048576
+    >>> check_memory_limit(None) == DEFAULT_MEMORY_LIMIT
+    True
+    """
+    if limit is None:
+        return _default_memory_limit()
+    # numbers.Integral: int and numpy's integers, without importing numpy here
+    if isinstance(limit, bool) or not isinstance(limit, numbers.Integral) or limit <= 0:
+        raise InvalidArgumentError(
+            f"memory_limit must be a positive number of bytes, got {limit!r}")
+    return int(limit)
+
+
+def _meminfo_bytes(*keys: str) -> int | None:
+    """The sum of ``keys`` (kB lines) of ``/proc/meminfo``, or None where there is none."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as f:
+            fields = dict(line.split(":", 1) for line in f if ":" in line)
+        return sum(int(fields[k].split()[0]) * 1024 for k in keys)
+    except (OSError, KeyError, ValueError, IndexError):
+        return None
+
+
+def _status_bytes(key: str) -> int:
+    """A kB line of ``/proc/self/status`` (``VmSize``, ``VmData``) in bytes; 0 where absent."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as f:
+            for line in f:
+                if line.startswith(key + ":"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    return 0
+
+
+CGROUP_LIMIT_FILES = ("/sys/fs/cgroup/memory.max",  # cgroup v2
+                      "/sys/fs/cgroup/memory/memory.limit_in_bytes")  # cgroup v1
+
+
+@functools.lru_cache(maxsize=1)
+def _physical_memory_bytes() -> int | None:
+    """Memory plus swap of the machine, or the container's memory limit (cgroup) where that
+    is smaller: the kernel kills a process past it instead of refusing an allocation. Read
+    once: it does not change under a process."""
+    physical = _meminfo_bytes("MemTotal", "SwapTotal")
+    if physical is None and hasattr(os, "sysconf"):
+        try:
+            physical = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+        except (OSError, ValueError):
+            physical = None
+    for name in CGROUP_LIMIT_FILES:
+        try:
+            with open(name, encoding="ascii") as f:
+                text = f.read().strip()
+        except OSError:
+            continue
+        if text.isdigit() and int(text) < 2**60:  # "max" or a huge number: no limit
+            physical = min(physical, int(text)) if physical else int(text)
+    return physical
+
+
+SMALL_ALLOCATION = 64 * 2**20
+"""Requests up to this many bytes skip :func:`machine_memory_bytes` (it reads ``/proc``):
+an allocation the machine still refuses is a :class:`MemoryBudgetError` all the same."""
+
+
+def machine_memory_bytes() -> int | None:
+    """The most this process could allocate now, whatever ``memory_limit`` says: the
+    machine's memory and swap (or the container's cgroup memory limit, if smaller), and
+    what is left of the address-space and data limits (``RLIMIT_AS``, ``RLIMIT_DATA``) above
+    what the process already maps. None where none of them is known.
+
+    A refinement needing more is refused up front, on every backend, so that a huge
+    ``memory_limit`` never lets a call grow until the machine refuses it part-way.
+
+    Examples
+    --------
+    >>> cap = machine_memory_bytes()
+    >>> cap is None or cap > 0
+    True
+    """
+    caps = []
+    physical = _physical_memory_bytes()
+    if physical:
+        caps.append(physical)
+    try:
+        import resource
+    except ImportError:  # pragma: no cover - not on POSIX
+        resource = None  # type: ignore[assignment]
+    if resource is not None:
+        for which, used in ((resource.RLIMIT_AS, "VmSize"), (resource.RLIMIT_DATA, "VmData")):
+            soft = resource.getrlimit(which)[0]
+            if soft != resource.RLIM_INFINITY and soft > 0:
+                caps.append(max(0, soft - _status_bytes(used)))
+    return min(caps) if caps else None
+
+
+def check_allocation(need: int, limit: int | None, what: str,
+                     hint: str = "use fewer levels or raise memory_limit",
+                     detail: str = "") -> int:
+    """Refuse ``need`` bytes over the budget ``limit`` (:func:`check_memory_limit`) or over
+    what the machine can hold (:func:`machine_memory_bytes`), before anything is allocated;
+    return the bytes left of the budget.
+
+    Examples
+    --------
+    >>> check_allocation(2**20, 2**30, "a test")
+    1072693248
+    >>> check_allocation(2**31, 2**30, "the result")
+    Traceback (most recent call last):
+    ...
+    subdiv.core.errors.MemoryBudgetError: the result, about 2,048 MiB, over the memory budget \
+of 1,024 MiB; use fewer levels or raise memory_limit
+    """
+    budget = check_memory_limit(limit)
+    if need > budget:
+        raise MemoryBudgetError(f"{what}, about {need / 2**20:,.0f} MiB{detail}, over the "
+                                f"memory budget of {budget / 2**20:,.0f} MiB; {hint}")
+    machine = machine_memory_bytes() if need > SMALL_ALLOCATION else None
+    if machine is not None and need > machine:
+        raise MemoryBudgetError(
+            f"{what}, about {need / 2**20:,.0f} MiB{detail}, more than this process can "
+            f"allocate (about {machine / 2**20:,.0f} MiB: the machine's memory and the "
+            "address-space limit), whatever memory_limit allows; use fewer levels")
+    return min(budget, machine) - need if machine is not None else budget - need

@@ -20,12 +20,12 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from subdiv.core.budget import check_memory_limit
 from subdiv.core.convert import as_mask
 from subdiv.core.errors import MemoryBudgetError
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
 from subdiv.refinement.plan import GHOST_MODE_CODES, LevelPlan, make_plan
-from subdiv.refinement.refine import check_memory_limit
 
 __all__ = ["subdivision_matrix"]
 

@@ -19,13 +19,25 @@ True
 
 from __future__ import annotations
 
-import functools
 import os
 import warnings
 from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
+# The memory budget lives in the core (one module owns every budget); its names stay
+# importable from here, where they were first defined.
+from subdiv.core.budget import (  # noqa: F401
+    CGROUP_LIMIT_FILES,
+    DEFAULT_MEMORY_LIMIT,
+    SMALL_ALLOCATION,
+    _meminfo_bytes,
+    _physical_memory_bytes,
+    _status_bytes,
+    check_allocation,
+    check_memory_limit,
+    machine_memory_bytes,
+)
 from subdiv.core.errors import (
     FloatOverflowError,
     InvalidArgumentError,
@@ -39,6 +51,7 @@ from subdiv.core.errors import (
     SubdivWarning,
 )
 from subdiv.core.rational_mask import RationalMask
+from subdiv.refinement import levels as levels_module
 from subdiv.refinement import numpy_backend
 from subdiv.refinement.plan import GHOST_MODE_CODES, RefinementPlan, make_plan
 
@@ -70,29 +83,6 @@ __all__ = [
     "rust_available",
     "validate_points",
 ]
-
-def _memory_limit_from_environment(default: int = 2 * 1024**3) -> int:
-    """``SUBDIV_MEMORY_LIMIT`` in bytes (``2147483648`` or ``2e9``); an unusable value warns
-    and gives ``default``, so a typo in the environment never stops ``import subdiv``."""
-    text = os.environ.get("SUBDIV_MEMORY_LIMIT", "").strip()
-    if not text:
-        return default
-    try:
-        value = int(text) if text.isdigit() else float(text)
-    except ValueError:
-        value = float("nan")
-    if not (value >= 1 and value < 2**63):  # also refuses nan and inf
-        import warnings
-
-        warnings.warn(f"SUBDIV_MEMORY_LIMIT={text[:40]!r} is not a positive number of bytes; "
-                      f"using the default {default} (2 GiB)", RuntimeWarning, stacklevel=2)
-        return default
-    return int(value)
-
-
-DEFAULT_MEMORY_LIMIT = _memory_limit_from_environment()
-"""Default budget in bytes for one refinement (2 GiB; env ``SUBDIV_MEMORY_LIMIT``, in bytes;
-an unusable value warns and keeps 2 GiB)."""
 
 Backend = Literal["auto", "numpy", "rust"]
 
@@ -328,130 +318,6 @@ def convergence_warning(scheme: Scheme | Mask | str) -> str | None:
     return _convergence_warning(_as_mask(scheme), _label(scheme))
 
 
-def check_memory_limit(limit: Any) -> int:
-    """The byte budget: ``None`` gives :data:`DEFAULT_MEMORY_LIMIT`; else a positive int."""
-    if limit is None:
-        return DEFAULT_MEMORY_LIMIT
-    if isinstance(limit, bool) or not isinstance(limit, int | np.integer) or limit <= 0:
-        raise InvalidArgumentError(
-            f"memory_limit must be a positive number of bytes, got {limit!r}")
-    return int(limit)
-
-
-def _meminfo_bytes(*keys: str) -> int | None:
-    """The sum of ``keys`` (kB lines) of ``/proc/meminfo``, or None where there is none."""
-    try:
-        with open("/proc/meminfo", encoding="ascii") as f:
-            fields = dict(line.split(":", 1) for line in f if ":" in line)
-        return sum(int(fields[k].split()[0]) * 1024 for k in keys)
-    except (OSError, KeyError, ValueError, IndexError):
-        return None
-
-
-def _status_bytes(key: str) -> int:
-    """A kB line of ``/proc/self/status`` (``VmSize``, ``VmData``) in bytes; 0 where absent."""
-    try:
-        with open("/proc/self/status", encoding="ascii") as f:
-            for line in f:
-                if line.startswith(key + ":"):
-                    return int(line.split()[1]) * 1024
-    except (OSError, ValueError, IndexError):
-        pass
-    return 0
-
-
-CGROUP_LIMIT_FILES = ("/sys/fs/cgroup/memory.max",  # cgroup v2
-                      "/sys/fs/cgroup/memory/memory.limit_in_bytes")  # cgroup v1
-
-
-@functools.lru_cache(maxsize=1)
-def _physical_memory_bytes() -> int | None:
-    """Memory plus swap of the machine, or the container's memory limit (cgroup) where that
-    is smaller: the kernel kills a process past it instead of refusing an allocation. Read
-    once: it does not change under a process."""
-    physical = _meminfo_bytes("MemTotal", "SwapTotal")
-    if physical is None and hasattr(os, "sysconf"):
-        try:
-            physical = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
-        except (OSError, ValueError):
-            physical = None
-    for name in CGROUP_LIMIT_FILES:
-        try:
-            with open(name, encoding="ascii") as f:
-                text = f.read().strip()
-        except OSError:
-            continue
-        if text.isdigit() and int(text) < 2**60:  # "max" or a huge number: no limit
-            physical = min(physical, int(text)) if physical else int(text)
-    return physical
-
-
-SMALL_ALLOCATION = 64 * 2**20
-"""Requests up to this many bytes skip :func:`machine_memory_bytes` (it reads ``/proc``):
-an allocation the machine still refuses is a :class:`MemoryBudgetError` all the same."""
-
-
-def machine_memory_bytes() -> int | None:
-    """The most this process could allocate now, whatever ``memory_limit`` says: the
-    machine's memory and swap (or the container's cgroup memory limit, if smaller), and
-    what is left of the address-space and data limits (``RLIMIT_AS``, ``RLIMIT_DATA``) above
-    what the process already maps. None where none of them is known.
-
-    A refinement needing more is refused up front, on every backend, so that a huge
-    ``memory_limit`` never lets a call grow until the machine refuses it part-way.
-
-    Examples
-    --------
-    >>> cap = machine_memory_bytes()
-    >>> cap is None or cap > 0
-    True
-    """
-    caps = []
-    physical = _physical_memory_bytes()
-    if physical:
-        caps.append(physical)
-    try:
-        import resource
-    except ImportError:  # pragma: no cover - not on POSIX
-        resource = None  # type: ignore[assignment]
-    if resource is not None:
-        for which, used in ((resource.RLIMIT_AS, "VmSize"), (resource.RLIMIT_DATA, "VmData")):
-            soft = resource.getrlimit(which)[0]
-            if soft != resource.RLIM_INFINITY and soft > 0:
-                caps.append(max(0, soft - _status_bytes(used)))
-    return min(caps) if caps else None
-
-
-def check_allocation(need: int, limit: int | None, what: str,
-                     hint: str = "use fewer levels or raise memory_limit",
-                     detail: str = "") -> int:
-    """Refuse ``need`` bytes over the budget ``limit`` (:func:`check_memory_limit`) or over
-    what the machine can hold (:func:`machine_memory_bytes`), before anything is allocated;
-    return the bytes left of the budget.
-
-    Examples
-    --------
-    >>> check_allocation(2**20, 2**30, "a test")
-    1072693248
-    >>> check_allocation(2**31, 2**30, "the result")
-    Traceback (most recent call last):
-    ...
-    subdiv.core.errors.MemoryBudgetError: the result, about 2,048 MiB, over the memory budget \
-of 1,024 MiB; use fewer levels or raise memory_limit
-    """
-    budget = check_memory_limit(limit)
-    if need > budget:
-        raise MemoryBudgetError(f"{what}, about {need / 2**20:,.0f} MiB{detail}, over the "
-                                f"memory budget of {budget / 2**20:,.0f} MiB; {hint}")
-    machine = machine_memory_bytes() if need > SMALL_ALLOCATION else None
-    if machine is not None and need > machine:
-        raise MemoryBudgetError(
-            f"{what}, about {need / 2**20:,.0f} MiB{detail}, more than this process can "
-            f"allocate (about {machine / 2**20:,.0f} MiB: the machine's memory and the "
-            "address-space limit), whatever memory_limit allows; use fewer levels")
-    return min(budget, machine) - need if machine is not None else budget - need
-
-
 def _check_budget(plan: RefinementPlan, columns: int, limit: int | None, itemsize: int = 8,
                   fused: bool = False, extra: int = 0) -> int:
     """Refuse a refinement over the budget or over what the machine can hold; return the
@@ -563,6 +429,18 @@ def refine(
     if not isinstance(closed, bool | np.bool_):
         raise InvalidArgumentError(f"closed must be True or False, got {closed!r}")
     check_memory_limit(memory_limit)
+    level_scheme = levels_module.as_level_scheme(scheme)
+    if level_scheme is not None:  # non-stationary: a mask per level (refinement/levels.py)
+        import sys
+
+        use_rust = backend == "rust" or (backend == "auto" and _kernel is not None)
+        if use_rust and _kernel is None:
+            raise SchemeError("the Rust kernel is not built; install subdiv with maturin")
+        return levels_module.refine_levels(
+            level_scheme, validate_points(points, kind), levels, closed, boundary,
+            use_rust=use_rust, kernel=_kernel, kind=kind, out=out, threads=nthreads,
+            memory_limit=memory_limit, return_parameters=return_parameters,
+            checks=sys.modules[__name__])
     mask = _as_mask(scheme)
     check_kernel_caps(mask)
     arr = validate_points(points, kind)
