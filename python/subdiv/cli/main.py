@@ -194,8 +194,8 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
     asked, with a one-line warning saying why; so is one whose convergence the quick
     check cannot certify ("convergence not certified").
     """
-    from subdiv.core.budget import check_memory_limit
     from subdiv.io.points import WRITE_OVERHEAD_BYTES, column_names, read_polygon, write_points
+    from subdiv.core.budget import check_memory_limit
     from subdiv.refinement.refine import refine as refine_points
 
     fast = None if to_limit else resolve_member_fast(name, mask_text, params)  # no sympy
@@ -391,7 +391,6 @@ def ranges_command(name: str | None, mask_text: str | None, params: tuple[str, .
 # Commands defined in their own modules; they reuse the helpers above, so they are
 # registered after them.
 from subdiv.cli.data import register as _register_data  # noqa: E402
-from subdiv.cli.design import register as _register_design  # noqa: E402
 from subdiv.cli.fit import register as _register_fit  # noqa: E402
 from subdiv.cli.plot import register as _register_plot  # noqa: E402
 from subdiv.cli.regularity import register as _register_regularity  # noqa: E402
@@ -408,7 +407,6 @@ _register_fit(main)
 _register_serve(main)
 _register_data(main)
 _register_verify(main)
-_register_design(main)
 
 if __name__ == "__main__":  # pragma: no cover
     main()
