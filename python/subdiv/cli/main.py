@@ -194,8 +194,8 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
     asked, with a one-line warning saying why; so is one whose convergence the quick
     check cannot certify ("convergence not certified").
     """
-    from subdiv.io.points import WRITE_OVERHEAD_BYTES, column_names, read_polygon, write_points
     from subdiv.core.budget import check_memory_limit
+    from subdiv.io.points import WRITE_OVERHEAD_BYTES, column_names, read_polygon, write_points
     from subdiv.refinement.refine import refine as refine_points
 
     fast = None if to_limit else resolve_member_fast(name, mask_text, params)  # no sympy
