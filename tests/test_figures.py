@@ -280,11 +280,25 @@ def test_fig3_states_the_proven_dimension_bound_beside_the_estimate() -> None:
     fig = figures.wang_li_fig3()
     title = fig.axes[0].get_title()
     est = float(re.search(r"box-counting est\. ([0-9.]+)", title).group(1))
-    bound = float(re.search(r"1/\\alpha\$ = ([0-9.]+)", title).group(1))
+    bound = float(re.search(r"certified: dimension \$\\leq 1/\\alpha \\leq\$ ([0-9.]+)",
+                            title).group(1))
     alpha = subdiv.hoelder_regularity(subdiv.scheme("wang-li-2018", t="-1"))
-    assert alpha.certified and abs(bound - 1 / alpha.lower) < 5e-4
+    lower = alpha.alpha_bounds[0]  # the checker's bound: the printed cap is rounded up
+    assert alpha.certified and 1 / lower <= bound < 1 / lower + 1e-3
+    assert "proven" not in title
     assert est > bound  # why the bound is shown
     assert "1/\\alpha" not in fig.axes[1].get_title()  # at t = 2.35 the bound exceeds 2
+
+
+def test_fig3_bound_says_estimate_without_a_certificate() -> None:
+    import subdiv
+    from subdiv.plotting.figures import _dimension_cap
+
+    s = subdiv.scheme("wang-li-2018", t="-1")
+    cap, line = _dimension_cap(subdiv.hoelder_regularity(s, certify=False))
+    assert line.startswith("\nestimate, not certified:")
+    cap_certified, line_certified = _dimension_cap(subdiv.hoelder_regularity(s))
+    assert line_certified.startswith("\ncertified:") and cap_certified >= cap - 1e-9
 
 
 def test_fig3_says_in_the_figure_that_the_box_count_is_an_estimate() -> None:

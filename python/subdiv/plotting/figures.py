@@ -125,27 +125,50 @@ def wang_li_fig3() -> Any:
 
     fig, axes = _figure(2)
     star = _load("star.csv")
+    exceeds = []
     for ax, t, tag in zip(axes[0], ("-1", "2.35"), "ab", strict=True):
         s = scheme("wang-li-2018", t=t)
         drawn = plot_curve(s, star, levels=6, ax=ax, linewidth=0.7)
         report = fractal_report(s, star)  # default 8 levels, as docs/papers.md quotes
         dim = f", box-counting est. {report.box.dimension:.2f}" if report.box else ""
-        # An alpha-Hoelder plane curve has box dimension at most min(2, 1/alpha): with the
-        # proven lower bound on alpha this caps the estimate, which at 8 levels can exceed it.
+        # An alpha-Hoelder plane curve has box dimension at most min(2, 1/alpha): a lower
+        # bound on alpha caps the estimate, which at 8 levels can exceed it. The cap is
+        # certified only with the checker's bounds (rounded outward, and printed rounded
+        # outward again); otherwise it is the floating-point estimate and says so.
         regularity = hoelder_regularity(s)
-        lower = regularity.lower
-        cap = 1 / lower if lower > 0 else math.inf
-        which = "exact" if regularity.exact else "lower bound on"
-        bound = (f"\nproven: dimension $\\leq 1/\\alpha$ = {cap:.3f} ({which} $\\alpha$ = "
-                 f"{lower:.4f})" if cap < 2 else "")
+        bound = _dimension_cap(regularity)
+        if bound and regularity.certified and report.box and report.box.dimension > bound[0]:
+            exceeds.append(f"({tag})")
         inset = ("\ninset: the control polygon (the grey dot) at its own scale"
                  if "inset" in drawn else "")
-        ax.set_title(f"({tag}) t = {t}: {typeset(report.verdict)}{dim}{bound}{inset}",
-                     fontsize=8)
+        ax.set_title(f"({tag}) t = {t}: {typeset(report.verdict)}{dim}"
+                     f"{bound[1] if bound else ''}{inset}", fontsize=8)
+    where = f" (in {' and '.join(exceeds)} it exceeds the certified bound)" if exceeds else ""
     fig.supxlabel("box-counting est.: a slope fitted over 8 refinement levels, an estimate "
-                  "and not a bound (in (a) it exceeds the proven bound)", fontsize=7.5,
-                  color="0.3")
+                  f"and not a bound{where}", fontsize=7.5, color="0.3")
     return fig
+
+
+def _dimension_cap(regularity: Any) -> tuple[float, str] | None:
+    """``(cap, title line)`` for the box-dimension bound ``1/alpha`` below 2, or None.
+
+    With a certificate the lower end of :attr:`Regularity.alpha_bounds` is rigorous, so the
+    printed cap (rounded up) and alpha (rounded down) are certified; without one both are
+    floating-point estimates, labelled so."""
+    if regularity.certified:
+        lower = regularity.alpha_bounds[0]
+        if lower <= 0 or 1 / lower >= 2:
+            return None
+        cap = math.ceil(1e3 / lower) / 1e3
+        alpha = (f"$\\alpha$ = {regularity.alpha_exact}" if regularity.alpha_exact else
+                 f"$\\alpha \\geq$ {math.floor(lower * 1e4) / 1e4:.4f}")
+        return cap, f"\ncertified: dimension $\\leq 1/\\alpha \\leq$ {cap:.3f} ({alpha})"
+    lower = regularity.lower
+    if lower is None or lower <= 0 or 1 / lower >= 2:
+        return None
+    cap = 1 / lower
+    return cap, (f"\nestimate, not certified: dimension $\\leq 1/\\alpha \\approx$ {cap:.3f} "
+                 f"(floating-point $\\alpha \\approx$ {lower:.4f})")
 
 
 def tws_fig1() -> Any:
