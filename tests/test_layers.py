@@ -37,6 +37,15 @@ TOP = 99  # subdiv/__init__.py, __main__.py and the short paths sit above everyt
 # it names, so it may sit beside the layers
 SHORT_PATHS = {"shape": "subdiv.analysis.shape", "fractal": "subdiv.analysis.fractal"}
 
+# the upward imports the layering allows, each by name: (module, layer it imports) -> why.
+# Scheme.analyze and Scheme.plot are notebook conveniences on the core's Scheme that forward
+# to the analysis and plotting layers; each imports its target inside the method (so the
+# core imports and tests without them) and is the whole of its method.
+UPWARD_EXCEPTIONS: dict[tuple[str, str], str] = {
+    ("core/scheme.py", "analysis"): "Scheme.analyze forwards to subdiv.analysis.report.analyze",
+    ("core/scheme.py", "plotting"): "Scheme.plot forwards to subdiv.plotting.plot_curve",
+}
+
 
 def _part(module_path: Path) -> str:
     rel = module_path.relative_to(ROOT)
@@ -68,6 +77,11 @@ def _imported_parts(path: Path) -> set[str]:
                 names = [node.module]
                 if node.module == "subdiv":
                     names = [f"subdiv.{a.name}" for a in node.names]
+        if (isinstance(node, ast.Call) and node.args
+                and isinstance(node.args[0], ast.Constant) and isinstance(node.args[0].value, str)
+                and (getattr(node.func, "attr", None) == "import_module"
+                     or getattr(node.func, "id", None) == "import_module")):
+            names = [node.args[0].value]  # a module looked up by name is an import too
         for name in names:
             parts = name.split(".")
             if parts[0] == "subdiv" and len(parts) > 1:
@@ -85,7 +99,7 @@ def test_imports_point_down(path: Path) -> None:
     own = _part(path)
     rank = _rank(own)
     for target in _imported_parts(path):
-        if target == own:
+        if target == own or (str(path.relative_to(ROOT)), target) in UPWARD_EXCEPTIONS:
             continue
         assert _rank(target) < rank, (
             f"{path.relative_to(ROOT)} ({own}, rank {rank}) imports subdiv.{target} "
@@ -122,5 +136,41 @@ def test_the_checker_sees_an_upward_import(tmp_path: Path) -> None:
     try:
         probe.write_text("def f():\n    from ..analysis import limit\n    import subdiv.cli\n")
         assert _imported_parts(probe) == {"analysis", "cli"}
+    finally:
+        probe.unlink()
+
+
+def _module_level_imports(path: Path) -> set[str]:
+    """Layers imported by statements outside any function (run when the module loads)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    found: set[str] = set()
+    for node in tree.body:
+        if isinstance(node, ast.Import | ast.ImportFrom):
+            for name in ([a.name for a in node.names] if isinstance(node, ast.Import)
+                         else [node.module or ""]):
+                parts = name.split(".")
+                if parts[0] == "subdiv" and len(parts) > 1:
+                    found.add(parts[1])
+    return found
+
+
+@pytest.mark.parametrize("edge", sorted(UPWARD_EXCEPTIONS), ids=lambda e: f"{e[0]}->{e[1]}")
+def test_each_named_upward_import_exists_and_is_only_inside_a_function(
+        edge: tuple[str, str]) -> None:
+    # a stale exception would hide the next real upward import; a module-level one would
+    # make the lower layer load the upper one
+    module, target = edge
+    path = ROOT / module
+    assert target in _imported_parts(path), f"{module} no longer imports {target}: drop it"
+    assert target not in _module_level_imports(path), f"{module} imports {target} at load"
+
+
+def test_a_module_looked_up_by_name_counts_as_an_import() -> None:
+    probe = ROOT / "core" / "_probe_for_test.py"
+    assert not probe.exists()
+    try:
+        probe.write_text("import importlib\n"
+                         "def f():\n    return importlib.import_module('subdiv.plotting')\n")
+        assert _imported_parts(probe) == {"plotting"}
     finally:
         probe.unlink()

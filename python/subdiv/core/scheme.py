@@ -315,10 +315,11 @@ class Scheme(Display):
     def analyze(self, lmax: int | None = None) -> Any:
         """Symbol analysis, norm certificate, Hoelder regularity and reproduction, together.
 
-        A convenience entry point: it looks up :func:`subdiv.analysis.report.analyze` by
-        name, because the core does not depend on the analysis layer (the layering is in
-        ``docs/architecture.md``, "Conveniences on Scheme"). The result shows as a table
-        in a notebook and prints what ``subdiv analyze`` prints.
+        A convenience entry point that forwards to :func:`subdiv.analysis.report.analyze`,
+        imported when called: one of the two upward imports of the core, which
+        ``tests/test_layers.py`` names as exceptions (``docs/architecture.md``, "Conveniences
+        on Scheme"); nothing else in the core depends on the analysis layer. The result
+        shows as a table in a notebook and prints what ``subdiv analyze`` prints.
 
         Examples
         --------
@@ -326,18 +327,18 @@ class Scheme(Display):
         >>> scheme("four-point", w="1/16").analyze().regularity.alpha
         2.0
         """
-        import importlib
+        from subdiv.analysis.report import analyze  # upward, named in tests/test_layers.py
 
-        report = importlib.import_module("subdiv.analysis.report")
-        return report.analyze(self) if lmax is None else report.analyze(self, lmax=lmax)
+        return analyze(self) if lmax is None else analyze(self, lmax=lmax)
 
     def plot(self, points: Any = None, levels: int = 6, ax: Any = None,
              closed: bool = True, **kwargs: Any) -> dict[str, Any]:
         """Draw a control polygon and its refined curve (needs matplotlib).
 
-        A convenience entry point for :func:`subdiv.plotting.plot_curve`, looked up by name
-        because the core does not depend on the plotting layer (see ``docs/architecture.md``,
-        "Conveniences on Scheme").
+        A convenience entry point that forwards to :func:`subdiv.plotting.plot_curve`,
+        imported when called: the other upward import of the core that
+        ``tests/test_layers.py`` names (see ``docs/architecture.md``, "Conveniences on
+        Scheme"); the core imports and tests without matplotlib.
 
         Parameters
         ----------
@@ -365,11 +366,10 @@ class Scheme(Display):
         >>> Scheme.from_mask("[1, 3, 3, 1]/4").plot(levels=2)["curve"].get_xdata().size
         21
         """
-        import importlib
+        from subdiv.plotting import plot_curve  # upward, named in tests/test_layers.py
 
-        plotting = importlib.import_module("subdiv.plotting")
         polygon = DEFAULT_POLYGON if points is None else points
-        return plotting.plot_curve(self, polygon, levels=levels, closed=closed, ax=ax, **kwargs)
+        return plot_curve(self, polygon, levels=levels, closed=closed, ax=ax, **kwargs)
 
 
 DEFAULT_POLYGON: tuple[tuple[float, float], ...] = (
