@@ -158,3 +158,13 @@ def test_many_sums_are_summarised_in_every_message() -> None:
     assert hoelder_regularity(Mask([1, 1, 1], start=-1)).message == \
         "no continuous limit: 1 of 2 sub-mask sums is not 1: 2"
     assert len(partial) == 2
+
+
+def test_printed_certified_bounds_are_rounded_outward() -> None:
+    r = hoelder_regularity(scheme("wang-li-2018", t="-1"))
+    lo, hi = r.alpha_bounds
+    assert r.certified and lo < hi
+    for text, digits in ((str(r), 10), (repr(r), 6)):
+        shown = re.search(r"in \[([\d.]+), ([\d.]+)\]", text).groups()
+        assert float(shown[0]) <= lo and float(shown[1]) >= hi, (text, lo, hi)
+        assert all(len(s.replace("0.", "")) <= digits for s in shown)

@@ -70,7 +70,7 @@ from subdiv.analysis.jsr import JSRBudget, JSRResult, check_budget, joint_spectr
 from subdiv.analysis.symbols import sums_summary
 from subdiv.core._checks import check_bool, check_int
 from subdiv.core.convert import as_mask, label_of
-from subdiv.core.display import Display, Table, float_text
+from subdiv.core.display import Display, Table, float_text, interval_text
 from subdiv.core.mask import Mask
 from subdiv.core.parse import to_text
 from subdiv.core.scheme import Scheme
@@ -349,8 +349,8 @@ class Regularity(Display):
             return f"{self.label}: {self.message}"
         lo, hi = self.alpha_bounds or (self.lower, self.upper)
         prod = "".join(str(d) for d in self.product)
-        return (f"{self.label}: alpha = {float_text(self.alpha)} in [{float_text(lo)}, "
-                f"{float_text(hi)}] "
+        return (f"{self.label}: alpha = {float_text(self.alpha)} in "
+                f"{interval_text(lo, hi)} "
                 f"({self._how()}); {self.message}; difference order {self.order}"
                 f"; spectrum-maximising product T_{prod}")
 
@@ -359,7 +359,7 @@ class Regularity(Display):
             return f"{self.label}: {self.message}"
         lo, hi = self.alpha_bounds or (self.lower, self.upper)
         how = ("exact" if self.alpha_exact else
-               f"in [{float_text(lo, 6)}, {float_text(hi, 6)}] "
+               f"in {interval_text(lo, hi, 6)} "
                f"{'certified' if self.certified else 'estimated'}")
         return f"{self.label}: alpha={float_text(self.alpha, 6)} {how}, {self.message}"
 
@@ -371,7 +371,7 @@ class Regularity(Display):
             return None
         lo, hi = self.alpha_bounds or (self.lower, self.upper)
         return Table([("alpha", float_text(self.alpha)),
-                      ("bounds", f"[{float_text(lo)}, {float_text(hi)}]"),
+                      ("bounds", interval_text(lo, hi)),
                       ("certified", self.certified), ("exact", self.alpha_exact or "no"),
                       ("how", self._how()),
                       ("verdict", self.message), ("difference order", self.order),

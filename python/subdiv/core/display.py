@@ -48,8 +48,8 @@ from typing import Any
 from subdiv.core.errors import InvalidArgumentError
 
 __all__ = ["DISPLAY_ROWS", "MESSAGE_LIMIT", "REPR_LIMIT", "Display", "Table", "cell_text",
-           "count_text", "float_text", "html_table", "latex_math", "listing", "message_line",
-           "one_line", "pre_block", "text_table"]
+           "count_text", "float_text", "html_table", "interval_text", "latex_math", "listing",
+           "message_line", "one_line", "pre_block", "text_table"]
 
 REPR_LIMIT = 200  # characters of a one-line repr, at most
 MESSAGE_LIMIT = 200
@@ -124,6 +124,39 @@ def float_text(value: Any, digits: int = 10) -> str:
     if text.startswith("-") and x == 0:
         return text[1:]
     return text
+
+
+def interval_text(lower: Any, upper: Any, digits: int = 10) -> str:
+    """``"[lo, hi]"`` with ``digits`` significant digits, rounded outward: the printed
+    interval contains ``[lower, upper]``, so printed bounds stay bounds (an end whose
+    float is written exactly by ``digits`` digits, such as ``0.1``, is written so).
+
+    Examples
+    --------
+    >>> interval_text(0.72078228355765, 0.72078228370192)
+    '[0.7207822835, 0.7207822838]'
+    >>> interval_text(2.0, 2.0), interval_text(-0.0, 0.0), interval_text(1 / 3, 1 / 3, 3)
+    ('[2, 2]', '[0, 0]', '[0.333, 0.334]')
+    """
+    return f"[{_rounded(lower, digits, up=False)}, {_rounded(upper, digits, up=True)}]"
+
+
+def _rounded(value: Any, digits: int, up: bool) -> str:
+    """``value`` to ``digits`` significant digits, rounded up or down (exactly, in decimal)."""
+    import decimal
+    import math
+
+    text = float_text(value, digits)  # checks both arguments
+    x = float(value)
+    if not math.isfinite(x) or float(text) == x:
+        return text  # the shortest text of this very float: nothing was rounded
+    exact = decimal.Decimal(x)
+    quantum = decimal.Decimal(1).scaleb(exact.adjusted() - int(digits) + 1)
+    rounding = decimal.ROUND_CEILING if up else decimal.ROUND_FLOOR
+    with decimal.localcontext() as ctx:
+        ctx.prec = 60
+        out = exact.quantize(quantum, rounding=rounding)
+    return float_text(float(out), digits) if out != 0 else "0"
 
 
 def latex_math(expr: Any) -> str:

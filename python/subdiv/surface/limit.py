@@ -46,7 +46,7 @@ import sympy
 
 from subdiv.analysis.limit import LimitError, Stencil, limit_stencil
 from subdiv.analysis.regularity import Regularity, hoelder_regularity
-from subdiv.core.display import DISPLAY_ROWS, Display, Table
+from subdiv.core.display import DISPLAY_ROWS, Display, Table, float_text, interval_text
 from subdiv.core.errors import InvalidArgumentError
 from subdiv.core.mask import Mask
 from subdiv.core.scheme import Scheme
@@ -148,11 +148,13 @@ class SurfaceRegularity(Display):
     u, v : Regularity
         The curve results (:func:`subdiv.hoelder_regularity`) of the two directions.
     alpha, lower, upper : float or None
-        ``min`` of the directions' exponent and bounds (None: a direction does not converge).
+        ``min`` of the directions' exponent and floating-point bounds (None: a direction
+        does not converge).
     exact : bool
-        Both directions' exponents are exact (upper == lower, proved).
+        Both directions' exponents have a closed form the checker verified.
     smoothness : int or None
-        The largest k with the surface C^k for every control net (None: no continuous limit).
+        The largest k with the surface C^k for every control net (None: no continuous
+        limit), decided as for curves: on the certified lower bound where there is one.
     """
 
     u: Regularity
@@ -162,6 +164,20 @@ class SurfaceRegularity(Display):
     upper: float | None
     exact: bool
     smoothness: int | None
+
+    @property
+    def certified(self) -> bool:
+        """True when both directions' bounds were verified by the independent checker."""
+        return self.u.certified and self.v.certified
+
+    @property
+    def alpha_bounds(self) -> tuple[float, float] | None:
+        """Rigorous bounds of the surface's alpha (``min`` of the directions' certified
+        bounds) when :attr:`certified`, else None."""
+        if not self.certified or self.u.alpha_bounds is None or self.v.alpha_bounds is None:
+            return None
+        (lo_u, hi_u), (lo_v, hi_v) = self.u.alpha_bounds, self.v.alpha_bounds
+        return min(lo_u, lo_v), min(hi_u, hi_v)
 
     @property
     def limiting(self) -> str:
@@ -176,46 +192,58 @@ class SurfaceRegularity(Display):
         """JSON-ready form (the curve results summarised)."""
         def side(r: Regularity) -> dict[str, Any]:
             return {"label": r.label, "alpha": r.alpha, "lower": r.lower, "upper": r.upper,
-                    "exact": r.exact, "message": r.message}
+                    "certified": r.certified,
+                    "alpha_bounds": list(r.alpha_bounds) if r.alpha_bounds else None,
+                    "alpha_exact": r.alpha_exact, "exact": r.exact, "message": r.message}
+        bounds = self.alpha_bounds
         return {"alpha": self.alpha, "lower": self.lower, "upper": self.upper,
+                "certified": self.certified, "alpha_bounds": list(bounds) if bounds else None,
                 "exact": self.exact, "smoothness": self.smoothness,
                 "limiting": self.limiting, "u": side(self.u), "v": side(self.v),
                 "basis": "Phi(x, y) = phi_u(x) phi_v(y): alpha = min(alpha_u, alpha_v)"}
 
     def __str__(self) -> str:
         def num(x: float | None) -> str:
-            return "none" if x is None else f"{x:.6g}"
+            return "none" if x is None else float_text(x, 6)
+        lo, hi = self.alpha_bounds or (self.lower, self.upper)
+        how = " (exact)" if self.exact else " (certified bounds)" if self.certified else \
+            " (floating-point estimates, not certified)"
         head = (f"surface: alpha = {num(self.alpha)}"
-                + ("" if self.exact else f" in [{num(self.lower)}, {num(self.upper)}]")
-                + (" (exact)" if self.exact else " (bounds)")
+                + ("" if self.exact or lo is None or hi is None else
+                   f" in {interval_text(lo, hi, 6)}") + how
                 + ("; no continuous limit" if self.smoothness is None else
                    f"; C^{self.smoothness}") + f"; limited by {self.limiting}")
         return "\n".join([head, f"  u: {self.u}", f"  v: {self.v}"])
 
     def _display_summary(self) -> str:
-        alpha = "none" if self.alpha is None else f"{self.alpha:.6g}"
+        alpha = "none" if self.alpha is None else float_text(self.alpha, 6)
         smooth = "no continuous limit" if self.smoothness is None else f"C^{self.smoothness}"
-        return (f"{self.u.label} x {self.v.label}: alpha={alpha}"
-                f"{' exact' if self.exact else ''}, {smooth}")
+        how = " exact" if self.exact else " certified" if self.certified else " estimated"
+        return f"{self.u.label} x {self.v.label}: alpha={alpha}{how}, {smooth}"
 
     def _display_title(self) -> str:
         return str(self).split("\n", 1)[0]
 
     def _display_table(self) -> Table:
-        rows = [(d, r.label, r.alpha, r.lower, r.upper, r.exact, r.message)
+        def ends(r: Regularity | SurfaceRegularity) -> tuple[Any, Any]:
+            return r.alpha_bounds or (r.lower, r.upper)
+
+        rows = [(d, r.label, r.alpha, *ends(r), r.certified, r.exact, r.message)
                 for d, r in (("u", self.u), ("v", self.v))]
-        rows.append(("surface", "min of u, v", self.alpha, self.lower, self.upper, self.exact,
-                     "none" if self.smoothness is None else f"C^{self.smoothness}"))
-        return Table(rows, ("direction", "scheme", "alpha", "lower", "upper", "exact",
-                            "verdict"), f"limited by {self.limiting}")
+        rows.append(("surface", "min of u, v", self.alpha, *ends(self), self.certified,
+                     self.exact, "none" if self.smoothness is None else f"C^{self.smoothness}"))
+        return Table(rows, ("direction", "scheme", "alpha", "lower", "upper", "certified",
+                            "exact", "verdict"),
+                     f"limited by {self.limiting}; bounds certified where marked, else "
+                     "floating-point estimates")
 
 
 def _smoothness(reg: Regularity) -> int | None:
-    """Largest k with C^k guaranteed: k < lower (C^k for every k < alpha, not at alpha)."""
-    if reg.lower is None or not reg.convergent or reg.lower <= 0:
+    """Largest k with C^k guaranteed: ``lower > k`` strictly, on the certified lower bound
+    where there is one (:attr:`Regularity.smoothness`)."""
+    if not reg.convergent:
         return None
-    k = int(np.ceil(reg.lower) - 1)
-    return max(k, 0)
+    return reg.smoothness
 
 
 def surface_regularity(scheme: SchemeLike | Sequence[SchemeLike]) -> SurfaceRegularity:
@@ -231,6 +259,8 @@ def surface_regularity(scheme: SchemeLike | Sequence[SchemeLike]) -> SurfaceRegu
     >>> r = surface_regularity((scheme("wang-li-2018", t="1/2"), "chaikin"))
     >>> r.alpha, r.exact, r.smoothness, r.limiting
     (2.0, True, 1, 'v')
+    >>> r.certified, r.alpha_bounds
+    (True, (2.0, 2.0))
     """
     scheme_u, scheme_v = pair(scheme, "scheme", (str, Scheme, Mask))
     as_mask_pair((scheme_u, scheme_v))  # the checks of refine: bound, known names
