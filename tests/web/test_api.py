@@ -26,7 +26,7 @@ from subdiv.analysis.regularity import exact_grid, regularity_sweep
 from subdiv.analysis.shape import check as shape_check
 from subdiv.cli import main as cli
 from subdiv.web import service
-from subdiv.web.app import create_app
+from subdiv.web.app import STATIC, create_app
 
 SQUARE = [[0, 0], [1, 0], [1, 1], [0, 1]]
 JSON = {"content-type": "application/json"}
@@ -232,7 +232,9 @@ def test_import_reads_csv_and_json(client):
 def test_the_page_and_its_modules_are_served(client):
     page = client.get("/")
     assert page.status_code == 200 and 'src="js/main.js"' in page.text
-    for path in ("js/main.js", "js/refine.js", "js/plot.js", "style.css"):
+    modules = sorted(p.name for p in (STATIC / "js").glob("*.js"))
+    assert {"main.js", "state.js", "view.js", "network.js", "readouts.js"} <= set(modules)
+    for path in [*(f"js/{m}" for m in modules), "style.css"]:
         reply = client.get("/" + path)
         assert reply.status_code == 200, path
         assert "http://" not in reply.text.replace("http://www.w3.org", ""), path  # offline

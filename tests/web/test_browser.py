@@ -127,7 +127,9 @@ def test_dragging_a_point_redraws_the_curve(page):
     ax, ay = page.evaluate("window.designer.toScreen(window.designer.state.points[2])")
     assert (ax, ay) == (pytest.approx(x + 60, abs=1), pytest.approx(y - 40, abs=1))
     np.testing.assert_allclose(page_curve(page), python_curve(st), rtol=0, atol=1e-12)
-    assert "points=" in page.url and f"{round(after[0], 4)}" in page.url
+    # the link keeps the exact coordinates (the shortest text of each double)
+    shared = page.url.split("points=")[1].split("&")[0].replace("%2C", ",").replace("%3B", ";")
+    assert [float(x) for x in shared.split(";")[2].split(",")] == after
 
 
 def test_moving_the_slider_changes_curve_and_readout(page):

@@ -1,0 +1,292 @@
+// The readout table, the curvature comb's permission and the alpha(t) plot / (u, v) map.
+// A cell shows an answer only for the design the page shows now: each cell records the
+// key of the request it answers; until the answer for the current key arrives it reads
+// "computing..." (and a refused request is asked again).
+import { drawAlphaPlot, drawMap } from "./plot.js";
+import { Refused, postRetrying, stream } from "./network.js";
+import { $, analysisKey, app, curveBody, niceValue, numberOf, regKey, schemeBody, showError,
+  state } from "./state.js";
+
+const SWEEP_POINTS = 41;
+const MAP_GRID = [41, 25];
+const CERT_CELLS = ["r-sums", "r-cert", "r-shape"];
+const REG_CELLS = ["r-alpha", "r-repro", "r-kind"];
+const hooks = { pick: () => {}, combChanged: () => {} };
+let sweep = { key: null, header: null, points: [], map: null, abort: null };
+
+export function setupReadouts(on) {
+  Object.assign(hooks, on);
+}
+
+function cell(id, html, key, data = {}) {
+  const el = $(id);
+  el.innerHTML = html;
+  el.classList.remove("pending");
+  el.dataset.key = key;
+  for (const [k, v] of Object.entries(data)) el.dataset[k] = v;
+}
+
+function waiting(ids) {
+  for (const id of ids) {
+    const el = $(id);
+    if (el.classList.contains("pending")) continue;
+    el.innerHTML = "computing…";
+    el.classList.add("pending");
+    delete el.dataset.key;
+    for (const k of Object.keys(el.dataset)) delete el.dataset[k];
+  }
+}
+
+function failed(ids, key, message) {
+  for (const id of ids) cell(id, `<span class="bad">not computed</span> <span class="small">${escapeHTML(message)}</span>`, key);
+}
+
+function escapeHTML(text) {
+  return String(text).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]);
+}
+
+/** Whether every cell shows the answer for the current design. */
+export function readoutCurrent() {
+  const a = analysisKey();
+  const r = regKey();
+  return CERT_CELLS.every((id) => $(id).dataset.key === a)
+    && REG_CELLS.every((id) => $(id).dataset.key === r);
+}
+
+// --- running the analysis ---------------------------------------------------------------
+
+let timer = null;
+let regShown = null;  // the key of the regularity request in flight or shown
+export function scheduleAnalysis() {
+  clearTimeout(timer);
+  waiting(CERT_CELLS);
+  if (regShown !== regKey()) waiting(REG_CELLS);
+  timer = setTimeout(runAnalysis, 60);
+}
+
+async function runAnalysis() {
+  const aKey = analysisKey();
+  const rKey = regKey();
+  const work = [runCertificate(aKey)];
+  if (regShown !== rKey) {
+    regShown = rKey;
+    work.push(runRegularity(rKey));
+  }
+  await Promise.all(work);
+}
+
+async function runCertificate(key) {
+  const body = { ...curveBody(), regularity: false };
+  try {
+    const answer = await postRetrying("/api/analyze", body, () => analysisKey() === key);
+    if (!answer || analysisKey() !== key) return;
+    app.analysis = answer.data;
+    showCertificate(key);
+  } catch (err) {
+    if (analysisKey() === key) failed(CERT_CELLS, key, err.message);
+  }
+}
+
+async function runRegularity(key) {
+  try {
+    const answer = await postRetrying("/api/regularity", schemeBody(), () => regKey() === key);
+    if (!answer || regKey() !== key) return;
+    app.reg = answer.data;
+    showRegularity(key);
+  } catch (err) {
+    if (regKey() !== key) return;
+    app.reg = null;
+    failed(REG_CELLS, key, err.message);
+  }
+}
+
+// --- the cells --------------------------------------------------------------------------
+
+function supText(text) {
+  return escapeHTML(text).replace(/C\^(\w+)/g, "C<sup>$1</sup>");
+}
+
+export function fmt(x, digits = 6) {
+  if (x === null || x === undefined) return "?";
+  if (x === "inf") return "∞";
+  if (x === "-inf") return "−∞";
+  return String(Number(Number(x).toPrecision(digits)));
+}
+
+function showCertificate(key) {
+  const sym = app.analysis.symbol;
+  const sums = sym.submask_sums.join(", ");
+  cell("r-sums", sym.sum_rules_hold
+    ? `<span class="good">hold</span> <span class="small">sub-mask sums ${sums}; (1+z) factor ×${sym.multiplicity}</span>`
+    : `<span class="bad">fail</span> <span class="small">sub-mask sums ${sums}: no convergent limit</span>`,
+  key, { holds: String(sym.sum_rules_hold) });
+  const cert = app.analysis.certificate;
+  if (cert.smoothness === null || cert.smoothness === undefined) {
+    cell("r-cert", `<span class="bad">nothing certified</span> <span class="small">${escapeHTML(cert.reason)}</span>`,
+      key, { smoothness: "none" });
+  } else {
+    const w = cert.witness;
+    const norm = w.norm ?? fmt(w.norm_float);
+    cell("r-cert", `<span class="good">C<sup>${cert.smoothness}</sup></span> <span class="small">norm criterion:
+      ‖((1/m)S<sub>${w.n + 1}</sub>)<sup>${w.L}</sup>‖ = <span class="num">${escapeHTML(norm)}</span> &lt; 1 (sufficient)</span>`,
+    key, { smoothness: String(cert.smoothness) });
+  }
+  showShape(app.analysis.shape, key);
+}
+
+function showShape(shape, key) {
+  if (!shape.applicable) {
+    cell("r-shape", `<span class="small">${escapeHTML(shape.reason)}</span>`, key, { applicable: "false" });
+    return;
+  }
+  const parts = [];
+  for (const prop of ["monotone", "convex"]) {
+    const v = shape.check[prop];
+    const ver = shape.verification.find((c) => c.property === prop);
+    let status;
+    if (!v.applicable) status = `<span class="small">not ${prop}</span>`;
+    else if (v.certified) status = `<span class="good">${prop}: certified</span>`;
+    else status = `<span class="bad">${prop}: not certified</span>`;
+    const seen = ver && ver.preserved !== undefined
+      ? ` <span class="small">(refinement: ${ver.preserved ? "preserved" : "violated"})</span>` : "";
+    parts.push(status + seen);
+  }
+  cell("r-shape", parts.join("<br>"), key, { applicable: "true" });
+}
+
+function alphaLabel(reg) {
+  if (reg.alpha_exact) return `exact: ${escapeHTML(reg.alpha_exact)}`;
+  if (reg.certified) return "certified bounds";
+  return "floating-point estimate";
+}
+
+function showRegularity(key) {
+  const reg = app.reg;
+  if (reg.alpha === null) {
+    cell("r-alpha", `<span class="bad">${supText(reg.verdict)}</span>`, key, { alpha: "none" });
+  } else {
+    cell("r-alpha", `<b>${fmt(reg.alpha)}</b> <span class="small">in [${fmt(reg.alpha_lower)},
+      ${fmt(reg.alpha_upper)}] (${alphaLabel(reg)})</span><br><span class="${reg.convergent ? "good" : "bad"}">${supText(reg.verdict)}</span>`,
+    key, { alpha: String(reg.alpha), lower: String(reg.alpha_lower), upper: String(reg.alpha_upper),
+      certified: String(Boolean(reg.certified)) });
+  }
+  const rep = reg.reproduction;
+  cell("r-repro", `degree ${rep.reproduction_degree} <span class="small">(generates degree
+    ${rep.generation_degree}, approximation order ${rep.approximation_order})</span>`,
+  key, { degree: String(rep.reproduction_degree) });
+  const kind = rep.interpolatory === true ? "interpolatory"
+    : rep.interpolatory === false ? "approximating" : "interpolatory for some values";
+  cell("r-kind", `${kind}${rep.symmetric ? ", symmetric" : ""}`, key,
+    { interpolatory: String(rep.interpolatory) });
+  enforceComb();
+  markPlot();
+}
+
+// --- curvature comb ---------------------------------------------------------------------
+
+export function enforceComb() {
+  const box = $("comb-message");
+  if (!state.comb) { box.hidden = true; return; }
+  const reg = app.reg && $("r-alpha").dataset.key === regKey() ? app.reg : null;
+  if (!reg) {
+    box.textContent = "waiting for the smoothness analysis…";
+    box.hidden = false;
+    return;
+  }
+  if (!reg.comb.allowed) {
+    state.comb = false;
+    $("comb").checked = false;
+    box.textContent = reg.comb.message;
+    box.hidden = false;
+    hooks.combChanged();
+  } else {
+    box.hidden = true;
+  }
+}
+
+// --- the alpha(t) plot and the (u, v) map -----------------------------------------------
+
+function plotKey() {
+  const free = app.stencil.free.map((f) => f.name);
+  const others = Object.entries(state.params).filter(([k]) => free.length !== 1 || k !== free[0]);
+  return JSON.stringify([state.mask, state.maskParams, state.arity, state.scheme, free,
+    free.length === 1 ? others : []]);
+}
+
+export async function loadPlot() {
+  const free = app.stencil.free.map((f) => f.name);
+  const key = plotKey();
+  if (key === sweep.key) { markPlot(); return; }
+  if (sweep.abort) sweep.abort.abort();
+  sweep = { key, header: null, points: [], map: null, abort: new AbortController() };
+  const plot = $("plot");
+  plot.replaceChildren();
+  $("plot-box").hidden = free.length === 0;
+  $("plot-note").textContent = "";
+  if (free.length === 0) return;
+  const mine = sweep;
+  const current = () => mine === sweep;
+  if (free.length === 1) {
+    $("plot-title").innerHTML = `α over ${free[0]} <span class="small">(C<sup>k</sup> where α &gt; k)</span>`;
+    $("plot-note").textContent = "computing… click the plot to choose a value";
+    await streamSweep(mine, free[0], current);
+  } else {
+    $("plot-title").innerHTML = `certified C<sup>k</sup> over (${free[0]}, ${free[1]})`;
+    $("plot-note").textContent = "computing the map…";
+    try {
+      const answer = await postRetrying("/api/sweep",
+        schemeBody({ over: free, grid: MAP_GRID, lmax: 3 }), current, { signal: mine.abort.signal });
+      if (!answer || !current()) return;
+      mine.map = answer.data;
+    } catch (err) {
+      if (err.name !== "AbortError" && current()) $("plot-note").textContent = err.message;
+      return;
+    }
+    $("plot-note").textContent = "norm criterion, L ≤ 3 (sufficient condition) · click the map to choose (u, v)";
+    markPlot();
+  }
+}
+
+async function streamSweep(mine, name, current) {
+  const body = schemeBody({ over: name, count: SWEEP_POINTS });
+  delete body.params[name];
+  for (let attempt = 0; attempt < 20 && current(); attempt++) {
+    try {
+      await stream("/api/sweep", body, (line) => {
+        if (!current()) return false;
+        if (line.error) throw new Error(line.error);
+        if (line.parameter) mine.header = line;
+        else if (line.done) {
+          $("plot-note").textContent = `${mine.points.length} values of ${name}; exact where the polytope certificate closes, a band where only bounds are known · click the plot to choose a value`;
+        } else mine.points.push(line);
+        markPlot();
+        return true;
+      }, mine.abort.signal);
+      return;
+    } catch (err) {
+      if (err.name === "AbortError" || !current()) return;
+      if (!(err instanceof Refused)) { $("plot-note").textContent = err.message; return; }
+      await new Promise((done) => { setTimeout(done, 1000); });
+      mine.header = null;
+      mine.points = [];
+    }
+  }
+}
+
+export function markPlot() {
+  if (!app.stencil) return;
+  const free = app.stencil.free;
+  const plot = $("plot");
+  const reg = app.reg && $("r-alpha").dataset.key === regKey() ? app.reg : null;
+  if (free.length === 1 && sweep.header) {
+    drawAlphaPlot(plot, sweep.header.window, sweep.points, numberOf(state.params[free[0].name]),
+      reg && typeof reg.alpha === "number" ? reg.alpha : null,
+      (x) => hooks.pick({ [free[0].name]: niceValue(x, ...free[0].window) }), free[0].name);
+  } else if (free.length === 2 && sweep.map) {
+    drawMap(plot, sweep.map, free.map((f) => numberOf(state.params[f.name])),
+      (u, v) => hooks.pick({ [free[0].name]: niceValue(u, ...free[0].window),
+        [free[1].name]: niceValue(v, ...free[1].window) }));
+  }
+}
+
+export { showError };
