@@ -198,10 +198,11 @@ def register(main: click.Group) -> None:
                 out.update(summary)
                 click.echo(json.dumps(out, indent=2))
                 return
-            click.echo(str(reg))
             from subdiv.analysis.reproduction import reproduction_report
 
-            click.echo(str(reproduction_report(scheme)))
+            reproduction = reproduction_report(scheme)  # before printing: an error prints
+            click.echo(str(reg))                        # nothing but its one line
+            click.echo(str(reproduction))
             return
         if certificate_path is not None:
             raise ParameterError("--certificate needs a bound scheme (one certificate per "
