@@ -44,7 +44,7 @@ from subdiv.analysis.errors import AnalysisError
 from subdiv.core._checks import check_int
 from subdiv.core.budget import check_symbolic_size, symbolic
 from subdiv.core.convert import SchemeLike, as_mask
-from subdiv.core.display import Display, Table
+from subdiv.core.display import Display, Table, one_line
 from subdiv.core.mask import Mask, Z
 from subdiv.core.parse import to_text
 from subdiv.core.scheme import Scheme
@@ -192,8 +192,12 @@ class ReproductionReport(Display):
     def __str__(self) -> str:
         kind = {True: "interpolatory", False: "approximating",
                 None: "interpolatory for some parameter values"}[self.interpolatory]
-        lines = [f"{self.label}: generates degree {self.generation_degree}, reproduces "
-                 f"degree {self.reproduction_degree} (tau = {to_text(self.tau)}), "
+        if self.generation_degree < 0:  # the sum rules fail: tau and degrees say nothing
+            degrees = "generates no polynomials (the sum rules fail)"
+        else:
+            degrees = (f"generates degree {self.generation_degree}, reproduces degree "
+                       f"{self.reproduction_degree} (tau = {one_line(to_text(self.tau), 80)})")
+        lines = [f"{self.label}: {degrees}, "
                  f"approximation order {self.approximation_order}; {kind}; "
                  f"{'symmetric' if self.symmetric else 'not symmetric'}; basic limit "
                  f"function on [{to_text(self.support[0])}, {to_text(self.support[1])}]"]
