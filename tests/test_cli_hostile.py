@@ -101,6 +101,7 @@ def base(path: tuple[str, ...], files: dict[str, str], out: str | None = None
         ("serve",): None,  # would start a server; its numbers are checked below
         ("data",): ["star"],
         ("verify",): [files["certificate"]],
+        ("design",): ["--length", "5", "--symmetric"],
     }
     return table.get(path)
 
@@ -119,7 +120,7 @@ def test_every_command_has_a_base_invocation(files: dict[str, str]) -> None:
     missing = [" ".join(p) for p in COMMANDS if p not in
                {("schemes",), ("show",), ("refine",), ("analyze",), ("ranges",), ("plot",),
                 ("figures",), ("shape",), ("regularity",), ("limit",), ("surface",), ("fit",),
-                ("serve",), ("data",), ("verify",)}]
+                ("serve",), ("data",), ("verify",), ("design",)}]
     assert not missing, f"add a base invocation for {missing} in tests/test_cli_hostile.py"
     assert len(NUMERIC) > 20  # the enumeration sees the options
 

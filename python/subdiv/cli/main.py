@@ -391,6 +391,7 @@ def ranges_command(name: str | None, mask_text: str | None, params: tuple[str, .
 # Commands defined in their own modules; they reuse the helpers above, so they are
 # registered after them.
 from subdiv.cli.data import register as _register_data  # noqa: E402
+from subdiv.cli.design import register as _register_design  # noqa: E402
 from subdiv.cli.fit import register as _register_fit  # noqa: E402
 from subdiv.cli.plot import register as _register_plot  # noqa: E402
 from subdiv.cli.regularity import register as _register_regularity  # noqa: E402
@@ -407,6 +408,7 @@ _register_fit(main)
 _register_serve(main)
 _register_data(main)
 _register_verify(main)
+_register_design(main)
 
 if __name__ == "__main__":  # pragma: no cover
     main()

@@ -42,7 +42,13 @@ __all__ = ["AffineFamily", "rational"]
 
 
 def rational(value: sympy.Expr, what: str) -> Fraction:
-    """A sympy rational as a Fraction, else :class:`DesignError` naming ``what``."""
+    """A sympy rational as a Fraction, else :class:`DesignError` naming ``what``.
+
+    Examples
+    --------
+    >>> rational(sympy.Rational(3, 16), "a_0")
+    Fraction(3, 16)
+    """
     if not value.is_Rational:
         raise DesignError(f"{what} must be rational for exact design work, got {value}")
     return Fraction(int(value.p), int(value.q))

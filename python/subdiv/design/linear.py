@@ -151,6 +151,11 @@ def remainder_rows(arity: int, start: int, length: int, n: int) -> Matrix:
 
     The exponent shift ``start`` does not change divisibility, so the rows are those of
     ``z^0 .. z^(length-1)``.
+
+    Examples
+    --------
+    >>> [[str(x) for x in row] for row in remainder_rows(2, -1, 3, 1)]
+    [['1', '-1', '1']]
     """
     divisor = sigma_power(arity, n)
     cols = [_polyrem([Fraction(0)] * i + [Fraction(1)], divisor) for i in range(length)]

@@ -76,6 +76,9 @@ RECOGNISE_DISTANCE = 1e-6
 TIE = 1e-9
 """alpha differences below this count as ties (then the simpler point wins)."""
 EXACT_BUDGET = JSRBudget(max_time=2.0)
+MAX_CERTIFY_TRIES = 5
+OFF_PEAK = 1e-5
+"""After a failed certificate, the next point tried is at least this much lower in alpha."""
 
 
 @dataclass(frozen=True)
@@ -227,7 +230,8 @@ class _Candidate:
     alpha: float
     rank: tuple[int, int, int]
     """Tie-breaks, smallest first: (kind, -sum rules, denominator); kind 0 a stratum point,
-    1 a recognised simple rational, 2 the optimum rounded to 8 digits, 3 another rational."""
+    1 a recognised simple rational, 2 the optimum rounded to 8 digits, 3 another rational,
+    4 a grid point off the peak."""
 
     @property
     def recognised(self) -> bool:
@@ -411,6 +415,9 @@ def optimise(scheme: Scheme | str, objective: str = "alpha", *,
         point, value = refined[0]
         best_estimate = max(best_estimate, value)
         exact = _exact_candidates(fam, stratum, n, point, found.step, user_box, deadline)
+        for other in [p for p, _ in refined[1:]] + list(found.points[:2]):
+            exact += _exact_candidates(fam, stratum, n, other, found.step * 0, user_box,
+                                       deadline, kind=4)
         candidates += exact
         top = max(exact, key=lambda c: c.alpha) if exact else None
         reports.append(StratumReport(n, dim, value,
@@ -435,7 +442,7 @@ def _inside(values: Sequence[Fraction], box: list[tuple[float, float]] | None) -
 
 def _exact_candidates(fam: AffineFamily, stratum: AffineFamily, n: int, point: np.ndarray,
                       step: np.ndarray, user_box: list[tuple[float, float]] | None,
-                      deadline: float) -> list[_Candidate]:
+                      deadline: float, kind: int | None = None) -> list[_Candidate]:
     per_axis = [_snaps(float(x), float(max(s, 1e-12))) for x, s in zip(point, step,
                                                                        strict=True)]
     rounded = tuple(_rounded(float(x)) for x in point)
@@ -453,8 +460,9 @@ def _exact_candidates(fam: AffineFamily, stratum: AffineFamily, n: int, point: n
         size = max((v.denominator for v in values), default=1)
         close = all(abs(float(v) - float(x)) <= RECOGNISE_DISTANCE * max(1.0, abs(float(x)))
                     for v, x in zip(values, point, strict=True))
-        kind = 2 if values is rounded else 1 if close and size <= RECOGNISE_DENOMINATOR else 3
-        out.append(_Candidate(parent, float(reg.alpha), (kind, -n, size)))
+        sort = kind if kind is not None else 2 if values is rounded else \
+            1 if close and size <= RECOGNISE_DENOMINATOR else 3
+        out.append(_Candidate(parent, float(reg.alpha), (sort, -n, size)))
     return out
 
 
@@ -467,14 +475,25 @@ def _certify(scheme: Scheme, candidates: list[_Candidate], reports: list[Stratum
     rest = sorted((c for c in candidates if c not in near), key=lambda c: -c.alpha)
     reg = None
     chosen = (near or rest)[0]
-    for cand in [*near, *rest][:4]:
-        reg = hoelder_regularity(_bind(scheme, cand.values), certify=certify)
-        chosen = cand
-        if reg.certified or not certify:
+    failed_at = math.inf
+    tries = 0
+    for cand in [*near, *rest]:
+        if tries >= MAX_CERTIFY_TRIES or (tries and cand.alpha > failed_at - OFF_PEAK):
+            continue  # at a peak several products tie and the polytope grows: step off it
+        tries += 1
+        found = hoelder_regularity(_bind(scheme, cand.values), certify=certify)
+        if reg is None or found.certified:
+            reg, chosen = found, cand
+        if found.certified or not certify:
             break
-        notes.append(f"the certificate failed at {[str(v) for v in cand.values]}: "
-                     f"{reg.certificate_note}")
+        failed_at = min(failed_at, cand.alpha)
+        notes.append(f"no certificate at {[str(v) for v in cand.values]}: "
+                     f"{found.certificate_note}")
     assert reg is not None
+    if chosen is not (near or rest)[0] and reg.certified:
+        notes.append("the certified point is a member off the numerical peak (alpha lower "
+                     f"by about {top - chosen.alpha:.2g}); the peak's own polytope was not "
+                     "found within the budget")
     if chosen.alpha < best_estimate - 1e-7:
         notes.append("the reported point is below the best float estimate by "
                      f"{best_estimate - chosen.alpha:.2g}")

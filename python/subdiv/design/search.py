@@ -35,7 +35,13 @@ WORD_LENGTH = {2: 6, 3: 4, 4: 3}
 
 def alpha_estimate(b: np.ndarray, arity: int) -> float:
     """``-log_m max_{|w| <= L} rho(T_w)^(1/|w|)`` for the difference mask b (floats,
-    from exponent 0); ``-inf`` for a non-finite mask."""
+    from exponent 0); ``-inf`` for a non-finite mask.
+
+    Examples
+    --------
+    >>> alpha_estimate(np.array([0.25, 0.25]), 2)  # Chaikin: b = (1 + z)/4
+    2.0
+    """
     if not np.all(np.isfinite(b)):
         return -math.inf
     nz = np.flatnonzero(b)
@@ -72,7 +78,14 @@ def grid_search(evaluate: Callable[[np.ndarray], float], lo: np.ndarray, hi: np.
                 progress: Callable[[int, int], None] | None = None,
                 done_before: int = 0, total: int = 0) -> GridBest:
     """Evaluate on the tensor grid ``counts`` over ``[lo, hi]``; keep the best ``keep``
-    points that are not grid neighbours of a better kept one."""
+    points that are not grid neighbours of a better kept one.
+
+    Examples
+    --------
+    >>> best = grid_search(lambda x: -abs(x[0] - 0.3), np.array([0.0]), np.array([1.0]), (11,))
+    >>> best.points[0].tolist(), best.on_edge
+    ([0.30000000000000004], False)
+    """
     axes = [np.linspace(a, b, n) for a, b, n in zip(lo, hi, counts, strict=True)]
     step = np.array([(b - a) / max(n - 1, 1) for a, b, n in zip(lo, hi, counts, strict=True)])
     shape = tuple(counts)
@@ -107,7 +120,15 @@ def grid_search(evaluate: Callable[[np.ndarray], float], lo: np.ndarray, hi: np.
 
 def refine_point(evaluate: Callable[[np.ndarray], float], start: np.ndarray,
                  lo: np.ndarray, hi: np.ndarray, step: np.ndarray) -> tuple[np.ndarray, float]:
-    """A local maximum of ``evaluate`` near ``start`` within one grid step (scipy)."""
+    """A local maximum of ``evaluate`` near ``start`` within one grid step (scipy).
+
+    Examples
+    --------
+    >>> x, value = refine_point(lambda x: -abs(x[0] - 0.31), np.array([0.3]),
+    ...                         np.array([0.0]), np.array([1.0]), np.array([0.1]))
+    >>> round(float(x[0]), 6)
+    0.31
+    """
     from scipy.optimize import minimize, minimize_scalar
 
     a = np.maximum(lo, start - step)
