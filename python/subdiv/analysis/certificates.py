@@ -50,8 +50,8 @@ from subdiv.core._checks import check_int, check_text
 from subdiv.core.convert import SchemeLike, as_mask
 from subdiv.core.mask import Mask
 
-__all__ = ["CertificateAttempt", "hoelder_certificate", "jsr_certificate", "norm_certificate",
-           "sum_rules_certificate"]
+__all__ = ["CertificateAttempt", "bundle", "hoelder_certificate", "jsr_certificate",
+           "norm_certificate", "reproduction_certificate", "sum_rules_certificate"]
 
 DELTAS = (1e-10, 1e-8, 1e-6)
 """Relative margins ``mu / lambda - 1`` tried in rounded mode, smallest first."""
@@ -638,3 +638,70 @@ def sum_rules_certificate(mask: SchemeLike, label: str = "custom") -> Certificat
     verdict = verify(cert)
     return CertificateAttempt(cert if verdict.ok else None, verdict,
                               "" if verdict.ok else verdict.summary)
+
+
+def _falling(x: Fraction, j: int) -> Fraction:
+    out = Fraction(1)
+    for i in range(j):
+        out *= x - i
+    return out
+
+
+def reproduction_certificate(mask: SchemeLike, label: str = "custom") -> CertificateAttempt:
+    """A checked certificate of the generation and reproduction degrees and the shift tau
+    (Conti and Hormann's identities ``a^(j)(1) = m tau (tau - 1) ... (tau - j + 1)``).
+
+    Examples
+    --------
+    >>> from subdiv.core.catalog import scheme
+    >>> c = reproduction_certificate(scheme("four-point", w="1/16").mask).certificate
+    >>> c["generation_degree"], c["reproduction_degree"], c["shift"]
+    (3, 3, '0')
+    """
+    mask = _mask(mask)
+    label = check_text(label, "label", error=AnalysisError)
+    coeffs = _fractions(mask)
+    if coeffs is None:
+        return CertificateAttempt(None, None, "the mask is not exact rational")
+    m = mask.arity
+    count, _ = _sum_factor(coeffs, m)
+    if count == 0:
+        return CertificateAttempt(None, None, "no sum rule")
+    g = count - 1
+    exps = [mask.start + i for i in range(len(coeffs))]
+
+    def derivative(j: int) -> Fraction:
+        return sum((c * _falling(Fraction(e), j) for c, e in zip(coeffs, exps, strict=True)
+                    if c), Fraction(0))
+
+    tau = derivative(1) / m
+    d = 0
+    while d < g and derivative(d + 1) == m * _falling(tau, d + 1):
+        d += 1
+    top = d if d == g else d + 1
+    cert = _head("reproduction", label, mask, coeffs)
+    cert.update({"generation_degree": g, "shift": _text(tau), "reproduction_degree": d,
+                 "derivatives": [_text(derivative(j)) for j in range(top + 1)]})
+    verdict = verify(cert)
+    return CertificateAttempt(cert if verdict.ok else None, verdict,
+                              "" if verdict.ok else verdict.summary)
+
+
+def bundle(attempts: Sequence[tuple[str, CertificateAttempt]], label: str = "custom"
+           ) -> dict[str, Any]:
+    """One certificate file for several claims (a sweep, a ranges report): the verified
+    certificates, and under ``missing`` each label without one and why.
+
+    Examples
+    --------
+    >>> from subdiv.core.catalog import scheme
+    >>> b = bundle([("chaikin", sum_rules_certificate(scheme("chaikin").mask)),
+    ...             ("none", sum_rules_certificate("[1, 1, 1]"))])
+    >>> verify(b).ok, b["missing"][0]["label"]
+    (True, 'none')
+    """
+    label = check_text(label, "label", error=AnalysisError)
+    return {"format": FORMAT, "version": VERSION, "claim": "bundle", "scheme": label,
+            "certificates": [a.certificate for _, a in attempts if a.ok],
+            "missing": [{"label": name, "reason": a.reason or "not verified"}
+                        for name, a in attempts if not a.ok]}

@@ -471,8 +471,42 @@ def _sum_rules(cert: dict[str, Any]) -> str:
             f"polynomial generation degree {count - 1}")
 
 
-CLAIMS = {"hoelder-exponent": _hoelder, "joint-spectral-radius": _matrix_set,
-          "norm-criterion": _norm_criterion, "sum-rules": _sum_rules}
+def _bundle(cert: dict[str, Any]) -> str:
+    """Several certificates in one file (a sweep, a ranges report): each is checked; the
+    values listed under ``missing`` (with the reason none was made) are not claims."""
+    items = _field(cert, "certificates", list)
+    if len(items) > LIMITS["vertices"]:
+        raise CertificateError(f"a bundle holds at most {LIMITS['vertices']} certificates")
+    for i, item in enumerate(items):
+        item = _load(item)
+        if item.get("claim") in ("bundle", None) or item["claim"] not in CLAIMS:
+            raise CertificateError(f"certificate {i} of the bundle has an unknown claim "
+                                   f"{item.get('claim')!r}")
+        try:
+            CLAIMS[item["claim"]](item)
+        except RefutedError as no:
+            label = item.get("scheme") if isinstance(item.get("scheme"), str) else ""
+            raise RefutedError(f"certificate {i} ({label[:80]}) at {no.step}",
+                               no.reason) from None
+    missing = cert.get("missing", [])
+    if not isinstance(missing, list):
+        raise CertificateError("'missing' must be a list")
+    more = f"; {len(missing)} value(s) without a certificate, not claimed" if missing else ""
+    return f"{len(items)} certificate(s) verified{more}"
+
+
+def _claims() -> dict[str, Any]:
+    from subdiv.checker.ranges import norm_range, norm_region
+    from subdiv.checker.reproduction import reproduction
+
+    return {"hoelder-exponent": _hoelder, "joint-spectral-radius": _matrix_set,
+            "norm-criterion": _norm_criterion, "sum-rules": _sum_rules,
+            "norm-range": norm_range, "norm-region": norm_region,
+            "reproduction": reproduction, "bundle": _bundle}
+
+
+CLAIMS: dict[str, Any] = {}
+"""The claims the checker knows, by name (filled on the first :func:`verify`)."""
 
 
 def verify(cert: dict[str, Any] | str | os.PathLike[str]) -> Verdict:
@@ -500,6 +534,8 @@ def verify(cert: dict[str, Any] | str | os.PathLike[str]) -> Verdict:
     import flint
 
     cert = _load(cert)
+    if not CLAIMS:
+        CLAIMS.update(_claims())
     claim = cert.get("claim")
     if claim not in CLAIMS:
         raise CertificateError(f"unknown claim {claim!r}; known: {', '.join(CLAIMS)}")
