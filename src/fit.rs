@@ -453,10 +453,11 @@ fn check_params(t: &[f64], q: &[f64], d: usize) -> Result<()> {
 /// The most columns [`normal_equations`] accepts (the band is `cols * width` values).
 pub const MAX_COLUMNS: i64 = 1 << 28;
 
-/// `A^T A` (upper band) and `A^T q` over the extended column range (module notes).
-pub fn normal_equations(t: &[f64], q: &[f64], d: usize, basis: &Basis<'_>) -> Result<Normal> {
-    basis.check()?;
-    check_params(t, q, d)?;
+/// Points per block of the parallel passes over the data.
+const BLOCK: usize = 32768;
+
+/// [`normal_equations`] of one block of points, over the block's own column range.
+fn block_normal(t: &[f64], q: &[f64], d: usize, basis: &Basis<'_>) -> Normal {
     let w = basis.width;
     let (bmin, bmax) = t
         .iter()
@@ -465,21 +466,14 @@ pub fn normal_equations(t: &[f64], q: &[f64], d: usize, basis: &Basis<'_>) -> Re
             (a.min(base), b.max(base))
         });
     let cmin = bmin as i64 - (w as i64 - 1);
-    let span = bmax as i64 - cmin + 1;
-    if !(1..=MAX_COLUMNS).contains(&span) {
-        return Err(KernelError::new(format!(
-            "parameters span {span} columns; at most {MAX_COLUMNS} are accepted"
-        )));
-    }
-    let cols = span as usize;
+    let cols = (bmax as i64 - cmin + 1) as usize;
     let mut band = vec![0.0f64; cols * w];
     let mut rhs = vec![0.0f64; cols * d];
     let mut v = vec![0.0f64; w];
     let (mut umin, mut umax) = (i64::MAX, i64::MIN);
-    for (i, &ti) in t.iter().enumerate() {
-        let base = basis.eval(ti, &mut v);
-        let qi = &q[i * d..(i + 1) * d];
-        // column of r is base - r; index into the extended range
+    for (ti, qi) in t.iter().zip(q.chunks_exact(d)) {
+        let base = basis.eval(*ti, &mut v);
+        // column of r is base - r; index into the block's range
         let top = (base - cmin) as usize;
         for r in 0..w {
             let vr = v[r];
@@ -499,6 +493,58 @@ pub fn normal_equations(t: &[f64], q: &[f64], d: usize, basis: &Basis<'_>) -> Re
             for r2 in 0..=r {
                 row[r - r2] += vr * v[r2];
             }
+        }
+    }
+    let used = (umin <= umax).then_some((umin, umax));
+    Normal {
+        cmin,
+        cols,
+        band,
+        rhs,
+        used,
+    }
+}
+
+/// `A^T A` (upper band) and `A^T q` over the extended column range (module notes).
+pub fn normal_equations(t: &[f64], q: &[f64], d: usize, basis: &Basis<'_>) -> Result<Normal> {
+    basis.check()?;
+    check_params(t, q, d)?;
+    let w = basis.width;
+    let (bmin, bmax) = t
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            let base = (x - basis.lo).floor();
+            (a.min(base), b.max(base))
+        });
+    let cmin = bmin as i64 - (w as i64 - 1);
+    let span = bmax as i64 - cmin + 1;
+    if !(1..=MAX_COLUMNS).contains(&span) {
+        return Err(KernelError::new(format!(
+            "parameters span {span} columns; at most {MAX_COLUMNS} are accepted"
+        )));
+    }
+    let cols = span as usize;
+    // blocks of points in parallel, each into the band of its own column range (narrow for
+    // sorted parameters), then added up in block order: the sums do not depend on threads
+    let parts: Vec<Normal> = t
+        .par_chunks(BLOCK)
+        .zip(q.par_chunks(BLOCK * d))
+        .map(|(tb, qb)| block_normal(tb, qb, d, basis))
+        .collect();
+    let mut band = vec![0.0f64; cols * w];
+    let mut rhs = vec![0.0f64; cols * d];
+    let (mut umin, mut umax) = (i64::MAX, i64::MIN);
+    for p in parts {
+        let off = (p.cmin - cmin) as usize;
+        for (g, l) in band[off * w..(off + p.cols) * w].iter_mut().zip(&p.band) {
+            *g += l;
+        }
+        for (g, l) in rhs[off * d..(off + p.cols) * d].iter_mut().zip(&p.rhs) {
+            *g += l;
+        }
+        if let Some((a, b)) = p.used {
+            umin = umin.min(a);
+            umax = umax.max(b);
         }
     }
     let used = (umin <= umax).then_some((umin, umax));
@@ -529,14 +575,14 @@ pub fn residual_norms(
     }
     let w = basis.width as i64;
     let parts: Vec<Result<(f64, f64)>> = t
-        .par_chunks(65536)
+        .par_chunks(BLOCK)
         .enumerate()
         .map(|(b, tc)| {
             let mut v = vec![0.0f64; basis.width];
             let mut f = vec![0.0f64; d];
             let (mut sum, mut worst) = (0.0f64, 0.0f64);
             for (i0, &ti) in tc.iter().enumerate() {
-                let i = b * 65536 + i0;
+                let i = b * BLOCK + i0;
                 let base = basis.eval(ti, &mut v);
                 if base - cmin - (w - 1) < 0 || base - cmin >= cols {
                     return Err(KernelError::new(

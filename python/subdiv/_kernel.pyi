@@ -230,6 +230,56 @@ def format_table(
     (``1 <= precision <= 17``). Raises ``ValueError`` for NaN/inf or a bad precision.
     """
 
+def periodic_solve(
+    points: npt.NDArray[np.float64],
+    causal: npt.NDArray[np.float64],
+    anti: npt.NDArray[np.float64],
+    gain: float,
+    shift: int,
+    warm: tuple[int, int],
+    offsets: list[int],
+    weights: list[float],
+    threads: int,
+) -> tuple[npt.NDArray[np.float64], float, float]:
+    """Solve the closed interpolation system ``sum_o w_o P[(j + o) mod n] = Q[j]``
+    (``src/fit.rs``) from its factored inverse ``gain E^-shift C(E^-1)^-1 A(E)^-1``.
+
+    ``causal`` and ``anti`` are ``(k, 2)`` arrays of sections ``(b1, b2)``, run as
+    ``y_j = x_j + b1 y_{j-1} + b2 y_{j-2}`` (anti-causal: ``j+1``, ``j+2``) over the rows of
+    ``points`` (``(n, d)``), in blocks on ``threads`` threads, each block starting from a zero
+    state ``warm = (causal, anti)`` samples early (cyclically). Returns ``(P, sum |W P - Q|^2,
+    sum |Q|^2)``, the residual of ``(offsets, weights)`` recomputed from ``P``.
+    """
+
+def lsq_normal(
+    parameters: npt.NDArray[np.float64],
+    data: npt.NDArray[np.float64],
+    values: npt.NDArray[np.float64],
+    slopes: npt.NDArray[np.float64],
+    layout: tuple[float, float, float, int, int],
+) -> tuple[int, npt.NDArray[np.float64], npt.NDArray[np.float64], tuple[int, int] | None]:
+    """Banded ``A^T A`` and ``A^T q`` of a least-squares fit (``src/fit.rs``), with the
+    design matrix ``A`` of ``subdiv.fit.basis.design_matrix`` evaluated on the fly.
+
+    ``values``/``slopes`` sample the limit basis (``slopes`` empty: linear interpolation),
+    ``layout = (start, step, support_lo, width, per_unit)``. Returns ``(cmin, band, rhs,
+    used)``: ``band[c, k] = (A^T A)[cmin + c, cmin + c + k]`` and ``rhs[c] = (A^T q)[cmin + c]``
+    over the extended (unfolded) columns, and the first and last column with a non-zero
+    weight (None if none).
+    """
+
+def lsq_residual(
+    parameters: npt.NDArray[np.float64],
+    data: npt.NDArray[np.float64],
+    values: npt.NDArray[np.float64],
+    slopes: npt.NDArray[np.float64],
+    layout: tuple[float, float, float, int, int],
+    control: npt.NDArray[np.float64],
+    cmin: int,
+) -> tuple[float, float]:
+    """``(sum_i |A_i C - q_i|^2, max_i |A_i C - q_i|)`` for control points ``C`` on the
+    extended columns ``cmin ..`` of :func:`lsq_normal` (``src/fit.rs``)."""
+
 def _panic_for_tests(inside_pool: bool) -> None:
     """Panic on purpose (on the calling thread or in a pool thread), to test that the
     boundary turns it into :class:`InternalError`."""

@@ -101,6 +101,12 @@ def float_data(data: Any, what: str = "data") -> np.ndarray:
         raise FitDataError(f"{what} must be a numeric (n, d) array: {err}") from None
     if arr.ndim != 2 or arr.shape[0] < 1 or arr.shape[1] < 1:
         raise _shape_error(arr.shape, what)
+    # one pass: the sum of finite values is finite unless it overflows, and then the
+    # element-wise test below decides
+    with np.errstate(over="ignore", invalid="ignore"):
+        total = np.add.reduce(arr, axis=None)
+    if np.isfinite(total):
+        return arr
     bad = ~np.isfinite(arr)
     if bad.any():
         row = int(np.argwhere(bad)[0][0])
