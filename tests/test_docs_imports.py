@@ -204,3 +204,39 @@ def test_import_subdiv_stays_light() -> None:
     result = _run("-c", probe)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "[]"
+
+
+# the one table of lazy exports (subdiv.core.lazy.EXPORTS) ------------------------------
+
+def _type_checking_names(package: str) -> set[str]:
+    """The names a package's ``if TYPE_CHECKING:`` block imports (what static checkers see)."""
+    import ast
+    import importlib.util
+
+    origin = importlib.util.find_spec(package).origin
+    tree = ast.parse(Path(origin).read_text(encoding="utf-8"))
+    found: set[str] = set()
+    for node in tree.body:
+        if isinstance(node, ast.If) and getattr(node.test, "id", None) == "TYPE_CHECKING":
+            for statement in ast.walk(node):
+                if isinstance(statement, ast.ImportFrom | ast.Import):
+                    found |= {a.asname or a.name.split(".")[0] for a in statement.names}
+    return found
+
+
+@pytest.mark.parametrize("package", sorted(__import__("subdiv.core.lazy").core.lazy.EXPORTS))
+def test_the_export_table_drives_all_dir_and_the_static_imports(package: str) -> None:
+    import importlib
+
+    from subdiv.core.lazy import EXPORTS, public_names
+
+    module = importlib.import_module(package)
+    table = EXPORTS[package]
+    assert set(public_names(package)) == set(table)
+    assert set(table) <= set(module.__all__) and set(table) <= set(dir(module))
+    assert set(module.__all__) - set(table) <= {"__version__"}  # nothing listed elsewhere
+    for name, (home, attribute) in table.items():  # each entry is the object it names
+        target = importlib.import_module(home)
+        assert getattr(module, name) is (target if attribute is None
+                                         else getattr(target, attribute)), name
+    assert _type_checking_names(package) == set(table)  # type checkers see the same names

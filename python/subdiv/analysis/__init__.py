@@ -21,28 +21,13 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from subdiv.core.lazy import lazy_exports
+from subdiv.core.lazy import package_exports, public_names
 
-# public name -> the module under subdiv.analysis that defines it
-_PUBLIC: dict[str, str] = {
-    **dict.fromkeys(("AnalysisError", "LmaxError", "NotConvergentError", "RangeError"),
-                    "errors"),
-    **dict.fromkeys(("DEFAULT_LMAX", "LMAX_CAP"), "lmax"),
-    **dict.fromkeys(("Certificate", "Witness", "certify", "lstep_norm"), "norms"),
-    **dict.fromkeys(("BRACKET", "BracketedInterval", "ExactInterval", "OneParameterRanges",
-                     "OrderRange", "Polygon", "TwoParameterRegions", "exact_l1_set",
-                     "one_parameter_ranges", "restrict_to_line", "two_parameter_regions"),
-                    "ranges"),
-    **dict.fromkeys(("SpecialValue", "SymbolAnalysis", "analyse_symbol", "difference_mask"),
-                    "symbols"),
-}
-
-__all__ = sorted(_PUBLIC)
+# the public names: one table for every package (subdiv.core.lazy.EXPORTS)
+__all__ = public_names("subdiv.analysis")
 
 
-__getattr__, __dir__ = lazy_exports(
-    "subdiv.analysis", globals(),
-    {name: (f"subdiv.analysis.{module}", name) for name, module in _PUBLIC.items()})
+__getattr__, __dir__ = package_exports("subdiv.analysis", globals())
 
 
 if TYPE_CHECKING:  # static checkers see the names the lazy loader gives
@@ -52,16 +37,13 @@ if TYPE_CHECKING:  # static checkers see the names the lazy loader gives
     from subdiv.analysis.ranges import (
         BRACKET,
         BracketedInterval,
-        ExactInterval,
         OneParameterRanges,
         OrderRange,
-        Polygon,
-        TwoParameterRegions,
-        exact_l1_set,
         one_parameter_ranges,
         restrict_to_line,
-        two_parameter_regions,
     )
+    from subdiv.analysis.ranges_exact import ExactInterval, exact_l1_set
+    from subdiv.analysis.ranges_regions import Polygon, TwoParameterRegions, two_parameter_regions
     from subdiv.analysis.symbols import (
         SpecialValue,
         SymbolAnalysis,

@@ -19,21 +19,13 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from subdiv.core.lazy import lazy_exports
+from subdiv.core.lazy import package_exports, public_names
 
-# public name -> the module under subdiv.io that defines it
-_PUBLIC: dict[str, str] = {
-    **dict.fromkeys(("FORMATS", "READ_FORMATS"), "formats"),
-    **dict.fromkeys(("WRITE_OVERHEAD_BYTES", "column_names", "detect_format", "read_points",
-                     "read_polygon", "render_svg", "write_points"), "points"),
-}
-
-__all__ = sorted(_PUBLIC)
+# the public names: one table for every package (subdiv.core.lazy.EXPORTS)
+__all__ = public_names("subdiv.io")
 
 
-__getattr__, __dir__ = lazy_exports(
-    "subdiv.io", globals(),
-    {name: (f"subdiv.io.{module}", name) for name, module in _PUBLIC.items()})
+__getattr__, __dir__ = package_exports("subdiv.io", globals())
 
 
 if TYPE_CHECKING:  # static checkers see the names the lazy loader gives
@@ -44,6 +36,6 @@ if TYPE_CHECKING:  # static checkers see the names the lazy loader gives
         detect_format,
         read_points,
         read_polygon,
-        render_svg,
         write_points,
     )
+    from subdiv.io.svg import render_svg
