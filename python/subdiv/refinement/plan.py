@@ -42,14 +42,14 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from subdiv.core.errors import BoundaryError, InvalidArgumentError
-from subdiv.core.rational_mask import RationalMask
+from subdiv.core.mask_protocol import NumericMask
 from subdiv.refinement.modes import BOUNDARY_MODES, GHOST_MODE_CODES
 
 if TYPE_CHECKING:
     from subdiv.core.mask import Mask
 
-# A plan takes a Mask or the command line's sympy-free RationalMask (the same numeric
-# interface); sympy is imported only with a Mask, which has imported it already.
+# A plan takes any NumericMask (subdiv.core.mask_protocol): a Mask or the command line's
+# sympy-free RationalMask; sympy is imported only with a Mask, which has imported it already.
 
 __all__ = ["BOUNDARY_MODES", "GHOST_MODE_CODES", "LevelPlan", "RefinementPlan", "make_plan"]
 
@@ -113,7 +113,7 @@ class RefinementPlan:
         return params
 
 
-def _rule_offsets(mask: Mask) -> list[tuple[int, int]]:
+def _rule_offsets(mask: NumericMask) -> list[tuple[int, int]]:
     """(min offset, max offset) of the non-zero weights of each rule r = 0..m-1."""
     out = []
     rules = mask.rules()
@@ -136,7 +136,7 @@ def _valid_run(offsets: list[tuple[int, int]], m: int, a: int, b: int) -> tuple[
     return low, high
 
 
-def _exact_shift(mask: Mask | RationalMask) -> Fraction | float:
+def _exact_shift(mask: NumericMask) -> Fraction | float:
     mu = mask.grid_shift()
     if isinstance(mu, Rational):  # sympy's rationals and Fractions
         return Fraction(int(mu.numerator), int(mu.denominator))
@@ -156,7 +156,7 @@ def _extent_range(shift: Fraction | float, n0: int, m_k: int) -> tuple[int, int]
 
 
 def make_plan(
-    mask: Mask, n: int, levels: int, closed: bool = True, boundary: str = "reflect"
+    mask: NumericMask, n: int, levels: int, closed: bool = True, boundary: str = "reflect"
 ) -> RefinementPlan:
     """Plan a ``levels``-step refinement of an ``n``-point polygon.
 
@@ -173,12 +173,9 @@ def make_plan(
     >>> make_plan(scheme("four-point", w="1/16").mask, 5, 2, closed=False).sizes
     (5, 9, 17)
     """
-    if not isinstance(mask, RationalMask):
-        from subdiv.core.mask import Mask
-
-        if not isinstance(mask, Mask):
-            raise InvalidArgumentError(f"make_plan takes a Mask, got {type(mask).__name__} "
-                                       "(use subdiv.core.convert.as_mask)")
+    if not isinstance(mask, NumericMask):  # a Mask, a RationalMask: the one interface
+        raise InvalidArgumentError(f"make_plan takes a Mask, got {type(mask).__name__} "
+                                   "(use subdiv.core.convert.as_mask)")
     if isinstance(n, bool) or not isinstance(n, int | np.integer):
         raise InvalidArgumentError(f"n must be an integer point count, got {n!r}")
     if isinstance(levels, bool) or not isinstance(levels, int | np.integer) or levels < 0:
@@ -193,7 +190,7 @@ def make_plan(
 
 
 @functools.lru_cache(maxsize=256)
-def _plan(mask: Mask, n: int, levels: int, closed: bool, boundary: str) -> RefinementPlan:
+def _plan(mask: NumericMask, n: int, levels: int, closed: bool, boundary: str) -> RefinementPlan:
     """:func:`make_plan` for checked arguments, memoised: an interactive session refines
     the same polygon size again and again (plans are immutable; errors are not cached)."""
     m = mask.arity

@@ -50,6 +50,7 @@ from subdiv.core.errors import (
     SubdivError,
     SubdivWarning,
 )
+from subdiv.core.mask_protocol import NumericMask
 from subdiv.core.rational_mask import RationalMask
 from subdiv.refinement import levels as levels_module
 from subdiv.refinement import numpy_backend
@@ -60,7 +61,7 @@ if TYPE_CHECKING:
     from subdiv.core.scheme import Scheme
 
 
-def _as_mask(scheme: Scheme | Mask | RationalMask | str) -> Mask | RationalMask:
+def _as_mask(scheme: Scheme | NumericMask | str) -> NumericMask:
     """The bound mask to refine with. The command line's sympy-free RationalMask is taken
     as it is; everything else goes through :func:`subdiv.core.convert.as_mask` (imported
     here, so that a small ``subdiv refine`` never imports sympy)."""
@@ -295,7 +296,7 @@ def _label(scheme: Any) -> str | None:
     return None
 
 
-def _convergence_warning(mask: Mask | RationalMask, label: str | None = None) -> str | None:
+def _convergence_warning(mask: NumericMask, label: str | None = None) -> str | None:
     from subdiv.core.convergence import check_mask, convergence_note
 
     return convergence_note(check_mask(mask), label)  # the verdict is cached per mask

@@ -1,0 +1,125 @@
+"""The one interface of a mask: the numeric questions refinement and analysis ask of it.
+
+Two classes answer them today, and a level-dependent mask must answer them too:
+
+* :class:`~subdiv.core.mask.Mask` (sympy) is made whenever a mask is *built*: from mask
+  text, rules, a catalogue family with symbolic or irrational parameters, an integer
+  option, or by the analysis (difference masks, products, substitutions). Its
+  coefficients are sympy expressions, possibly with free parameters.
+* :class:`~subdiv.core.rational_mask.RationalMask` is made only by the command line's
+  fast path (``subdiv.cli.options.resolve_member_fast``): a catalogue name whose
+  parameters are plain literals or defaults, evaluated from a generated table without
+  importing sympy. Its coefficients are :class:`fractions.Fraction`, always bound.
+
+Code below the public functions takes a :class:`NumericMask` where it only asks these
+questions (``refinement/plan.py``, ``refinement/refine.py``, the numpy backend); what needs
+sympy (symbols, factorisations, free parameters) takes a :class:`~subdiv.core.mask.Mask`.
+The public functions convert once, with :func:`subdiv.core.convert.as_mask`.
+``tests/test_mask_protocol.py`` checks that both classes satisfy the protocol and give the
+same answers for every catalogue member the fast path builds.
+
+This module imports neither sympy nor numpy, so the fast path stays light.
+
+Examples
+--------
+>>> from subdiv.core.rational_mask import catalogue_member
+>>> from subdiv.core.catalog import scheme
+>>> fast = catalogue_member("chaikin", []).mask
+>>> full = scheme("chaikin").mask
+>>> isinstance(fast, NumericMask) and isinstance(full, NumericMask)
+True
+>>> fast.to_fractions() == full.to_fractions(), fast.support == full.support
+(True, True)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from fractions import Fraction
+from typing import Any, Protocol, runtime_checkable
+
+__all__ = ["NUMERIC_MASK_METHODS", "NumericMask"]
+
+
+@runtime_checkable
+class NumericMask(Protocol):
+    """What refinement and analysis ask of a mask ``a(z) = sum_j a_j z^j`` of arity m.
+
+    Coefficients are exact (sympy expressions or fractions); ``to_fractions`` and
+    ``to_numpy`` give them as fractions or floats. ``start``/``stop`` are the first and last
+    exponent, ``support`` the pair, ``rules()`` the sub-masks by residue class and
+    ``submask_sums()`` their sums (all equal to 1 when the sum rules hold).
+    """
+
+    @property
+    def start(self) -> int:
+        """Exponent of the first coefficient."""
+        ...
+
+    @property
+    def stop(self) -> int:
+        """Exponent of the last coefficient."""
+        ...
+
+    @property
+    def support(self) -> tuple[int, int]:
+        """``(start, stop)``."""
+        ...
+
+    @property
+    def arity(self) -> int:
+        """The dilation m (2 for binary schemes)."""
+        ...
+
+    @property
+    def coefficients(self) -> Sequence[Any]:
+        """The exact coefficients, from ``start`` to ``stop``."""
+        ...
+
+    @property
+    def parameters(self) -> tuple[str, ...]:
+        """Names of the free parameters (empty for a bound mask)."""
+        ...
+
+    def items(self) -> list[tuple[int, Any]]:
+        """``(exponent, coefficient)`` pairs of the non-zero coefficients."""
+        ...
+
+    def rules(self) -> dict[int, dict[int, Any]]:
+        """Residue class r -> {offset: weight}: ``p_{mi+r} = sum weight * p_{i+offset}``."""
+        ...
+
+    def submask_sums(self) -> tuple[Any, ...]:
+        """The sum of each sub-mask, by residue class."""
+        ...
+
+    def satisfies_sum_rules(self) -> bool:
+        """Every sub-mask sums to 1."""
+        ...
+
+    def grid_shift(self) -> Any:
+        """``mu = a'(1) / (m (m - 1))``: where the basic limit function is centred."""
+        ...
+
+    def require_bound(self) -> None:
+        """Raise :class:`~subdiv.core.errors.ParameterError` when a parameter is free."""
+        ...
+
+    def to_fractions(self) -> list[Fraction]:
+        """The coefficients as exact fractions (bound, rational masks)."""
+        ...
+
+    def to_numpy(self, dtype: Any = ...) -> Any:
+        """The coefficients as a numpy array (float64 by default)."""
+        ...
+
+    def __len__(self) -> int:
+        """Number of coefficients, ``stop - start + 1``."""
+        ...
+
+
+NUMERIC_MASK_METHODS: tuple[str, ...] = (
+    "start", "stop", "support", "arity", "coefficients", "parameters", "items", "rules",
+    "submask_sums", "satisfies_sum_rules", "grid_shift", "require_bound", "to_fractions",
+    "to_numpy", "__len__")
+"""The members of :class:`NumericMask`, for tests and for a new mask class to check."""
