@@ -92,6 +92,3 @@ def test_no_certificate_is_an_error_naming_the_flag(tmp_path: Path) -> None:
                                        "--certificate", str(path)])
     assert result.exit_code == 2 and "--certificate" in result.output
     assert not path.exists()
-    swept = CliRunner().invoke(main, ["regularity", "four-point", "--over", "w",
-                                      "--certificate", str(path)])
-    assert swept.exit_code == 2 and "--certificate" in swept.output

@@ -167,3 +167,75 @@ def test_reproduction_certificates_agree_with_the_report(name: str) -> None:
     wrong = copy.deepcopy(c)
     wrong["shift"] = "7/3"
     assert not verify(wrong).ok
+
+
+# --- the command line: --certificate on analyze, ranges and the sweeps --------------------
+
+def _run(args: list[str]) -> Any:
+    from click.testing import CliRunner
+
+    from subdiv.cli import main
+
+    return CliRunner().invoke(main, args)
+
+
+def test_ranges_writes_a_bundle_that_verify_accepts(tmp_path: Any) -> None:
+    import json
+
+    path = tmp_path / "r.json"
+    done = _run(["ranges", "wang-li-2018", "--over", "t", "--lmax", "1", "--certificate",
+                 str(path), "-q"])
+    assert done.exit_code == 0, done.output
+    cert = json.loads(path.read_text())
+    assert cert["claim"] == "bundle" and len(cert["certificates"]) == 4
+    assert {c["claim"] for c in cert["certificates"]} == {"norm-range"}
+    checked = _run(["verify", str(path)])
+    assert checked.exit_code == 0 and "4 certificate(s) verified" in checked.output
+    cert["certificates"][2]["cells"][0]["inside"] ^= True
+    path.write_text(json.dumps(cert))
+    refuted = _run(["verify", str(path)])
+    assert refuted.exit_code == 1 and refuted.output.startswith("refuted at certificate 2")
+
+
+def test_ranges_two_parameters_writes_polygon_certificates(tmp_path: Any) -> None:
+    import json
+
+    path = tmp_path / "p.json"
+    done = _run(["ranges", "tan-wang-shi-2017", "--over", "u,v", "--lmax", "1", "--grid",
+                 "3x3", "--certificate", str(path), "-q"])
+    assert done.exit_code == 0, done.output
+    cert = json.loads(path.read_text())
+    assert [c["claim"] for c in cert["certificates"]] == ["norm-region"] * 4
+    assert _run(["verify", str(path)]).exit_code == 0
+
+
+def test_analyze_writes_every_claim_it_makes(tmp_path: Any) -> None:
+    import json
+
+    path = tmp_path / "a.json"
+    done = _run(["analyze", "four-point", "-p", "w=1/16", "--certificate", str(path)])
+    assert done.exit_code == 0, done.output
+    cert = json.loads(path.read_text())
+    assert [c["claim"] for c in cert["certificates"]] == [
+        "sum-rules", "reproduction", "norm-criterion", "hoelder-exponent"]
+    assert cert["missing"] == []
+    assert _run(["verify", str(path)]).exit_code == 0
+    free = _run(["analyze", "four-point", "--certificate", str(tmp_path / "b.json")])
+    assert free.exit_code == 2 and "--certificate" in free.output
+
+
+def test_a_sweep_writes_one_certificate_per_value_with_the_sweep_budget(tmp_path: Any
+                                                                        ) -> None:
+    import json
+
+    path = tmp_path / "s.json"
+    done = _run(["regularity", "four-point", "--over", "w", "--grid", "1/32:1/8:4",
+                 "--workers", "1", "--json", "-q", "--certificate", str(path)])
+    assert done.exit_code == 0, done.output
+    out = json.loads(done.output[done.output.index("{"):])
+    assert "sweep budget" in out["budget_note"] and out["budget"]["max_time"] == 3.0
+    cert = json.loads(path.read_text())
+    labels = [c["scheme"] for c in cert["certificates"]] + [m["label"]
+                                                            for m in cert["missing"]]
+    assert len(labels) == 4 and any("w=1/16" in x for x in labels)
+    assert _run(["verify", str(path)]).exit_code == 0

@@ -271,17 +271,30 @@ def _analysis_report(scheme: Scheme, lmax: int) -> dict[str, Any]:
                    f"is lower; at most {LMAX_CAP} for binary schemes, arity**L <= "
                    f"2**{LMAX_CAP}].")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
+@click.option("--certificate", "certificate_path", default=None, metavar="FILE",
+              help="Write certificates of the sum rules, reproduction degree, C^n and alpha "
+                   "(docs/certificates.md) to FILE; check with `subdiv verify FILE`.")
 @quiet_option
 @_one_line_errors
 def analyze_command(name: str | None, mask_text: str | None, params: tuple[str, ...],
                     offset: int | None, arity: int, mask_params: str | None,
-                    lmax: int | None, as_json: bool, quiet: bool) -> None:
+                    lmax: int | None, as_json: bool, quiet: bool,
+                    certificate_path: str | None = None) -> None:
     """Symbol, sum rules, difference masks and a C^n certificate (sufficient condition)."""
     from subdiv.analysis import norms as _analysis_norms
     from subdiv.analysis import symbols as _analysis_symbols
 
     scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
     lmax = _analysis_norms.check_lmax(lmax, scheme.arity)  # None: the arity's default
+    if certificate_path is not None:
+        from subdiv.analysis.certificates_reports import analysis_bundle
+        from subdiv.cli.regularity import write_bundle
+
+        if scheme.parameters:
+            raise RangeError(f"--certificate: bind the free parameter(s) "
+                             f"{', '.join(scheme.parameters)} with -p, or use `subdiv ranges "
+                             "--certificate`")
+        write_bundle(certificate_path, analysis_bundle(scheme, lmax), quiet)
     info = _analysis_symbols.analyse_symbol(scheme.mask)
     from subdiv.analysis.regularity import hoelder_regularity
     from subdiv.analysis.reproduction import reproduction_report
@@ -342,12 +355,16 @@ def _interval(text: str | None) -> tuple[Any, Any] | None:
 @click.option("--grid", default="41x21", show_default=True, metavar="NUxNV",
               help="Grid size for two-parameter maps.")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
+@click.option("--certificate", "certificate_path", default=None, metavar="FILE",
+              help="Write certificates of the exact L=1 sets (docs/certificates.md) to "
+                   "FILE; check with `subdiv verify FILE`.")
 @quiet_option
 @_one_line_errors
 def ranges_command(name: str | None, mask_text: str | None, params: tuple[str, ...],
                    offset: int | None, arity: int, mask_params: str | None, over: str,
                    line: str | None, lmax: int | None, nmax: int | None,
-                   interval: str | None, grid: str, as_json: bool, quiet: bool) -> None:
+                   interval: str | None, grid: str, as_json: bool, quiet: bool,
+                   certificate_path: str | None = None) -> None:
     """Parameter ranges where ||((1/m) S_(n+1))^L|| < 1 proves C^n (sufficient condition)."""
     from subdiv.analysis import ranges as _analysis_ranges
 
@@ -382,6 +399,11 @@ def ranges_command(name: str | None, mask_text: str | None, params: tuple[str, .
             result = _analysis_ranges.two_parameter_regions(
                 mask, (names[0], names[1]), lmax=3 if lmax is None else lmax,
                 grid=(nu, nv), label=scheme.label, progress=progress)
+    if certificate_path is not None:
+        from subdiv.analysis.certificates_reports import ranges_bundle
+        from subdiv.cli.regularity import write_bundle
+
+        write_bundle(certificate_path, ranges_bundle(mask if line else scheme, result), quiet)
     if as_json:
         click.echo(json.dumps(result.to_dict(), indent=2))
     else:

@@ -34,7 +34,8 @@ if TYPE_CHECKING:
 
 # numpy, sympy and subdiv.analysis are imported inside the commands (fast `subdiv --help`).
 
-__all__ = ["parse_grid", "register", "regularity_summary", "write_certificate"]
+__all__ = ["budget_note", "parse_grid", "register", "regularity_summary", "write_bundle",
+           "write_certificate"]
 
 
 MAX_ORDER = 64
@@ -119,6 +120,47 @@ def write_certificate(path: str, reg: Any) -> None:
         handle.write(json.dumps(reg.certificate, indent=1).encode("utf-8") + b"\n")
 
 
+def write_bundle(path: str, cert: dict[str, Any], quiet: bool = False) -> None:
+    """Write a bundle certificate (several claims, docs/certificates.md) as JSON and say on
+    standard error how many it holds and why any are missing; an error naming
+    ``--certificate`` when it holds none."""
+    from subdiv.core.atomic import open_output
+    from subdiv.core.errors import InvalidArgumentError
+
+    held, missing = cert["certificates"], cert["missing"]
+    why = f"{missing[0]['label']}: {missing[0]['reason']}" if missing else ""
+    if not held:
+        raise InvalidArgumentError(f"--certificate: no certificate for {cert['scheme']}"
+                                   + (f" ({why})" if why else ""))
+    with open_output(path) as handle:
+        handle.write(json.dumps(cert, indent=1).encode("utf-8") + b"\n")
+    if not quiet and path != "-":
+        more = f"; {count_text(len(missing))} without one (first: {why})" if missing else ""
+        click.echo(message_line(f"wrote {count_text(len(held))} certificate(s) to {path}"
+                                f"{more}; check with `subdiv verify {path}`"), err=True)
+
+
+def _budget_dict(budget: Any) -> dict[str, Any]:
+    import dataclasses
+
+    return dataclasses.asdict(budget)
+
+
+def budget_note(budget: Any) -> str:
+    """The sentence that says which budget a sweep's labels were made with.
+
+    Examples
+    --------
+    >>> from subdiv.analysis.regularity import JSRBudget
+    >>> budget_note(JSRBudget(max_time=3.0, max_vertices=120, candidates=2))[:46]
+    'labels made with the sweep budget (3 s, 120 ve'
+    """
+    return (f"labels made with the sweep budget ({budget.max_time:g} s, "
+            f"{budget.max_vertices} vertices, {budget.candidates} candidate products per "
+            f"point); `subdiv regularity NAME -p VALUE` uses 20 s and more vertices, and can "
+            f"certify a value left uncertified here (pass the same --max-time to compare)")
+
+
 def register(main: click.Group) -> None:
     """Add the ``regularity`` and ``limit`` commands to the ``subdiv`` group."""
     from subdiv.cli.options import (
@@ -160,7 +202,8 @@ def register(main: click.Group) -> None:
     @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
     @click.option("--certificate", "certificate_path", default=None, metavar="FILE",
                   help="Write the certificate of alpha's bounds (docs/certificates.md) "
-                       "to FILE; check it with `subdiv verify FILE`.")
+                       "to FILE; with --over, one file holding one certificate per value. "
+                       "Check it with `subdiv verify FILE`.")
     @_one_line_errors
     def regularity_command(name: str | None, mask_text: str | None, params: tuple[str, ...],
                            offset: int | None, arity: int, mask_params: str | None,
@@ -204,9 +247,6 @@ def register(main: click.Group) -> None:
             click.echo(str(reg))                        # nothing but its one line
             click.echo(str(reproduction))
             return
-        if certificate_path is not None:
-            raise ParameterError("--certificate needs a bound scheme (one certificate per "
-                                 "value; not with --over)")
         names = [n.strip() for n in over.split(",") if n.strip()]
         budget = JSRBudget(max_length=max_length, max_time=max_time or 3.0,
                            max_vertices=120, candidates=2)
@@ -230,7 +270,14 @@ def register(main: click.Group) -> None:
             with progress_reporter(f"alpha over {names[0]}", quiet) as progress:
                 res = regularity_ranges(scheme, names[0], (lo, hi), n, ks, budget=budget,
                                         run=sweep_run(progress))
-            click.echo(json.dumps(res.to_dict(), indent=2) if as_json else res.table())
+            sweep_certificates(certificate_path, scheme, names,
+                               [(v,) for v in _grid_values(lo, hi, n)], budget, quiet)
+            if as_json:
+                click.echo(json.dumps({**res.to_dict(), "budget": _budget_dict(budget),
+                                       "budget_note": budget_note(budget)}, indent=2))
+            else:
+                click.echo(res.table())
+                click.echo(message_line(f"note: {budget_note(budget)}"))
             return
         if len(names) != 2:
             raise ParameterError(f"--over takes one or two parameter names, got {over!r}")
@@ -240,9 +287,13 @@ def register(main: click.Group) -> None:
         with progress_reporter(f"alpha over {names[0]}, {names[1]}", quiet) as progress:
             res2 = regularity_grid(scheme, (names[0], names[1]), us, vs, budget,
                                    run=sweep_run(progress))
+        sweep_certificates(certificate_path, scheme, names, [(u, v) for u in us for v in vs],
+                           budget, quiet)
         if as_json:
-            click.echo(json.dumps(res2.to_dict(), indent=2))
+            click.echo(json.dumps({**res2.to_dict(), "budget": _budget_dict(budget),
+                                   "budget_note": budget_note(budget)}, indent=2))
             return
+        click.echo(message_line(f"note: {budget_note(budget)}"))
         click.echo(f"{scheme.label}: alpha (rows {names[0]}, columns {names[1]}); "
                    "* marks bounds that are not exact")
         click.echo(f"{names[0]:>10} | " + " ".join(f"{float(v):>8.4g}" for v in vs))
@@ -254,6 +305,18 @@ def register(main: click.Group) -> None:
                              f"{a:>7.4f}{'' if res2.exact[i, j] else '*'}"
                              if np.isfinite(a) else "     inf")
             click.echo(f"{float(u):>10.4g} | " + " ".join(f"{c:>8}" for c in cells))
+
+    def sweep_certificates(path: str | None, scheme: Any, names: list[str],
+                           points: list[tuple[Any, ...]], budget: Any, quiet: bool) -> None:
+        """With --certificate: one file for the sweep, one certificate per value, made with
+        the sweep's budget."""
+        if path is None:
+            return
+        from subdiv.analysis.certificates_reports import sweep_bundle
+
+        with progress_reporter("certificates", quiet) as progress:
+            cert = sweep_bundle(scheme, names, points, budget, progress)
+        write_bundle(path, cert, quiet)
 
     @main.command("limit")
     @_scheme_options

@@ -1,0 +1,143 @@
+"""Certificate files for whole reports: ``subdiv analyze``, ``subdiv ranges`` and the
+sweeps of ``subdiv regularity --over``.
+
+Each returns one ``bundle`` certificate (:func:`subdiv.analysis.certificates.bundle`):
+the verified certificates of the report's claims, and under ``missing`` each claim or
+value that has none, with the reason. ``subdiv verify FILE`` checks them all.
+
+Examples
+--------
+>>> from subdiv.core.catalog import scheme
+>>> from subdiv.checker import verify
+>>> b = analysis_bundle(scheme("chaikin"))
+>>> [c["claim"] for c in b["certificates"]], verify(b).ok
+(['sum-rules', 'reproduction', 'norm-criterion', 'hoelder-exponent'], True)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from subdiv.analysis.certificates import (
+    CertificateAttempt,
+    bundle,
+    norm_certificate,
+    reproduction_certificate,
+    sum_rules_certificate,
+)
+from subdiv.analysis.certificates_ranges import (
+    range_certificate,
+    region_certificate,
+    same_intervals,
+)
+from subdiv.core.convert import as_mask, label_of
+
+__all__ = ["analysis_bundle", "ranges_bundle", "sweep_bundle"]
+
+
+def analysis_bundle(scheme: Any, lmax: int | None = None, budget: Any = None
+                    ) -> dict[str, Any]:
+    """What ``subdiv analyze`` claims for a bound scheme: sum rules, reproduction degree,
+    the norm criterion's C^n (its witness L) and alpha's bounds.
+
+    Examples
+    --------
+    >>> from subdiv.core.catalog import scheme
+    >>> analysis_bundle(scheme("four-point", w="1/16"))["missing"]
+    []
+    """
+    from subdiv.analysis.norms import certify
+    from subdiv.analysis.regularity import hoelder_regularity
+
+    label = label_of(scheme, "custom")
+    mask = as_mask(scheme, bound=False)
+    items: list[tuple[str, CertificateAttempt]] = [
+        ("sum rules", sum_rules_certificate(mask, label)),
+        ("reproduction", reproduction_certificate(mask, label))]
+    if items[0][1].ok:
+        found = certify(mask, lmax)
+        if found.witness is not None:
+            w = found.witness
+            items.append((f"C^{w.n} (L = {w.levels})", norm_certificate(mask, w.n, w.levels,
+                                                                         label)))
+        else:
+            items.append(("norm criterion", CertificateAttempt(None, None, found.reason)))
+        reg = hoelder_regularity(scheme, budget)
+        items.append(("alpha", CertificateAttempt(reg.certificate, None,
+                                                  reg.certificate_note or "")
+                      if reg.certificate is None else _verified(reg.certificate)))
+    return bundle(items, label)
+
+
+def _verified(cert: dict[str, Any]) -> CertificateAttempt:
+    from subdiv.checker import verify
+
+    verdict = verify(cert)
+    return CertificateAttempt(cert if verdict.ok else None, verdict,
+                              "" if verdict.ok else verdict.summary)
+
+
+def ranges_bundle(scheme: Any, report: Any) -> dict[str, Any]:
+    """The exact L = 1 sets of a ``subdiv ranges`` report (one parameter: one
+    ``norm-range`` per order; two: one ``norm-region`` per polygon), each checked against
+    the report. The sampled L > 1 sets are not claims (they are scans) and are not listed.
+
+    Examples
+    --------
+    >>> from subdiv.core.catalog import scheme
+    >>> from subdiv.analysis.ranges import one_parameter_ranges
+    >>> s = scheme("four-point")
+    >>> b = ranges_bundle(s, one_parameter_ranges(s.mask, lmax=1))
+    >>> len(b["certificates"]), b["missing"]
+    (2, [])
+    """
+    label = label_of(scheme, "custom")
+    mask = as_mask(scheme, bound=False)
+    items: list[tuple[str, CertificateAttempt]] = []
+    if hasattr(report, "orders"):
+        for order in report.orders:
+            if not order.generic:
+                continue
+            found = range_certificate(mask, order.n, label)
+            if found.ok and not same_intervals(found.certificate, order.exact):
+                found = CertificateAttempt(None, None, "the certified set differs from the "
+                                                       "report's")
+            items.append((f"C^{order.n}, L = 1", found))
+    else:
+        for n, polygon in report.polygons:
+            items.append((f"C^{n}, L = 1", region_certificate(mask, n, polygon, label)
+                          if polygon is not None else CertificateAttempt(
+                              None, None, "no exact polygon (coefficients not affine)")))
+    return bundle(items, label)
+
+
+def sweep_bundle(scheme: Any, names: Sequence[str], points: Sequence[Sequence[Any]],
+                 budget: Any, progress: Callable[[int, int], None] | None = None
+                 ) -> dict[str, Any]:
+    """One ``hoelder-exponent`` certificate per sweep point, made with the sweep's own
+    budget (so a value is certified here exactly when the sweep labels it so).
+
+    Examples
+    --------
+    >>> from subdiv.core.catalog import scheme
+    >>> b = sweep_bundle(scheme("four-point"), ["w"], [("1/16",), ("1/8",)], None)
+    >>> len(b["certificates"]), b["missing"]
+    (2, [])
+    """
+    from subdiv.analysis.regularity import hoelder_regularity
+    from subdiv.core.mask import exact_value
+
+    label = label_of(scheme, "custom")
+    mask = as_mask(scheme, bound=False)
+    items: list[tuple[str, CertificateAttempt]] = []
+    for i, values in enumerate(points):
+        bound = dict(zip(names, (exact_value(v) for v in values), strict=True))
+        text = ", ".join(f"{k}={v}" for k, v in bound.items())
+        reg = hoelder_regularity(mask.subs(bound), budget)
+        items.append((text, _verified({**reg.certificate, "scheme": f"{label}({text})"})
+                      if reg.certificate is not None else
+                      CertificateAttempt(None, None, reg.certificate_note or reg.message)))
+        if progress is not None:
+            progress(i + 1, len(points))
+    return bundle(items, label)
