@@ -239,3 +239,18 @@ def test_a_sweep_writes_one_certificate_per_value_with_the_sweep_budget(tmp_path
                                                             for m in cert["missing"]]
     assert len(labels) == 4 and any("w=1/16" in x for x in labels)
     assert _run(["verify", str(path)]).exit_code == 0
+
+
+def test_the_web_download_is_a_certificate_verify_accepts() -> None:
+    import json
+
+    from subdiv.analysis.certificates_reports import certificate_download
+
+    for s, what in ((scheme("four-point", w="1/16"), "alpha"),
+                    (scheme("four-point", w="1/16"), "analysis"),
+                    (scheme("wang-li-2018"), "ranges")):
+        name, data = certificate_download(s, what)
+        assert name.endswith(f"-{what}.json")
+        assert verify(json.loads(data)).ok
+    assert "bind" in certificate_download(scheme("four-point"), "alpha")
+    assert certificate_download(scheme("four-point", w=0.05)).startswith("no certificate")

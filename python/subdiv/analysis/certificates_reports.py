@@ -33,7 +33,7 @@ from subdiv.analysis.certificates_ranges import (
 )
 from subdiv.core.convert import as_mask, label_of
 
-__all__ = ["analysis_bundle", "ranges_bundle", "sweep_bundle"]
+__all__ = ["analysis_bundle", "certificate_download", "ranges_bundle", "sweep_bundle"]
 
 
 def analysis_bundle(scheme: Any, lmax: int | None = None, budget: Any = None
@@ -141,3 +141,57 @@ def sweep_bundle(scheme: Any, names: Sequence[str], points: Sequence[Sequence[An
         if progress is not None:
             progress(i + 1, len(points))
     return bundle(items, label)
+
+
+def certificate_download(scheme: Any, what: str = "alpha", budget: Any = None
+                         ) -> tuple[str, bytes] | str:
+    """The certificate the web page offers for download, as ``(file name, JSON bytes)``,
+    or the one-line reason there is none (for the page to show instead).
+
+    ``what`` is ``"alpha"`` (the Hoelder exponent of a bound scheme, as
+    ``subdiv regularity --certificate``), ``"analysis"`` (as ``subdiv analyze
+    --certificate``) or ``"ranges"`` (the exact L = 1 sets of a one- or two-parameter
+    family, as ``subdiv ranges --certificate --lmax 1``).
+
+    Examples
+    --------
+    >>> from subdiv.core.catalog import scheme
+    >>> name, data = certificate_download(scheme("chaikin"))
+    >>> name, data[:40]
+    ('chaikin-alpha.json', b'{"format": "subdiv-certificate", "versio')
+    >>> certificate_download(scheme("four-point"))[:34]
+    'bind the free parameter(s) w first'
+    """
+    import json
+    import re
+
+    from subdiv.analysis.errors import AnalysisError
+    from subdiv.analysis.regularity import hoelder_regularity
+
+    if what not in ("alpha", "analysis", "ranges"):
+        raise AnalysisError(f"what must be 'alpha', 'analysis' or 'ranges', got {what!r}")
+    label = label_of(scheme, "custom")
+    params = as_mask(scheme, bound=False).parameters
+    if what != "ranges" and params:
+        return f"bind the free parameter(s) {', '.join(params)} first"
+    if what == "alpha":
+        reg = hoelder_regularity(scheme, budget)
+        if reg.certificate is None:
+            return f"no certificate: {reg.certificate_note or reg.message}"
+        cert = reg.certificate
+    elif what == "analysis":
+        cert = analysis_bundle(scheme, budget=budget)
+    else:
+        from subdiv.analysis.ranges import one_parameter_ranges, two_parameter_regions
+
+        if len(params) not in (1, 2):
+            return "a ranges certificate needs a family with one or two free parameters"
+        mask = as_mask(scheme, bound=False)
+        report = (one_parameter_ranges(mask, lmax=1) if len(params) == 1 else
+                  two_parameter_regions(mask, lmax=1, grid=(3, 3)))
+        cert = ranges_bundle(scheme, report)
+    if cert.get("claim") == "bundle" and not cert["certificates"]:
+        why = cert["missing"][0]["reason"] if cert["missing"] else "nothing to certify"
+        return f"no certificate: {why}"
+    stem = re.sub(r"[^A-Za-z0-9._-]+", "_", label).strip("_")[:80] or "scheme"
+    return f"{stem}-{what}.json", json.dumps(cert).encode("utf-8")
