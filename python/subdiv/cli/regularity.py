@@ -242,10 +242,13 @@ def register(main: click.Group) -> None:
                 click.echo(json.dumps(out, indent=2))
                 return
             from subdiv.analysis.reproduction import reproduction_report
+            from subdiv.core.errors import BudgetError
 
-            reproduction = reproduction_report(scheme)  # before printing: an error prints
-            click.echo(str(reg))                        # nothing but its one line
-            click.echo(str(reproduction))
+            click.echo(str(reg))
+            try:  # the extra line: over its budget, alpha above still stands
+                click.echo(str(reproduction_report(scheme)))
+            except BudgetError as err:
+                click.echo(message_line(f"note: reproduction not computed: {err}"), err=True)
             return
         names = [n.strip() for n in over.split(",") if n.strip()]
         budget = JSRBudget(max_length=max_length, max_time=max_time or 3.0,

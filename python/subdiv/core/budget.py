@@ -54,10 +54,9 @@ Examples
 >>> check_symbolic_size(many, "factorising the symbol")
 Traceback (most recent call last):
 ...
-subdiv.core.errors.SymbolicBudgetError: symbolic work would exceed its 10 s budget: \
-factorising the symbol would work with 303 distinct radicals, and the budget admits at most \
-40; run it under subdiv.core.budget.symbolic_time_limit(76) to allow more, or use fewer \
-distinct radicals
+subdiv.core.errors.SymbolicBudgetError: symbolic work over its 10 s budget: factorising \
+the symbol needs 303 distinct radicals (at most 40 fit); run it under \
+subdiv.core.budget.symbolic_time_limit(76) to allow more, or use fewer radicals
 """
 
 from __future__ import annotations
@@ -465,17 +464,17 @@ def check_symbolic_size(exprs: Iterable[Any], what: str, *, field: bool = False)
     shown = f"{size:,}" if size < 10**12 else f"about 2^{size.bit_length() - 1}"
     needed = DEFAULT_SYMBOLIC_TIME_LIMIT * size / per
     sized = (f"{shown} {unit}" if unit.startswith("distinct") else f"{unit} {shown}")
-    raise SymbolicBudgetError(
-        f"{noun} would exceed its {_seconds_text(seconds)} s budget: {what} would work "
-        f"with {sized}, and the budget admits at most {cap:,}; "
-        f"{_fewer_or_more(budget, min(needed, 1e9))}", seconds=seconds, what=what)
+    raise SymbolicBudgetError(  # one line of at most about 200 characters
+        f"{noun} over its {_seconds_text(seconds)} s budget: {what} needs {sized} (at "
+        f"most {cap:,} fit); {_fewer_or_more(budget, min(needed, 1e9))}",
+        seconds=seconds, what=what)
 
 
 def _fewer_or_more(budget: _Budget | None, seconds: float) -> str:
     allow = _how_to_allow(budget, seconds)
     if budget is not None and budget.option is None:  # a server: only fewer helps
-        return f"use fewer distinct radicals ({allow})"
-    return f"{allow}, or use fewer distinct radicals"
+        return f"use fewer radicals ({allow})"
+    return f"{allow}, or use fewer radicals"
 
 
 # memory ---------------------------------------------------------------------------------
