@@ -56,26 +56,30 @@ export function readoutCurrent() {
 // --- running the analysis ---------------------------------------------------------------
 
 let timer = null;
-let regShown = null;  // the key of the regularity request in flight or shown
+const flight = { cert: null, reg: null };  // the key of the request in flight, per kind
+
+function shows(ids, key) {
+  return ids.every((id) => $(id).dataset.key === key);
+}
+
+/** After a change: cells that do not answer the new state wait; the requests follow. */
 export function scheduleAnalysis() {
   clearTimeout(timer);
-  waiting(CERT_CELLS);
-  if (regShown !== regKey()) waiting(REG_CELLS);
+  if (!shows(CERT_CELLS, analysisKey())) waiting(CERT_CELLS);
+  if (!shows(REG_CELLS, regKey())) waiting(REG_CELLS);
   timer = setTimeout(runAnalysis, 60);
 }
 
-async function runAnalysis() {
+function runAnalysis() {
+  // one request per key: two for the same key would supersede each other (409) forever
   const aKey = analysisKey();
   const rKey = regKey();
-  const work = [runCertificate(aKey)];
-  if (regShown !== rKey) {
-    regShown = rKey;
-    work.push(runRegularity(rKey));
-  }
-  await Promise.all(work);
+  if (!shows(CERT_CELLS, aKey) && flight.cert !== aKey) runCertificate(aKey);
+  if (!shows(REG_CELLS, rKey) && flight.reg !== rKey) runRegularity(rKey);
 }
 
 async function runCertificate(key) {
+  flight.cert = key;
   const body = { ...curveBody(), regularity: false };
   try {
     const answer = await postRetrying("/api/analyze", body, () => analysisKey() === key);
@@ -84,10 +88,13 @@ async function runCertificate(key) {
     showCertificate(key);
   } catch (err) {
     if (analysisKey() === key) failed(CERT_CELLS, key, err.message);
+  } finally {
+    if (flight.cert === key) flight.cert = null;
   }
 }
 
 async function runRegularity(key) {
+  flight.reg = key;
   try {
     const answer = await postRetrying("/api/regularity", schemeBody(), () => regKey() === key);
     if (!answer || regKey() !== key) return;
@@ -97,6 +104,8 @@ async function runRegularity(key) {
     if (regKey() !== key) return;
     app.reg = null;
     failed(REG_CELLS, key, err.message);
+  } finally {
+    if (flight.reg === key) flight.reg = null;
   }
 }
 
