@@ -12,6 +12,7 @@ pub mod csr;
 pub mod fit;
 pub mod format;
 pub mod fused;
+pub mod levels;
 pub mod refine;
 pub mod stencil;
 pub mod surface;
@@ -173,7 +174,7 @@ mod python {
         })
     }
 
-    fn plan_rows(plan: &PyReadonlyArray2<'_, i64>) -> PyResult<Vec<PlanRow>> {
+    pub(crate) fn plan_rows(plan: &PyReadonlyArray2<'_, i64>) -> PyResult<Vec<PlanRow>> {
         let plv = plan.as_array();
         if plv.ncols() != 5 {
             return Err(KernelError::new_err(format!(
@@ -204,7 +205,7 @@ mod python {
 
     /// Contiguous input and output slices of 3-D arrays of one dtype, then `f`
     /// with the GIL released.
-    fn with_arrays<T: Real + Element>(
+    pub(crate) fn with_arrays<T: Real + Element>(
         py: Python<'_>,
         points: &Bound<'_, PyAny>,
         out: &Bound<'_, PyAny>,
@@ -243,7 +244,7 @@ mod python {
         a.downcast::<PyArray3<f64>>().is_ok()
     }
 
-    fn check_3d(points: &Bound<'_, PyAny>, out: &Bound<'_, PyAny>) -> PyResult<bool> {
+    pub(crate) fn check_3d(points: &Bound<'_, PyAny>, out: &Bound<'_, PyAny>) -> PyResult<bool> {
         let f64s = is_f64(points) && is_f64(out);
         let f32s =
             points.downcast::<PyArray3<f32>>().is_ok() && out.downcast::<PyArray3<f32>>().is_ok();
@@ -301,7 +302,7 @@ mod python {
 
     /// The kernel's workspace (`need` bytes, `None`: beyond the address space), refused
     /// when over `budget` bytes.
-    fn check_workspace(need: Option<usize>, budget: Option<u64>) -> refine::Result<()> {
+    pub(crate) fn check_workspace(need: Option<usize>, budget: Option<u64>) -> refine::Result<()> {
         let Some(budget) = budget else {
             return Ok(());
         };
@@ -541,6 +542,7 @@ mod python {
         m.add_function(wrap_pyfunction!(default_threads, m)?)?;
         crate::format::python::register(m)?;
         crate::fit::python::register(m)?;
+        crate::levels::python::register(m)?;
         m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
         Ok(())
     }

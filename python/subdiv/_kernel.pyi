@@ -150,6 +150,41 @@ def refine_into(
             holds unspecified values); BufferBusyError when another call is writing ``out``.
     """
 
+def refine_levels_into(
+    points: npt.NDArray[np.float64] | npt.NDArray[np.float32],
+    out: npt.NDArray[np.float64] | npt.NDArray[np.float32],
+    table: npt.NDArray[np.float64],
+    start: int,
+    arity: int,
+    plan: npt.NDArray[np.int64],
+    ghost_mode: int,
+    closed: bool,
+    threads: int,
+    budget: int | None = None,
+) -> None:
+    """Fused level-dependent (non-stationary) refinement of a batch, written into ``out``.
+
+    As ``refine_into``, with one mask per level: row ``k`` of ``table`` holds the
+    coefficients of level ``k`` (``p^k -> p^{k+1}``); every level's mask starts at
+    exponent ``start`` and has ``table.shape[1]`` coefficients. The number of levels is
+    ``table.shape[0]`` (at least 1); an open refinement's ``plan`` has one row per level.
+
+    Args:
+        points, out: as for ``refine_into``.
+        table: float64 array ``(levels, taps)`` of finite coefficients.
+        start, arity: the masks' first exponent and their arity ``m >= 2``.
+        plan, ghost_mode: open only, as for ``refine_open`` (ignored when closed).
+        closed: periodic (True) or open (False).
+        threads: ``0`` all cores, else the number of threads.
+        budget: bytes the kernel may allocate for its tables and buffers; ``None``: no limit.
+
+    Raises:
+        TypeError: arrays not 3-D, or dtypes not both float64 or both float32.
+        KernelError: a table that is not ``levels x taps`` with ``levels >= 1``, a plan
+            of another number of rows, invalid shapes or ``out``; BudgetError,
+            FloatRangeError and BufferBusyError as for ``refine_into``.
+    """
+
 Direction = tuple[npt.NDArray[np.float64], int, int, int, npt.NDArray[np.int64], int, bool]
 
 def refine_surface_into(

@@ -33,7 +33,7 @@ if TYPE_CHECKING:
 # (`subdiv schemes`, names(), entry()) never imports sympy: each entry carries its arity and
 # parameter names as plain data, checked against the built masks by tests/test_catalog.py.
 
-__all__ = ["CatalogueEntry", "entries", "entry", "names", "scheme"]
+__all__ = ["CatalogueEntry", "entries", "entry", "level_entries", "names", "scheme"]
 
 WANG_LI_2018 = (
     "Y. Wang, Z. Li, A new five-point binary subdivision scheme with a parameter, "
@@ -79,6 +79,17 @@ HIDS_2002 = (
 CAO_TAN_2013 = (
     "H. Cao, J. Tan, A binary five-point relaxation subdivision scheme, Journal of "
     "Information and Computational Science 10(18):5903-5910, 2013"
+)
+BCR_2007 = (
+    "C. Beccari, G. Casciola, L. Romani, A non-stationary uniform tension controlled "
+    "interpolating 4-point scheme reproducing conics, Computer Aided Geometric Design "
+    "24(1):1-9, 2007"
+)
+EXP_B_SPLINES = (
+    "N. Dyn, D. Levin, A. Luzzatto, Exponentials reproducing subdivision schemes, "
+    "Foundations of Computational Mathematics 3:187-206, 2003; C. Conti, L. Romani, "
+    "Algebraic conditions on non-stationary subdivision symbols for exponential polynomial "
+    "reproduction, J. Comput. Appl. Math. 236(4):543-556, 2011"
 )
 
 
@@ -487,9 +498,61 @@ _ENTRIES: list[CatalogueEntry] = [
 ]
 
 
+def _level(family: str, order: int = 0) -> Any:
+    from subdiv.core import level_mask
+
+    fam = (level_mask.conic_four_point_family() if family == "four-point"
+           else level_mask.exponential_b_spline_family(order))
+    return level_mask.level_scheme(fam)
+
+
+_THETA_NOTE = ("angle between consecutive control points (exact, e.g. 2*pi/6: a regular "
+               "hexagon); or -p eta=... (hyperbolic step) or -p v=... (= cos theta or cosh "
+               "eta); theta=0 gives the stationary limit")
+
+_LEVEL_ENTRIES: list[CatalogueEntry] = [
+    CatalogueEntry(
+        "conic-four-point", lambda: _level("four-point"), BCR_2007,
+        "Non-stationary interpolatory four-point scheme reproducing conics (circles, "
+        "ellipses, hyperbolas); tends to the four-point w = 1/16",
+        aliases=("bcr-2007", "bcr", "conic-4-point"),
+        parameters=(("theta", _THETA_NOTE),),
+        defaults=(("theta", "2*pi/6"),),
+    ),
+    CatalogueEntry(
+        "exp-b-spline-3", lambda: _level("b-spline", 3), EXP_B_SPLINES,
+        "Exponential B-spline of order 3 (quadratic; circles): tends to Chaikin",
+        aliases=("exponential-chaikin", "exp-chaikin", "exponential-b-spline-3"),
+        parameters=(("theta", _THETA_NOTE),),
+        defaults=(("theta", "2*pi/6"),),
+    ),
+    CatalogueEntry(
+        "exp-b-spline-4", lambda: _level("b-spline", 4), EXP_B_SPLINES,
+        "Exponential B-spline of order 4 (cubic; circles): tends to the cubic B-spline",
+        aliases=("exponential-cubic-b-spline", "exp-cubic", "exponential-b-spline-4"),
+        parameters=(("theta", _THETA_NOTE),),
+        defaults=(("theta", "2*pi/6"),),
+    ),
+]
+"""Level-dependent (non-stationary) schemes: :func:`entry` and :func:`scheme` find them,
+:func:`entries` and :func:`names` list the stationary catalogue only (every stationary
+tool iterates over those); :func:`level_entries` lists these."""
+
+
+def level_entries() -> list[CatalogueEntry]:
+    """The level-dependent (non-stationary) catalogue entries.
+
+    Examples
+    --------
+    >>> [e.name for e in level_entries()]
+    ['conic-four-point', 'exp-b-spline-3', 'exp-b-spline-4']
+    """
+    return list(_LEVEL_ENTRIES)
+
+
 def _index() -> dict[str, CatalogueEntry]:
     table: dict[str, CatalogueEntry] = {}
-    for e in _ENTRIES:
+    for e in (*_ENTRIES, *_LEVEL_ENTRIES):
         for key in (e.name, *e.aliases):
             table[key.lower()] = e
     return table
