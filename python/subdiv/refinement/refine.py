@@ -52,6 +52,7 @@ from subdiv.core.errors import (
 )
 from subdiv.core.mask_protocol import NumericMask
 from subdiv.core.rational_mask import RationalMask
+from subdiv.refinement import levels as levels_module
 from subdiv.refinement import numpy_backend
 from subdiv.refinement.plan import GHOST_MODE_CODES, RefinementPlan, make_plan
 
@@ -429,6 +430,18 @@ def refine(
     if not isinstance(closed, bool | np.bool_):
         raise InvalidArgumentError(f"closed must be True or False, got {closed!r}")
     check_memory_limit(memory_limit)
+    level_scheme = levels_module.as_level_scheme(scheme)
+    if level_scheme is not None:  # non-stationary: a mask per level (refinement/levels.py)
+        import sys
+
+        use_rust = backend == "rust" or (backend == "auto" and _kernel is not None)
+        if use_rust and _kernel is None:
+            raise SchemeError("the Rust kernel is not built; install subdiv with maturin")
+        return levels_module.refine_levels(
+            level_scheme, validate_points(points, kind), levels, closed, boundary,
+            use_rust=use_rust, kernel=_kernel, kind=kind, out=out, threads=nthreads,
+            memory_limit=memory_limit, return_parameters=return_parameters,
+            checks=sys.modules[__name__])
     mask = _as_mask(scheme)
     check_kernel_caps(mask)
     arr = validate_points(points, kind)
