@@ -160,6 +160,19 @@ def test_partial_sweep_says_so() -> None:
     assert s.to_dict()["complete"] is False
 
 
+def test_dask_sweep_with_no_worker_answering_ends_at_its_time_limit() -> None:
+    """A cluster whose workers never answer (here: none at all) ends the sweep at the time
+    limit, partial, as a local sweep does; it used to wait for ever."""
+    distributed = pytest.importorskip("distributed")
+    grid = exact_grid("0", "1/8", 5)
+    with distributed.LocalCluster(n_workers=0, processes=True, dashboard_address=None,
+                                  host="127.0.0.1") as cluster:
+        s = regularity_sweep("four-point", "w", grid,
+                             run=SweepRun(scheduler=cluster.scheduler_address,
+                                          time_limit=1.0))
+    assert not s.complete and s.missing == 5
+
+
 def test_dask_cluster_gives_the_local_result() -> None:
     distributed = pytest.importorskip("distributed")
     grid = exact_grid("0", "1/8", 9)

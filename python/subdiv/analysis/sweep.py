@@ -29,6 +29,7 @@ Examples
 from __future__ import annotations
 
 import json
+import math
 import os
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
@@ -209,11 +210,18 @@ def _run_dask(func: Callable[[list[Any]], list[Any]], chunks: list[list[Any]],
     try:
         futures = [client.submit(func, chunk, pure=False) for chunk in chunks]
         index = {f.key: i for i, f in enumerate(futures)}
-        stream = as_completed(futures)
-        for fut in stream:
-            yield index[fut.key], fut.result()
-            if time.monotonic() > deadline:
-                break
+        # with a time limit, waiting ends at the deadline even when no result comes (a
+        # cluster whose workers died): the sweep is then partial, as a local one is
+        left = deadline - time.monotonic()
+        stream = as_completed(futures, timeout=max(left, 0.001) if math.isfinite(left)
+                              else None)
+        try:
+            for fut in stream:
+                yield index[fut.key], fut.result()
+                if time.monotonic() > deadline:
+                    break
+        except TimeoutError:
+            pass
         for fut in futures:
             fut.cancel()
     finally:
