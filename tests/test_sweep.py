@@ -179,10 +179,11 @@ def test_dask_cluster_gives_the_local_result() -> None:
     local = regularity_sweep("four-point", "w", grid, workers=1)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None, host="127.0.0.1") as cluster:
-        remote = regularity_sweep("four-point", "w", grid,
-                                  run=SweepRun(scheduler=cluster.scheduler_address))
+        # a time limit: a cluster whose workers die under load fails the test, not hangs
+        run = SweepRun(scheduler=cluster.scheduler_address, time_limit=300)
+        remote = regularity_sweep("four-point", "w", grid, run=run)
         two = regularity_grid("tan-wang-shi-2017", ("u", "v"), ["0", "1/8"], ["0", "1"],
-                              run=SweepRun(scheduler=cluster.scheduler_address))
+                              run=run)
     np.testing.assert_array_equal(local.alpha, remote.alpha)
     np.testing.assert_array_equal(local.exact, remote.exact)
     here = regularity_grid("tan-wang-shi-2017", ("u", "v"), ["0", "1/8"], ["0", "1"],
