@@ -256,6 +256,21 @@ def _keep_symbolic_time_limit(ctx: click.Context, param: click.Parameter,
 
 # schemes --------------------------------------------------------------------------------
 
+def _angle_assignment(pair: str) -> str | None:
+    """The name of ``theta=A*pi/B`` or ``eta=...`` (a level-dependent scheme's angle, read
+    by :func:`subdiv.core.level_mask.parse_angle`), else None."""
+    name, sep, text = pair.partition("=")
+    if not sep or name.strip() not in ("theta", "eta"):
+        return None
+    from subdiv.core.level_mask import parse_angle
+
+    try:
+        parse_angle(text, name.strip())
+    except SubdivError:
+        return None
+    return name.strip()
+
+
 def _parameter_values(pairs: Sequence[str]) -> dict[str, str]:
     from subdiv.core.parse import parse_assignment
 
@@ -264,6 +279,12 @@ def _parameter_values(pairs: Sequence[str]) -> dict[str, str]:
         try:
             name, _ = parse_assignment(pair)  # validates the name and the value's grammar
         except ParseError as err:
+            name = _angle_assignment(pair)  # theta=2*pi/6 of a level-dependent scheme
+            if name is not None:
+                if name in values:
+                    raise ParameterError(f"parameter {name!r} is given twice") from None
+                values[name] = pair.split("=", 1)[1].strip()
+                continue
             message = str(err).replace(
                 " (no parameters are declared)",
                 "; a -p value is a number or an expression of numbers, e.g. 1/16 or sqrt(2)/20")

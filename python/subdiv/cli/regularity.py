@@ -71,6 +71,18 @@ def _grid_values(lo: str, hi: str, n: int) -> list[Any]:
     return exact_grid(lo, hi, n)
 
 
+def level_report(scheme: Any, as_json: bool) -> bool:
+    """Print the analysis of a level-dependent scheme (analysis/nonstationary.py) and say
+    True; False for a stationary scheme (the caller goes on)."""
+    if getattr(scheme, "level_dependent", False) is not True:
+        return False
+    from subdiv.analysis.nonstationary import analyse_level_scheme
+
+    report = analyse_level_scheme(scheme)
+    click.echo(json.dumps(report.to_dict(), indent=2) if as_json else str(report))
+    return True
+
+
 def regularity_summary(scheme: Scheme | Mask | str, budget: JSRBudget | None = None
                        ) -> dict[str, Any]:
     """What ``subdiv analyze`` reports beyond the norm criterion (JSON-ready).
@@ -224,6 +236,8 @@ def register(main: click.Group) -> None:
         )
 
         scheme = resolve_scheme(name, mask_text, params, offset, arity, mask_params)
+        if level_report(scheme, as_json):
+            return
         if max_length < 1 or max_length > 30:
             raise ParameterError("--max-length must be 1..30")
         if max_time is not None and not max_time > 0:
