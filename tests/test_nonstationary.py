@@ -239,3 +239,11 @@ def test_refine_by_name_and_errors() -> None:
     with pytest.raises(subdiv.SubdivError):
         subdiv.refine(scheme("conic-four-point", theta="pi/3"), pts[:3], levels=3,
                       closed=False, boundary="interior")
+
+
+def test_level_masks_satisfy_the_mask_protocol() -> None:
+    from subdiv.core.mask_protocol import NumericMask
+
+    s = scheme("exp-b-spline-3", theta="pi/3")
+    assert isinstance(s.level_mask(2), NumericMask) and isinstance(s.limit_mask, NumericMask)
+    assert s.level_mask(2).support == s.limit_mask.support
