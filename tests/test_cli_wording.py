@@ -88,3 +88,12 @@ def test_analyze_of_arity_four_picks_an_lmax_its_cap_allows() -> None:
     assert "no L <= 7" in done.stdout  # the default for arity 4 (4**7 = 2**14)
     line = error_line(run("analyze", "b-spline", "-p", "arity=4", "--lmax", "9"))
     assert "for arity 4: at most 7" in line and "--lmax 7" in line, line
+
+
+@pytest.mark.parametrize("command", ["fit", "limit"])
+def test_a_level_dependent_scheme_is_refused_in_words(command: str, tmp_path: Path) -> None:
+    """fit and limit take stationary schemes; a non-stationary one is named as such (fit
+    used to say "got LevelScheme")."""
+    line = error_line(run(command, "conic-four-point", "-i", "hexagon", "-o",
+                          str(tmp_path / "out.csv")))
+    assert "is level-dependent (non-stationary)" in line and "LevelScheme" not in line, line

@@ -64,6 +64,8 @@ def as_scheme(obj: Any) -> Scheme:
         if _looks_like_mask_text(obj):
             return Scheme.from_mask(obj)
         return catalogue_scheme(obj)
+    if type(obj).__module__ == "subdiv.core.level_mask":  # a level-dependent scheme
+        _ = obj.mask  # raises the error that says what such a scheme cannot do
     raise SchemeError("expected a Scheme, a Mask, a catalogue name or mask text such as "
                       f"'[1, 3, 3, 1]/4', got {type(obj).__name__}")
 
