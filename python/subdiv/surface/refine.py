@@ -39,6 +39,7 @@ from typing import Any
 
 import numpy as np
 
+from subdiv.core.budget import check_allocation, check_memory_limit
 from subdiv.core.convert import SchemeLike, as_mask
 from subdiv.core.errors import InvalidArgumentError, OutputBufferError, SubdivWarning
 from subdiv.core.mask import Mask
@@ -51,9 +52,7 @@ from subdiv.refinement.refine import (
     _kernel_error,
     _label,
     _plan_rows,
-    check_allocation,
     check_kernel_caps,
-    check_memory_limit,
 )
 from subdiv.refinement.refine import refine as refine_curves
 from subdiv.surface.errors import NetError
