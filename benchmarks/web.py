@@ -149,6 +149,63 @@ def server_rows(url: str, repeat: int) -> list[tuple[str, float, float, str, flo
     return rows
 
 
+def runaway_rows(repeat: int) -> list[tuple[str, float, float, str, float]]:
+    """Item 9: a runaway job against a server whose budget is 3 s (the default is 15 s).
+
+    Eight runaway ``/api/regularity`` requests (dubuc-deslauriers n = 43..50) are sent at
+    once; meanwhile ``GET /api/schemes`` is timed. Then: the time from the last runaway
+    answer (422 or 503) until a new, uncached heavy request is answered (recovery), and
+    until every worker process is started again. The new request is the certificate of a
+    new value (``/api/analyze``, ``"regularity": false``: heavy lane, nothing cached).
+    """
+    import threading
+
+    from subdiv.web.jobs import JobPool
+
+    pool = JobPool(workers=2, time_limit=3.0)
+    with background_server(jobs=pool) as url:
+        client = Client(url)
+        client.post("/api/regularity", {"scheme": "chaikin"})  # warm both lanes
+        cheap: list[float] = []
+        recover: list[float] = []
+        refill: list[float] = []
+        for round_ in range(max(1, repeat // 5)):
+            answers: list[int] = []
+
+            def runaway(n: int, answers: list[int] = answers) -> None:
+                status, _ = Client(url).post("/api/regularity", {
+                    "scheme": "dubuc-deslauriers", "params": {"n": n}})
+                answers.append(status)
+
+            threads = [threading.Thread(target=runaway, args=(n,)) for n in range(43, 51)]
+            for thread in threads:
+                thread.start()
+            parts = urlsplit(url)
+            while any(thread.is_alive() for thread in threads):
+                conn = http.client.HTTPConnection(parts.hostname, parts.port, timeout=60)
+                start = time.perf_counter()
+                conn.request("GET", "/api/schemes")
+                conn.getresponse().read()
+                cheap.append(time.perf_counter() - start)
+                conn.close()
+            done = time.perf_counter()
+            assert set(answers) <= {422, 503}, answers
+            status, _ = client.post("/api/analyze", {"scheme": "four-point", "params": {
+                "w": f"{round_ + 1}/{1000 + round_}"}, "regularity": False})
+            assert status == 200, (status, _)
+            recover.append(time.perf_counter() - done)
+            while len(pool.idle) < pool.workers or not all(w.ready for w in pool.idle):
+                for worker in pool.idle:
+                    if not worker.ready and worker.conn.poll(0):
+                        worker.wait_ready()
+                time.sleep(0.01)
+            refill.append(time.perf_counter() - done)
+    return [("GET /api/schemes during 8 runaway jobs, median", _median_ms(cheap),
+             max(cheap) * 1000, "max", 50.0),
+            ("recovery: next heavy answer after a runaway", _median_ms(recover),
+             _median_ms(refill), "all workers started again", 1000.0)]
+
+
 FPS_SCRIPT = """async (seconds) => {
   const d = window.designer;
   const start = performance.now();
@@ -218,19 +275,26 @@ SHOTS = [
     ("web-typed-mask.png", "#mask=[-w, 0, 1/2+w, 1, 1/2+w, 0, -w]&mask_params=w&params=w:1/16"
      "&points=0,0;3,-0.6;5.2,1;4.6,3.6;2.6,2.4;1.2,4.2;-1.4,3.2;-1.1,1.2&closed=1&levels=5",
      "[-w, 0, 1/2+w, 1, 1/2+w, 0, -w"),
+    ("web-phone.png", "#scheme=wang-li-2018&params=t:3/8&points=0,0;3,-0.6;5.2,1;4.6,3.6;"
+     "2.6,2.4;1.2,4.2;-1.4,3.2;-1.1,1.2&closed=1&levels=5", None),
+    ("web-help.png", "#scheme=four-point&params=w:1/16&points=0,0;4,0;4,3;0,3;-1,1.5"
+     "&closed=1&levels=5", None),
 ]
+VIEWPORTS = {"web-phone.png": {"width": 390, "height": 844}}
 
 
 def screenshots(url: str) -> None:
-    """Three states of the page: a one-parameter scheme with its comb and alpha plot, the
-    two-parameter map with function data, a typed mask with an error."""
+    """States of the page: a one-parameter scheme with its comb and alpha plot, the
+    two-parameter map with function data, a typed mask with an error, the phone layout
+    (390 px, the whole page), the help panel with a selected point."""
     from playwright.sync_api import sync_playwright
 
     FIGURES.mkdir(parents=True, exist_ok=True)
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
         for name, fragment, bad_mask in SHOTS:
-            page = browser.new_page(viewport={"width": 1280, "height": 900})
+            viewport = VIEWPORTS.get(name, {"width": 1280, "height": 900})
+            page = browser.new_page(viewport=viewport)
             page.goto(url + fragment)
             wait_until(page, "window.designer && window.designer.settled()", 120)
             wait_until(page, "!/computing/.test(document.querySelector('#plot-note')"
@@ -240,7 +304,15 @@ def screenshots(url: str) -> None:
                 page.press("#mask", "Enter")
                 page.wait_for_selector("#error:not([hidden])")
                 page.click("#comb")  # refused at alpha = 2: the page says why
-            page.screenshot(path=str(FIGURES / name))
+            if name == "web-help.png":  # the help panel, a selected point, zoomed out
+                page.click("#help-button")
+                x, y = page.evaluate("window.designer.toScreen([4, 3])")
+                box = page.locator("#canvas").bounding_box()
+                page.mouse.click(box["x"] + x, box["y"] + y)
+                page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+                page.mouse.wheel(0, 200)
+                wait_until(page, "window.designer && window.designer.settled()", 120)
+            page.screenshot(path=str(FIGURES / name), full_page=name == "web-phone.png")
             print(f"wrote {FIGURES / name}")
             page.close()
         browser.close()
@@ -261,6 +333,8 @@ def main(argv: list[str] | None = None) -> None:
             return
         repeat = 2 if args.smoke else 10
         rows = server_rows(url, repeat)
+    rows += runaway_rows(repeat)
+    with background_server() as url:
         if CHROMIUM is not None and not args.no_browser:
             rows += browser_rows(url, 1.0 if args.smoke else 4.0)
         else:

@@ -221,3 +221,19 @@ def test_the_phone_layout_keeps_a_usable_canvas(browser, server):
     assert canvas["width"] >= 0.6 * 390 and canvas["height"] >= 300
     assert page.evaluate("document.documentElement.scrollWidth") <= 390
     page.context.close()
+
+
+def test_a_refused_value_leaves_the_last_valid_design_shown(browser, server):
+    page = new_page(browser, server, FOUR_POINT_HASH)
+    alpha = page.get_attribute("#r-alpha", "data-alpha")
+    page.fill('input.value[data-param="w"]', "7")
+    page.press('input.value[data-param="w"]', "Enter")
+    page.wait_for_selector("#error:not([hidden])")
+    assert "w=7 is outside the window" in page.text_content("#error")
+    settle(page)  # the readout answers the design shown, which is the last valid one
+    assert state(page)["params"] == {"w": "1/16"} and "params=w%3A1%2F16" in page.url
+    assert page.get_attribute("#r-alpha", "data-alpha") == alpha
+    page.click("#comb")  # alpha = 2: refused, with the reason
+    page.wait_for_selector("#comb-message:not([hidden])")
+    assert "refused" in page.text_content("#comb-message")
+    page.context.close()

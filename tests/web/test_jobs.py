@@ -77,7 +77,7 @@ def idle(pool: JobPool) -> bool:
     """Every worker of the pool is alive and waiting (not computing, not starting up)."""
     try:
         procs = [psutil.Process(p) for p in pool.pids()]
-        return len(procs) == pool.workers and not pool.busy and all(
+        return len(procs) == pool.workers + pool.spares and not pool.busy and all(
             p.status() == psutil.STATUS_SLEEPING and p.cpu_percent(0.05) < 20 for p in procs)
     except psutil.NoSuchProcess:
         return False

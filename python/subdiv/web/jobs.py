@@ -61,8 +61,8 @@ from subdiv.web import service
 from subdiv.web.service import DesignRequest, RequestError
 
 __all__ = ["CACHE_BYTES", "CACHE_ENTRIES", "JOB_MEMORY", "JOB_TIME", "LIGHT_BODY_BYTES",
-           "LIGHT_POINTS", "LIGHT_THREADS", "MAP_TIME", "MAX_WAITING", "WORKERS", "JobPool",
-           "Reply", "Ticket", "describe", "encode", "execute", "points_digest"]
+           "LIGHT_POINTS", "LIGHT_THREADS", "MAP_TIME", "MAX_WAITING", "SPARE_WORKERS", "WORKERS",
+           "JobPool", "Reply", "Ticket", "describe", "encode", "execute", "points_digest"]
 
 WORKERS = max(2, min(4, os.cpu_count() or 2))
 """Worker processes for heavy jobs."""
@@ -72,6 +72,11 @@ MAP_TIME = 30.0
 """Seconds for a (u, v) map."""
 JOB_MEMORY = 2 * 2**30
 """Address space of one worker process (RLIMIT_AS, bytes)."""
+SPARE_WORKERS = 1
+"""Started workers beyond :data:`WORKERS`, so that a killed one is replaced at once
+(starting a process and importing the library takes about 2 s)."""
+MIN_START = 0.25
+"""A waiting job with less time left than this (seconds) is answered 503 unstarted."""
 MAX_WAITING = 16
 """Heavy jobs waiting for a worker; one more gets 429."""
 LIGHT_THREADS = 4
@@ -400,14 +405,17 @@ class JobPool:
 
     Parameters
     ----------
-    workers, time_limit, memory, max_waiting
+    workers, time_limit, memory, max_waiting, spares
         Bounds; the defaults are :data:`WORKERS`, :data:`JOB_TIME`, :data:`JOB_MEMORY`,
-        :data:`MAX_WAITING`.
+        :data:`MAX_WAITING`, :data:`SPARE_WORKERS` (at most ``workers`` compute at once;
+        the spares stand by).
     """
 
     def __init__(self, workers: int = WORKERS, time_limit: float = JOB_TIME,
-                 memory: int = JOB_MEMORY, max_waiting: int = MAX_WAITING) -> None:
+                 memory: int = JOB_MEMORY, max_waiting: int = MAX_WAITING,
+                 spares: int = SPARE_WORKERS) -> None:
         self.workers, self.time_limit, self.memory = workers, time_limit, memory
+        self.spares = spares
         self.max_waiting = max_waiting
         self.idle: list[_Worker] = []
         self.busy: set[_Worker] = set()
@@ -428,8 +436,20 @@ class JobPool:
     def start(self) -> None:
         """Start the worker processes (otherwise they start with the first heavy job)."""
         self.closed = False
-        while len(self.idle) + len(self.busy) < self.workers:
+        while len(self.idle) + len(self.busy) < self.workers + self.spares:
             self.idle.append(_Worker(self.memory))
+
+    def _take(self) -> _Worker:
+        """An idle worker, one that has finished starting if there is one."""
+        for worker in reversed(self.idle):
+            if not worker.ready:
+                with contextlib.suppress(OSError, EOFError, ValueError):
+                    if worker.conn.poll(0):
+                        worker.wait_ready()
+            if worker.ready:
+                self.idle.remove(worker)
+                return worker
+        return self.idle.pop()
 
     async def ready(self) -> None:
         """Start the workers and wait until each has imported the library."""
@@ -467,16 +487,20 @@ class JobPool:
         started = False
         reply: Reply | None = None
         self.waiting += 1
+        deadline = anyio.current_time() + seconds
         try:
             with anyio.move_on_after(seconds):
                 async with self._sem:
-                    self.waiting -= 1
-                    self.running += 1
-                    started = True
-                    try:
-                        reply = await self._call(kind, payload, extra)
-                    finally:
-                        self.running -= 1
+                    # a job whose time is (nearly) up does not take a worker: it would be
+                    # killed at once, and the worker with it
+                    if anyio.current_time() < deadline - MIN_START:
+                        self.waiting -= 1
+                        self.running += 1
+                        started = True
+                        try:
+                            reply = await self._call(kind, payload, extra)
+                        finally:
+                            self.running -= 1
         finally:
             if not started:
                 self.waiting -= 1
@@ -492,7 +516,7 @@ class JobPool:
     async def _call(self, kind: str, payload: Any, extra: tuple[Any, ...]) -> Reply:
         if not self.idle:
             self.start()
-        worker = self.idle.pop()
+        worker = self._take()
         self.busy.add(worker)
         done = False
         try:

@@ -12,6 +12,7 @@ import { deletePoint, fitView, paint, redraw, setupCanvas, teeth, toScreen } fro
 
 let wanted = null;     // the key of the stencil the page waits for
 let accepted = null;   // the key of the stencil shown
+let shownScheme = null; // its scheme fields, restored when a change is refused
 
 // --- the scheme -------------------------------------------------------------------------
 
@@ -26,6 +27,13 @@ async function loadStencil() {
     if (wanted !== key) return;
     showError(err.message);
     if (app.stencil) {
+      // the design stays the last valid one (what the curve and readout show); the box
+      // that was typed in keeps its text, to be corrected
+      Object.assign(state, JSON.parse(shownScheme));
+      wanted = accepted;
+      syncSliders();
+      writeHash();
+      scheduleAnalysis();  // cells that turned to "computing..." come back
       const note = document.createElement("span");
       note.className = "small";
       note.textContent = ` (the curve and readout show the last valid scheme, ${app.stencil.scheme})`;
@@ -48,6 +56,8 @@ async function loadStencil() {
   };
   state.params = { ...data.params };
   accepted = regKey();
+  shownScheme = JSON.stringify({ scheme: state.scheme, mask: state.mask,
+    maskParams: state.maskParams, arity: state.arity, params: state.params });
   wanted = accepted;
   $("scheme-label").textContent = data.scheme;
   if (rebuild) buildSliders();
