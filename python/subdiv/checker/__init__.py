@@ -18,5 +18,9 @@ True
 from __future__ import annotations
 
 from subdiv.checker.check import FORMAT, VERSION, CertificateError, Verdict, verify
+from subdiv.core.lazy import lazy_exports
 
 __all__ = ["FORMAT", "VERSION", "CertificateError", "Verdict", "verify"]
+
+# submodules load on first use: `subdiv.checker.ranges` works without importing it
+__getattr__, __dir__ = lazy_exports(__name__, globals(), {})
