@@ -204,7 +204,12 @@ def torus_figure(path: Any = None, t_values: tuple[str, ...] = WANG_LI_TORUS_T,
         if reg.alpha is None:
             smooth = "no continuous limit"
         else:
-            smooth = rf"Hölder $\alpha$ = {reg.alpha:.4g}" + ("" if reg.exact else " (bounds)")
+            # exact: a closed form; otherwise the value inside certified (or, failing a
+            # certificate, estimated) bounds, and the title says which
+            how = "" if reg.exact else (" (certified bounds)" if reg.certified else
+                                        " (estimate)")
+            smooth = rf"Hölder $\alpha$ $\approx$ {reg.alpha:.4g}{how}" if how else \
+                rf"Hölder $\alpha$ = {reg.alpha:.4g}"
             smooth += f", $C^{{{reg.smoothness}}}$"
         plot_surface(s, net, levels=levels, ax=ax, cmap="viridis",
                      title=f"Wang-Li t = {t}\n{smooth}")
