@@ -164,7 +164,22 @@ def _overrides(tmp: Any) -> dict[str, dict[str, Any]]:
     from subdiv.core.convergence import convergence_verdict
 
     certificate = hoelder_regularity("chaikin").certificate
+    from subdiv.analysis.certificates import sum_rules_certificate
+    from subdiv.analysis.ranges import one_parameter_ranges, two_parameter_regions
+
+    tws = subdiv.scheme("tan-wang-shi-2017")
+    polygon = two_parameter_regions(tws.mask, lmax=1, grid=(3, 3)).polygon(0)
     return {
+        "subdiv.analysis.certificates.bundle": {
+            "attempts": [("sum rules", sum_rules_certificate("chaikin"))]},
+        "subdiv.analysis.certificates_ranges.region_certificate": {
+            "mask": tws.mask, "n": 0, "polygon": polygon},
+        "subdiv.analysis.certificates_reports.ranges_bundle": {
+            "scheme": wl_free, "report": one_parameter_ranges(wl_free.mask, lmax=1)},
+        "subdiv.analysis.certificates_reports.sweep_bundle": {
+            "scheme": wl_free, "names": ["w"], "points": [("1/16",)], "budget": None},
+        "subdiv.core.level_mask.derive_family": {"length": 4, "start": -2,
+                                                 "polynomial_order": 1},
         "subdiv.checker.check.verify": {"cert": certificate},
         "subdiv.core.convergence.convergence_note": {
             "verdict": convergence_verdict([1, 3, 3, 1], 0, 2), "label": "chaikin"},
@@ -215,8 +230,8 @@ def _overrides(tmp: Any) -> dict[str, dict[str, Any]]:
         "subdiv.analysis.shape.check": {"scheme": "tan-wang-shi-2017-four-point"},
         "subdiv.analysis.shape_verify.verify": {"scheme": "tan-wang-shi-2017-four-point",
                                          "levels": 2},
-        "subdiv.analysis.shape_induction.induction_bound": {"scheme": "tan-wang-shi-2017-four-point",
-                                                  "order": 1},
+        "subdiv.analysis.shape_induction.induction_bound": {
+            "scheme": "tan-wang-shi-2017-four-point", "order": 1},
         "subdiv.analysis.shape_verify.preservation_bound": {
             "scheme": "tan-wang-shi-2017-four-point", "order": 1, "levels": 2},
         "subdiv.analysis.fractal.fractal_report": {"levels": 2},

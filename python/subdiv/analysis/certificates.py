@@ -46,7 +46,7 @@ from subdiv.analysis.errors import AnalysisError
 from subdiv.analysis.jsr import JSRBudget, JSRError, JSRResult, _SymmetricHull, check_budget
 from subdiv.analysis.norms import check_lmax
 from subdiv.checker import FORMAT, VERSION, Verdict, verify
-from subdiv.core._checks import check_int, check_text
+from subdiv.core._checks import check_int, check_sequence, check_text
 from subdiv.core.convert import SchemeLike, as_mask
 from subdiv.core.mask import Mask
 
@@ -701,6 +701,12 @@ def bundle(attempts: Sequence[tuple[str, CertificateAttempt]], label: str = "cus
     (True, 'none')
     """
     label = check_text(label, "label", error=AnalysisError)
+    attempts = check_sequence(attempts, "attempts", error=AnalysisError)
+    for item in attempts:
+        if not (isinstance(item, tuple | list) and len(item) == 2 and isinstance(item[0], str)
+                and isinstance(item[1], CertificateAttempt)):
+            raise AnalysisError("attempts must hold (label, CertificateAttempt) pairs, got "
+                                f"{item!r}")
     return {"format": FORMAT, "version": VERSION, "claim": "bundle", "scheme": label,
             "certificates": [a.certificate for _, a in attempts if a.ok],
             "missing": [{"label": name, "reason": a.reason or "not verified"}

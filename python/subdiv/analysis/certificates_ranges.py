@@ -11,7 +11,7 @@ with its verdict, the verdict of every breakpoint, and the maximal intervals.
 affine coefficients, with the signed sum whose line carries each edge.
 
 The construction mirrors :func:`subdiv.analysis.ranges.exact_l1_set` (same derivation);
-the checker re-derives everything, and :func:`same_intervals` compares the certificate
+the checker re-derives everything, and ``same_intervals`` compares the certificate
 with what ``subdiv ranges`` reports, so a report and its certificate cannot disagree.
 
 Examples
@@ -37,7 +37,7 @@ from subdiv.checker import FORMAT, VERSION, verify
 from subdiv.core._checks import check_int, check_text
 from subdiv.core.convert import SchemeLike, as_mask
 
-__all__ = ["range_certificate", "region_certificate", "same_intervals"]
+__all__ = ["range_certificate", "region_certificate"]
 
 
 def _text(x: Any) -> str:
@@ -308,6 +308,11 @@ def region_certificate(mask: SchemeLike, n: int, polygon: Any,
     mask = as_mask(mask, bound=False)
     n = check_int(n, "n", lo=0, hi=64, error=AnalysisError)
     label = check_text(label, "label", error=AnalysisError)
+    from subdiv.analysis.ranges_regions import Polygon
+
+    if polygon is not None and not isinstance(polygon, Polygon):
+        raise AnalysisError("polygon must be a subdiv.analysis.ranges_regions.Polygon (from "
+                            f"two_parameter_regions) or None, got {type(polygon).__name__}")
     if polygon is None or polygon.empty or not polygon.bounded:
         return CertificateAttempt(None, None, "only a bounded, non-empty polygon is certified")
     names = list(polygon.names)

@@ -31,6 +31,8 @@ from subdiv.analysis.certificates_ranges import (
     region_certificate,
     same_intervals,
 )
+from subdiv.analysis.errors import AnalysisError
+from subdiv.core._checks import check_callable, check_names, check_sequence
 from subdiv.core.convert import as_mask, label_of
 
 __all__ = ["analysis_bundle", "certificate_download", "ranges_bundle", "sweep_bundle"]
@@ -92,10 +94,16 @@ def ranges_bundle(scheme: Any, report: Any) -> dict[str, Any]:
     >>> len(b["certificates"]), b["missing"]
     (2, [])
     """
+    from subdiv.analysis.ranges import OneParameterRanges
+    from subdiv.analysis.ranges_regions import TwoParameterRegions
+
+    if not isinstance(report, OneParameterRanges | TwoParameterRegions):
+        raise AnalysisError("report must be what one_parameter_ranges or "
+                            f"two_parameter_regions returned, got {type(report).__name__}")
     label = label_of(scheme, "custom")
     mask = as_mask(scheme, bound=False)
     items: list[tuple[str, CertificateAttempt]] = []
-    if hasattr(report, "orders"):
+    if isinstance(report, OneParameterRanges):
         for order in report.orders:
             if not order.generic:
                 continue
@@ -128,6 +136,14 @@ def sweep_bundle(scheme: Any, names: Sequence[str], points: Sequence[Sequence[An
     from subdiv.analysis.regularity import hoelder_regularity
     from subdiv.core.mask import exact_value
 
+    names = check_names(names, "names", error=AnalysisError)
+    points = check_sequence(points, "points", error=AnalysisError)
+    for values in points:
+        if isinstance(values, str | bytes) or not hasattr(values, "__len__") \
+                or len(values) != len(names):
+            raise AnalysisError(f"points must hold one value per name ({len(names)}) in "
+                                f"each point, got {values!r}")
+    progress = check_callable(progress, "progress", error=AnalysisError)
     label = label_of(scheme, "custom")
     mask = as_mask(scheme, bound=False)
     items: list[tuple[str, CertificateAttempt]] = []

@@ -40,7 +40,7 @@ import sympy
 
 from subdiv.core.budget import symbolic
 from subdiv.core.display import Display, Table
-from subdiv.core.errors import ParameterError
+from subdiv.core.errors import InvalidArgumentError, ParameterError
 from subdiv.core.level_mask import LevelScheme, V
 from subdiv.core.mask import Z
 from subdiv.core.parse import to_text
@@ -140,6 +140,13 @@ def _sup_abs(g: sympy.Expr, lo: sympy.Expr, hi: sympy.Expr) -> float:
     return max(abs(float(sympy.N(g.subs(V, c), 30))) for c in candidates)
 
 
+def _check_level_scheme(scheme: Any) -> None:
+    if not isinstance(scheme, LevelScheme):
+        raise InvalidArgumentError(
+            "scheme must be a level-dependent scheme, such as "
+            f"subdiv.scheme('conic-four-point', theta='2*pi/6'); got {scheme!r}"[:300])
+
+
 def difference_constant(scheme: LevelScheme) -> Fraction:
     """A rational ``C`` with ``||a^k - a||_inf <= C |1 - v_k|`` for every level (rounded up).
 
@@ -149,6 +156,7 @@ def difference_constant(scheme: LevelScheme) -> Fraction:
     >>> difference_constant(scheme("conic-four-point", theta="2*pi/6"))
     Fraction(1109, 10000)
     """
+    _check_level_scheme(scheme)
     v0 = scheme.level_parameter(0)
     lo, hi = (v0, sympy.Integer(1)) if bool(v0 <= 1) else (sympy.Integer(1), v0)
     with symbolic("bounding the level mask differences"):
@@ -218,6 +226,7 @@ def analyse_level_scheme(scheme: LevelScheme) -> NonStationaryReport:
     from subdiv.core.catalog import entries
     from subdiv.core.scheme import Scheme
 
+    _check_level_scheme(scheme)
     if scheme.kind is None:
         raise ParameterError(f"{scheme.label} has a free level parameter; bind it with "
                              "-p theta=... (e.g. 2*pi/6), eta=... or v=...")

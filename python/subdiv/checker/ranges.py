@@ -52,7 +52,8 @@ from subdiv.checker.check import (
     _rationals,
 )
 
-__all__ = ["count_roots", "norm_range", "norm_region"]
+# steps of subdiv.checker.verify, which validates the certificate first: no public names
+__all__: list[str] = []
 
 
 # --- Sturm sequences ---------------------------------------------------------------------

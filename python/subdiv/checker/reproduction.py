@@ -38,7 +38,8 @@ from subdiv.checker.check import (
     _rational,
 )
 
-__all__ = ["reproduction"]
+# a step of subdiv.checker.verify, which validates the certificate first: no public names
+__all__: list[str] = []
 
 
 def _falling(x: Any, j: int) -> Any:

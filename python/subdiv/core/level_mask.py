@@ -52,6 +52,7 @@ import mpmath
 import numpy as np
 import sympy
 
+from subdiv.core._checks import check_bool, check_int
 from subdiv.core.budget import symbolic
 from subdiv.core.display import Display, Table
 from subdiv.core.errors import MaskError, ParameterError, SchemeError
@@ -165,9 +166,12 @@ def derive_family(length: int, start: int, polynomial_order: int, *,
     >>> derive_family(4, -2, 1).coefficients[1]
     (2*v + 1)/(2*(v + 1))
     """
-    if not (2 <= length <= 16 and 0 <= polynomial_order <= 8):
-        raise MaskError(f"derive_family takes 2..16 coefficients and a polynomial order 0..8, "
-                        f"got {length} and {polynomial_order}")
+    length = check_int(length, "length (the number of coefficients)", lo=2, hi=16,
+                       error=MaskError)
+    start = check_int(start, "start", lo=-16, hi=16, error=MaskError)
+    polynomial_order = check_int(polynomial_order, "polynomial_order", lo=0, hi=8,
+                                 error=MaskError)
+    interpolatory = check_bool(interpolatory, "interpolatory", error=MaskError)
     cs = sympy.symbols(f"c0:{length}")
     a = sum(c * Z ** (start + i) for i, c in enumerate(cs))
     poly = sympy.Poly(sympy.expand(a * Z ** (-start)), Z)
@@ -194,7 +198,6 @@ def derive_family(length: int, start: int, polynomial_order: int, *,
     return LevelFamily(coeffs, start, "; ".join(notes))
 
 
-@lru_cache(maxsize=8)
 def exponential_b_spline_family(order: int) -> LevelFamily:
     """The exponential B-spline of ``order`` (3 or more) with frequencies ``0`` (order - 2
     times) and ``+-i theta``: tends to the B-spline of degree order - 1.
@@ -204,8 +207,12 @@ def exponential_b_spline_family(order: int) -> LevelFamily:
     >>> exponential_b_spline_family(3).coefficients
     (1/(2*(v + 1)), (2*v + 1)/(2*(v + 1)), (2*v + 1)/(2*(v + 1)), 1/(2*(v + 1)))
     """
-    if not 3 <= order <= 10:
-        raise MaskError(f"exponential B-spline order must be 3..10, got {order}")
+    order = check_int(order, "exponential B-spline order", lo=3, hi=10, error=MaskError)
+    return _exponential_b_spline_family(order)
+
+
+@lru_cache(maxsize=8)
+def _exponential_b_spline_family(order: int) -> LevelFamily:
     return derive_family(order + 1, -((order + 1) // 2), order - 2)
 
 

@@ -38,7 +38,7 @@ from subdiv.design.linear import (
     solve,
 )
 
-__all__ = ["AffineFamily", "rational"]
+__all__ = ["AffineFamily"]
 
 
 def rational(value: sympy.Expr, what: str) -> Fraction:

@@ -166,7 +166,8 @@ def _support(arity: int, length: int | None, support: Sequence[int] | None) -> t
     if (length is None) == (support is None):
         raise DesignError("give the mask's length or its support (start, stop), exactly one")
     if support is not None:
-        if isinstance(support, str) or len(support) != 2:
+        if isinstance(support, str | bytes) or not hasattr(support, "__len__") \
+                or not hasattr(support, "__getitem__") or len(support) != 2:
             raise DesignError(f"support must be (start, stop), got {support!r}")
         start = check_int(support[0], "support start", lo=-10**4, hi=10**4, error=DesignError)
         stop = check_int(support[1], "support stop", lo=start, hi=10**4, error=DesignError)

@@ -18,15 +18,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 from fractions import Fraction
 
-__all__ = [
-    "MAX_UNKNOWNS",
-    "divide_by_sigma",
-    "falling",
-    "rank",
-    "remainder_rows",
-    "rref",
-    "solve",
-]
+# the exact linear algebra behind subdiv.design.family, which checks its arguments first;
+# the helpers are not public API
+__all__ = ["MAX_UNKNOWNS"]
 
 MAX_UNKNOWNS = 96
 """Most unknowns (mask coefficients) an exact system may have: elimination is cubic in it,

@@ -27,7 +27,8 @@ import numpy as np
 
 from subdiv.analysis.regularity import transition_matrices
 
-__all__ = ["GridBest", "alpha_estimate", "grid_search", "refine_point"]
+# the optimiser's engine (subdiv.design.optimise): no public names of its own
+__all__: list[str] = []
 
 WORD_LENGTH = {2: 6, 3: 4, 4: 3}
 """Longest product the estimate looks at, per arity (about 120 products or fewer)."""

@@ -18,10 +18,13 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from subdiv.core._checks import check_bool, check_callable, check_int, check_sequence
+from subdiv.core.budget import check_time_limit
 from subdiv.core.display import float_text
 from subdiv.core.parse import to_text
 from subdiv.design.errors import DesignError
 from subdiv.design.family import _known_masks, design_family
+from subdiv.design.linear import MAX_UNKNOWNS
 from subdiv.design.optimise import DesignResult, optimise
 
 __all__ = ["DEFAULT_LENGTHS", "TableRow", "pareto_table"]
@@ -107,6 +110,35 @@ def _known(result: DesignResult) -> str | None:
     return None
 
 
+MAX_TIME_LIMIT = 3600.0
+"""Longest search time per family :func:`pareto_table` takes, in seconds."""
+
+
+def _check_kinds(kinds: Any) -> list[tuple[int, bool]]:
+    kinds = check_sequence(kinds, "kinds", error=DesignError)
+    out = []
+    for item in kinds:
+        if isinstance(item, str | bytes) or not hasattr(item, "__len__") or len(item) != 2:
+            raise DesignError(f"kinds must hold (arity, interpolatory) pairs, got {item!r}")
+        out.append((check_int(item[0], "kinds arity", lo=2, hi=16, error=DesignError),
+                    check_bool(item[1], "kinds interpolatory", error=DesignError)))
+    return out
+
+
+def _check_lengths(lengths: Any) -> dict[int, list[int]]:
+    if not isinstance(lengths, Mapping):
+        raise DesignError("lengths must map each arity to a list of mask lengths, got "
+                          f"{type(lengths).__name__}")
+    out = {}
+    for arity, spans in lengths.items():
+        arity = check_int(arity, "lengths arity", lo=2, hi=16, error=DesignError)
+        if isinstance(spans, str | bytes) or not isinstance(spans, Iterable):
+            raise DesignError(f"lengths[{arity}] must be a list of mask lengths, got {spans!r}")
+        out[arity] = [check_int(n, f"lengths[{arity}] entry", lo=1, hi=MAX_UNKNOWNS,
+                                error=DesignError) for n in spans]
+    return out
+
+
 def pareto_table(kinds: Sequence[tuple[int, bool]] = DEFAULT_KINDS,
                  lengths: Mapping[int, Iterable[int]] | None = None,
                  time_limit: float = 120.0,
@@ -134,7 +166,13 @@ def pareto_table(kinds: Sequence[tuple[int, bool]] = DEFAULT_KINDS,
     >>> [r.alpha_text() for r in pareto_table(kinds=((2, True),), lengths={2: [7]})]
     ['2']
     """
-    spans = dict(DEFAULT_LENGTHS if lengths is None else lengths)
+    kinds = _check_kinds(kinds)
+    spans = DEFAULT_LENGTHS if lengths is None else _check_lengths(lengths)
+    time_limit = check_time_limit(time_limit, "time_limit")
+    if time_limit > MAX_TIME_LIMIT:
+        raise DesignError(f"time_limit must be at most {MAX_TIME_LIMIT:g} s per family, got "
+                          f"{time_limit:g}")
+    progress = check_callable(progress, "progress", error=DesignError)
     jobs = [(m, interp, n) for m, interp in kinds for n in spans.get(m, ())]
     rows = []
     for done, (m, interp, n) in enumerate(jobs):

@@ -1,7 +1,7 @@
 """Refinement with a level-dependent (non-stationary) scheme: level k uses its own mask.
 
 :func:`subdiv.refine` hands a scheme whose ``level_dependent`` attribute is true (a
-:class:`~subdiv.core.level_mask.LevelScheme`) to :func:`refine_levels`. Every level's mask
+:class:`~subdiv.core.level_mask.LevelScheme`) to ``refine_levels``. Every level's mask
 has the support of the stationary limit mask, so the refinement plan (sizes, boundary ghosts,
 parameters) is the limit mask's; only the coefficients change per level. The numpy backend
 applies the levels one by one (the reference); the compiled kernel takes the ``(levels,
@@ -36,7 +36,8 @@ from subdiv.core.errors import (
 from subdiv.refinement import numpy_backend
 from subdiv.refinement.plan import GHOST_MODE_CODES, RefinementPlan, make_plan
 
-__all__ = ["as_level_scheme", "level_table", "refine_levels", "run_levels"]
+# reached through subdiv.refine, which checks its arguments first: no public names
+__all__: list[str] = []
 
 
 def as_level_scheme(scheme: Any) -> Any:
