@@ -109,7 +109,14 @@ def server_rows(url: str, repeat: int) -> list[tuple[str, float, float, str, flo
     binary = {**request, "format": "f64"}
     trip_f64 = _timed(lambda i: client.post("/api/refine", binary), repeat * 5)
     local_f64 = _timed(lambda i: refine(wang_li, POLYGON, 10).tobytes(), repeat * 5)
-    rows = [(f"refine round trip, {10 * 2**10} points, JSON", trip, local,
+    big = {"scheme": "chaikin", "points": [[0, 0], [1, 0], [1, 1], [0, 1]], "levels": 18,
+           "format": "f64"}  # 2**20 points: a worker refines, 16 MiB of floats come back
+    million = _timed(lambda i: client.post("/api/refine", big), max(2, repeat // 3))
+    million_local = _timed(lambda i: refine("chaikin", big["points"], 18).tobytes(),
+                           max(2, repeat // 3))
+    rows = [(f"refine round trip, {2**20} points, f64", million, million_local,
+             "in-process refine + tobytes", 1000.0),
+            (f"refine round trip, {10 * 2**10} points, JSON", trip, local,
              "in-process refine + tolist", 20.0),
             (f"refine round trip, {10 * 2**10} points, f64", trip_f64, local_f64,
              "in-process refine + tobytes", 20.0)]

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 pytest.importorskip("starlette.testclient")
@@ -14,6 +15,7 @@ from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from starlette.testclient import TestClient
 
+import subdiv
 from subdiv.web import service
 from subdiv.web.app import create_app
 from subdiv.web.jobs import JobPool, points_digest
@@ -157,3 +159,14 @@ def test_arity_four_and_more_analyse(client):
         assert reply.status_code == 200, reply.text
         assert reply.json()["certificate"]["smoothness"] is not None
     assert service.parse_request({}).lmax is None  # the arity's own default
+
+
+def test_a_million_point_curve_travels_as_floats_not_text(client):
+    body = {"scheme": "chaikin", "points": [[0, 0], [1, 0], [1, 1], [0, 1]], "levels": 18}
+    reply = client.post("/api/refine", json={**body, "format": "f64"})
+    assert reply.status_code == 200 and len(reply.content) == 4 * 2**18 * 2 * 8
+    curve = np.frombuffer(reply.content, dtype="<f8").reshape(-1, 2)
+    np.testing.assert_allclose(curve[:4], subdiv.refine("chaikin", body["points"], 18)[:4])
+    reply = client.post("/api/refine", json=body)  # JSON text of 10^6 points: refused
+    assert reply.status_code == 422 and '"format": "f64"' in reply.json()["error"]
+    assert service.MAX_TEXT_POINTS < 2**20

@@ -10,7 +10,7 @@ Bounds. A request body is at most :data:`MAX_BODY_BYTES`; it names at most
 :data:`MAX_POINTS` control points and a mask of at most :data:`MAX_MASK_LENGTH`
 coefficients; a refinement may produce at most :data:`WEB_MEMORY_LIMIT` bytes (the
 library's memory budget); the joint-spectral-radius search gets :data:`WEB_JSR_BUDGET`.
-The time limits of the threads that run this work are in :mod:`subdiv.web.api`.
+Who runs this work, and under which time and memory limits, is :mod:`subdiv.web.jobs`.
 
 Examples
 --------
@@ -53,6 +53,7 @@ __all__ = [
     "MAX_BODY_BYTES",
     "MAX_MASK_LENGTH",
     "MAX_POINTS",
+    "MAX_TEXT_POINTS",
     "WEB_JSR_BUDGET",
     "WEB_MEMORY_LIMIT",
     "DesignRequest",
@@ -80,6 +81,9 @@ MAX_MASK_TEXT = 4_000
 """Longest typed mask text (characters)."""
 MAX_PARAMETERS = 2
 """The designer draws one slider per free parameter, and a map for at most two."""
+MAX_TEXT_POINTS = 2**18
+"""Most refined points sent as JSON, CSV or SVG text (``"format": "f64"`` has no such cap:
+a 10^6-point curve is 16 MiB of floats and arrives in well under a second)."""
 WEB_MEMORY_LIMIT = 32 * 2**20
 """Memory budget of one refinement (bytes): about a million planar points."""
 WEB_JSR_BUDGET = JSRBudget(max_length=12, max_time=5.0)
@@ -558,6 +562,11 @@ def refine_curve(request: DesignRequest) -> dict[str, Any] | str | bytes:
                            memory_limit=WEB_MEMORY_LIMIT)
     if request.format == "f64":
         return curve.astype("<f8").tobytes()
+    if len(curve) > MAX_TEXT_POINTS:  # text costs 60+ bytes and a microsecond a point
+        raise RequestError(f"the curve has {len(curve):,} points; as {request.format} text "
+                           f"the designer sends at most {MAX_TEXT_POINTS:,}: ask for "
+                           '"format": "f64" (raw float64, 8 bytes a coordinate) or use '
+                           "fewer levels", status=422)
     if request.format != "json":
         out = text_io.StringIO()
         write_points("-", curve, request.format, control=points, closed=request.closed,
