@@ -1,7 +1,7 @@
 """The exact L = 1 sets of one parameter: where ``sum_j |p_{r,j}(t)| < m`` for every r.
 
-Part of :mod:`.ranges` (whose docstring has the derivation), which exports these names
-too. The line is split at the real roots of every coefficient polynomial and of the
+Part of :mod:`~subdiv.analysis.ranges` (whose docstring has the derivation), which exports these
+names too. The line is split at the real roots of every coefficient polynomial and of the
 signed sums; every gap is decided by exact rational evaluation at one sample, and every
 split point between two accepted gaps by an exact divisibility test. Endpoints are exact
 algebraic numbers (radicals up to degree 2, ``CRootOf`` beyond).

@@ -1,8 +1,8 @@
 """Two parameters: exact L = 1 polygons (when the difference masks are affine) and a
 grid map of the order the norm criterion certifies.
 
-Part of :mod:`.ranges` (whose docstring has the derivation), which exports these names
-too. When every ``p_{r,j}`` is affine in (u, v), ``sum_j |p_{r,j}| < m`` is the
+Part of :mod:`~subdiv.analysis.ranges` (whose docstring has the derivation), which exports these
+names too. When every ``p_{r,j}`` is affine in (u, v), ``sum_j |p_{r,j}| < m`` is the
 intersection of the half-planes ``sum_j s_j p_{r,j} < m`` over all sign vectors s: an open
 convex polygon with exact rational vertices. Otherwise, and for L > 1, grid maps.
 

@@ -2,7 +2,8 @@
 
 alpha is computed on an exact grid (:mod:`.regularity_sweep`); every change of
 ``alpha > k`` between neighbours is bisected at exact rational midpoints to a bracket of
-width :data:`BRACKET_TOL`, and the norm-criterion ranges of :mod:`.ranges` are shown beside.
+width :data:`BRACKET_TOL`, and the norm-criterion ranges of :mod:`~subdiv.analysis.ranges` are
+shown beside.
 
 Examples
 --------
@@ -252,8 +253,8 @@ def regularity_ranges(scheme: Scheme | Mask | str, parameter: str | None = None,
     alpha is computed on an exact grid; every change of ``alpha > k`` between neighbours is
     bisected (exact rational midpoints) to a bracket of width ``tol``. Intervals narrower
     than the grid step can be missed. With ``compare``, the norm-criterion ranges of
-    :mod:`.ranges` (L = 1, exact) are attached when that module is available. ``run``
-    (workers, Dask scheduler, results file, progress, time limit) as for
+    :mod:`~subdiv.analysis.ranges` (L = 1, exact) are attached when that module is available.
+    ``run`` (workers, Dask scheduler, results file, progress, time limit) as for
     :func:`regularity_sweep`; the bisections are recorded in the same results file. When
     the time limit stops the sweep first, no intervals are reported (a partial sweep
     would misplace them) and ``note`` says how many points are missing.

@@ -3,8 +3,8 @@
 A catalogue family stores its window (:attr:`subdiv.core.catalog.CatalogueEntry.windows`,
 each containing the family's exact L = 1 C^0 set). Any other scheme uses the hull of its own
 exact L = 1 C^0 set: the parameter values where ``||(1/m) S_1||_inf < 1`` proves
-convergence, computed exactly by :mod:`.ranges`. Irrational ends are rounded outward to
-multiples of 1/64 so that the sweep grid stays rational.
+convergence, computed exactly by :mod:`~subdiv.analysis.ranges`. Irrational ends are rounded
+outward to multiples of 1/64 so that the sweep grid stays rational.
 
 Examples
 --------
