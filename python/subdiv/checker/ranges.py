@@ -166,7 +166,32 @@ def _difference_rows(m: int, start: int, coeffs: list[Any], n: int, split: bool
 # --- one parameter -----------------------------------------------------------------------
 
 def norm_range(cert: dict[str, Any]) -> str:
-    """The ``norm-range`` claim (see the module docstring)."""
+    """The ``norm-range`` claim (see the module docstring).
+
+    Returns the sentence :func:`subdiv.checker.verify` prints; raises ``RefutedError``
+    at the first stated fact that is false (``CertificateError`` for a malformed one).
+
+    Examples
+    --------
+    The family ``(t, 1, 1 - t)`` of arity 2 is C^0 by the criterion exactly for t in (0, 1):
+
+    >>> def point(x): return {"polynomial": [str(-x), "1"], "interval": [str(x)] * 2,
+    ...                        "inside": False}
+    >>> cert = {"format": "subdiv-certificate", "version": 1, "claim": "norm-range",
+    ...   "family": {"arity": 2, "start": 0, "parameter": "t",
+    ...              "coefficients": [["0", "1"], ["1"], ["1", "-1"]]},
+    ...   "smoothness": 0, "breakpoints": [point(x) for x in (-1, 0, 1, 2)],
+    ...   "cells": [{"sample": x, "inside": x == "1/2"} for x in ("-2", "-1/2", "1/2", "3/2",
+    ...                                                              "3")],
+    ...   "intervals": [[1, 2]]}
+    >>> norm_range(cert)
+    'C^0 by the L = 1 norm criterion exactly where t is in 1 interval(s), 4 breakpoints'
+    >>> cert["cells"][3]["inside"] = True
+    >>> norm_range(cert)
+    Traceback (most recent call last):
+    ...
+    subdiv.checker.check.RefutedError: cells: cell 3 (sample 3/2) is outside the set, not as stated
+    """
     from flint import fmpq_poly
 
     m, start, coeffs = _family(cert, 1)
@@ -266,7 +291,31 @@ def norm_range(cert: dict[str, Any]) -> str:
 # --- two parameters ----------------------------------------------------------------------
 
 def norm_region(cert: dict[str, Any]) -> str:
-    """The ``norm-region`` claim (see the module docstring)."""
+    """The ``norm-region`` claim (see the module docstring).
+
+    Returns the sentence :func:`subdiv.checker.verify` prints; raises ``RefutedError``
+    at the first stated fact that is false (``CertificateError`` for a malformed one).
+
+    Examples
+    --------
+    The mask ``(u, 1 - v, 1 - u, v)`` (Chaikin's at u = v = 1/4) has the difference mask
+    ``(u, 1 - u - v, v)``: C^0 by the criterion exactly where ``|u| + |v| < 1`` and
+    ``u + v > 0``, a quadrilateral:
+
+    >>> cert = {"format": "subdiv-certificate", "version": 1, "claim": "norm-region",
+    ...   "family": {"arity": 2, "start": 0, "parameters": ["u", "v"],
+    ...              "coefficients": [["0", "1", "0"], ["1", "0", "-1"], ["1", "-1", "0"],
+    ...                               ["0", "0", "1"]]},
+    ...   "smoothness": 0, "vertices": [["1/2", "-1/2"], ["1", "0"], ["0", "1"], ["-1/2", "1/2"]],
+    ...   "edges": [[0, [1, -1]], [0, [1, 1]], [0, [-1, 1]], [1, [1]]]}
+    >>> norm_region(cert)
+    'C^0 by the L = 1 norm criterion exactly on the open polygon with 4 vertices in (u, v)'
+    >>> cert["vertices"][1] = ["1", "1/4"]
+    >>> norm_region(cert)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    subdiv.checker.check.RefutedError: polygon: F_0 = 5/4 at the vertex 1: ... not inside the set
+    """
     from flint import fmpq
 
     m, start, coeffs = _family(cert, 2)

@@ -50,7 +50,27 @@ def _falling(x: Any, j: int) -> Any:
 
 
 def reproduction(cert: dict[str, Any]) -> str:
-    """The ``reproduction`` claim (see the module docstring)."""
+    """The ``reproduction`` claim (see the module docstring).
+
+    Returns the sentence :func:`subdiv.checker.verify` prints; raises ``RefutedError``
+    at the first stated fact that is false (``CertificateError`` for a malformed one).
+
+    Examples
+    --------
+    The linear B-spline ``(1/2, 1, 1/2)`` generates and reproduces degree 1:
+
+    >>> cert = {"format": "subdiv-certificate", "version": 1, "claim": "reproduction",
+    ...   "mask": {"arity": 2, "start": -1, "coefficients": ["1/2", "1", "1/2"]},
+    ...   "generation_degree": 1, "shift": "0", "reproduction_degree": 1,
+    ...   "derivatives": ["2", "0"]}
+    >>> reproduction(cert)
+    'generation degree 1, shift tau = 0, reproduction degree 1'
+    >>> cert["reproduction_degree"] = 0
+    >>> reproduction(cert)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    subdiv.checker.check.RefutedError: reproduction degree: ... the reproduction degree is not 0
+    """
     from flint import fmpq
 
     m, a = _mask(cert)
