@@ -160,7 +160,8 @@ def runaway_rows(repeat: int) -> list[tuple[str, float, float, str, float]]:
     """Item 9: a runaway job against a server whose budget is 3 s (the default is 15 s).
 
     Eight runaway ``/api/regularity`` requests (dubuc-deslauriers n = 43..50) are sent at
-    once; meanwhile ``GET /api/schemes`` is timed. Then: the time from the last runaway
+    once (each answered 422 after 3 s of computation, or 503 after 3 s without a worker);
+    meanwhile ``GET /api/schemes`` is timed. Then: the time from the last runaway
     answer (422 or 503) until a new, uncached heavy request is answered (recovery), and
     until every worker process is started again. The new request is the certificate of a
     new value (``/api/analyze``, ``"regularity": false``: heavy lane, nothing cached).

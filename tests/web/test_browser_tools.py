@@ -237,3 +237,48 @@ def test_a_refused_value_leaves_the_last_valid_design_shown(browser, server):
     page.wait_for_selector("#comb-message:not([hidden])")
     assert "refused" in page.text_content("#comb-message")
     page.context.close()
+
+
+def test_a_page_opened_during_runaway_jobs_is_not_blank(browser):
+    # the web run's jam: runaway jobs held every slot and a page opened then was blank
+    import http.client
+    import threading
+    from urllib.parse import urlsplit
+
+    pool = JobPool(workers=2, time_limit=4.0)
+    with background_server(jobs=pool) as url:
+        parts = urlsplit(url)
+
+        def runaway(n: int) -> None:
+            conn = http.client.HTTPConnection(parts.hostname, parts.port, timeout=60)
+            conn.request("POST", "/api/regularity", json.dumps(
+                {"scheme": "dubuc-deslauriers", "params": {"n": n}}),
+                {"content-type": "application/json"})
+            conn.getresponse().read()
+            conn.close()
+
+        threads = [threading.Thread(target=runaway, args=(n,), daemon=True)
+                   for n in range(43, 51)]
+        for thread in threads:
+            thread.start()
+        while len(pool.busy) < 2:
+            time.sleep(0.05)
+        context = browser.new_context(viewport={"width": 1280, "height": 800})
+        page = context.new_page()
+        page.goto(url + FOUR_POINT_HASH)
+        # the cheap lane answers at once: the scheme list, the stencil, the curve
+        end = time.monotonic() + 30
+        while not page.evaluate("window.designer && window.designer.curve() !== null"):
+            assert time.monotonic() < end, "no curve while heavy jobs ran"
+            page.wait_for_timeout(50)
+        busy_then = any(thread.is_alive() for thread in threads)
+        assert page.locator("#scheme option").count() > 10
+        # cells wait honestly while the workers are busy, then answer the design
+        assert page.evaluate(HONEST)
+        settle(page)
+        alpha = float(page.get_attribute("#r-alpha", "data-alpha"))
+        assert alpha == pytest.approx(2.0, abs=1e-9)  # four-point w=1/16
+        print(f"curve shown while runaway jobs ran: {busy_then}")
+        context.close()
+        for thread in threads:
+            thread.join(30)

@@ -9,8 +9,9 @@ Two lanes, so that nothing cheap waits behind anything heavy:
 - **Heavy** (:data:`WORKERS` worker processes, started with ``spawn``): analysis,
   regularity, sweeps and maps, typed masks, big refinements, and any request whose body
   is over :data:`LIGHT_BODY_BYTES` (its JSON is parsed in the worker, off the server's
-  event loop). A job gets :data:`JOB_TIME` seconds from its arrival (:data:`MAP_TIME` for
-  a (u, v) map); a worker's address space is capped at :data:`JOB_MEMORY` bytes and it
+  event loop). A job waits at most :data:`JOB_TIME` seconds for a worker (503 after
+  that), then gets :data:`JOB_TIME` seconds of computation (:data:`MAP_TIME` for a (u, v)
+  map); a worker's address space is capped at :data:`JOB_MEMORY` bytes and it
   runs at a lower CPU priority. The worker running a job is killed, and replaced, when the
   budget ends (422; 503 when the job never got a worker), when the client goes away, or
   when a newer request of the same page and kind supersedes it (409). At most
@@ -67,7 +68,7 @@ __all__ = ["CACHE_BYTES", "CACHE_ENTRIES", "JOB_MEMORY", "JOB_TIME", "LIGHT_BODY
 WORKERS = max(2, min(4, os.cpu_count() or 2))
 """Worker processes for heavy jobs."""
 JOB_TIME = 15.0
-"""Seconds a heavy request may take from its arrival (waiting for a worker included)."""
+"""Seconds a heavy job may wait for a worker, and then compute."""
 MAP_TIME = 30.0
 """Seconds for a (u, v) map."""
 JOB_MEMORY = 2 * 2**30
@@ -75,8 +76,6 @@ JOB_MEMORY = 2 * 2**30
 SPARE_WORKERS = 1
 """Started workers beyond :data:`WORKERS`, so that a killed one is replaced at once
 (starting a process and importing the library takes about 2 s)."""
-MIN_START = 0.25
-"""A waiting job with less time left than this (seconds) is answered 503 unstarted."""
 MAX_WAITING = 16
 """Heavy jobs waiting for a worker; one more gets 429."""
 LIGHT_THREADS = 4
@@ -484,31 +483,30 @@ class JobPool:
         if self.running + self.waiting >= self.workers + self.max_waiting:
             raise RequestError(f"{self.waiting} heavy computations are waiting for the "
                                f"{self.workers} workers; try again in a moment", status=429)
-        started = False
-        reply: Reply | None = None
+        # two budgets: ``seconds`` to get a worker (else 503: the page asks again), then
+        # ``seconds`` of computation (else 422); a job that waited long is not then killed
+        # for the time it spent waiting
+        got = False
         self.waiting += 1
-        deadline = anyio.current_time() + seconds
         try:
             with anyio.move_on_after(seconds):
-                async with self._sem:
-                    # a job whose time is (nearly) up does not take a worker: it would be
-                    # killed at once, and the worker with it
-                    if anyio.current_time() < deadline - MIN_START:
-                        self.waiting -= 1
-                        self.running += 1
-                        started = True
-                        try:
-                            reply = await self._call(kind, payload, extra)
-                        finally:
-                            self.running -= 1
+                await self._sem.acquire()
+                got = True
         finally:
-            if not started:
-                self.waiting -= 1
-        if reply is not None:
-            return reply
-        if not started:
+            self.waiting -= 1
+        if not got:
             return error_reply(f"all {self.workers} workers stayed busy for {seconds:g} s; "
                                "try again in a moment", 503)
+        reply: Reply | None = None
+        self.running += 1
+        try:
+            with anyio.move_on_after(seconds):
+                reply = await self._call(kind, payload, extra)
+        finally:
+            self.running -= 1
+            self._sem.release()
+        if reply is not None:
+            return reply
         return error_reply(f"the computation did not finish within {seconds:g} s (and was "
                            "stopped); use a shorter mask, fewer levels or fewer sweep points",
                            422)
