@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 from click.testing import CliRunner
@@ -58,3 +60,29 @@ def test_a_single_alpha_shows_a_spinner_on_a_terminal_only() -> None:
     assert "joint spectral radius search (budget 20 s)" in term
     _, quiet = run_on_a_terminal([*args, "--quiet"])
     assert "spectral radius search" not in quiet
+
+
+def test_ctrl_c_on_a_parallel_sweep_stops_its_workers_at_once() -> None:
+    # a real Ctrl-C reaches the whole process group, workers included: only the parent
+    # answers (one line, 130) and it stops the workers without waiting for their chunks
+    proc = subprocess.Popen([sys.executable, "-m", "subdiv", "regularity", "wang-li-2018",
+                             "--over", "t", "--grid", "-1:5/2:20000", "-q"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True,
+                            env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)})
+    try:
+        time.sleep(3.0)  # 20,000 points run for minutes: the sweep is surely running
+        assert proc.poll() is None, "the sweep ended before it could be interrupted"
+        os.killpg(proc.pid, signal.SIGINT)
+        sent = time.monotonic()
+        _, err = proc.communicate(timeout=60)
+        ended = time.monotonic() - sent
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 130, (proc.returncode, err)
+    assert err == "interrupted\n", repr(err)
+    # a correctness bound on shutdown, not a benchmark: it ends in about 0.5 s here, and
+    # waiting for the running chunks (the defect) took 7-14 s; 3 s is generous on a busy
+    # machine and still far below a chunk's run time
+    assert ended < 3.0, ended

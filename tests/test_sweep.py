@@ -62,6 +62,27 @@ def test_time_limit_stops_with_what_finished() -> None:
     assert out[: len(done)] == [x * x for x in range(len(done))]
 
 
+def _mark_unless_first(chunk: list[tuple[str, int]]) -> list[int]:
+    # the first item answers at once; any other sleeps, then leaves a file saying it
+    # finished, which a worker stopped at once never writes
+    for folder, i in chunk:
+        if i:
+            time.sleep(1.5)
+            Path(folder, str(i)).write_text("finished")
+    return [i for _, i in chunk]
+
+
+def test_an_error_in_a_callback_stops_the_running_workers_at_once(tmp_path: Path) -> None:
+    def fail(item: object, result: object) -> None:
+        raise RuntimeError("callback failed")
+
+    with pytest.raises(RuntimeError, match="callback failed"):
+        run_chunks(_mark_unless_first, [(str(tmp_path), i) for i in range(4)], workers=2,
+                   on_result=fail)
+    time.sleep(2.5)  # longer than a running chunk needs to finish and leave its file
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_store_refuses_another_sweep_and_an_unasked_overwrite(tmp_path: Path) -> None:
     path = tmp_path / "r.jsonl"
     SweepStore(path, {"scheme": "a"}, resume=False).append("1", [1.0])

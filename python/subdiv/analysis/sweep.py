@@ -31,6 +31,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import signal
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -180,7 +181,9 @@ def _run_local(func: Callable[[list[Any]], list[Any]], chunks: list[list[Any]],
                 return
             yield i, func(chunk)
         return
-    pool = ProcessPoolExecutor(max_workers=min(workers, len(chunks)))
+    pool = ProcessPoolExecutor(max_workers=min(workers, len(chunks)),
+                               initializer=_ignore_sigint)
+    complete = False
     try:
         pending = {pool.submit(func, chunk): i for i, chunk in enumerate(chunks)}
         while pending:
@@ -190,8 +193,33 @@ def _run_local(func: Callable[[list[Any]], list[Any]], chunks: list[list[Any]],
             finished, _ = wait(pending, timeout=left, return_when=FIRST_COMPLETED)
             for fut in finished:
                 yield pending.pop(fut), fut.result()
+        complete = True
     finally:
-        pool.shutdown(wait=True, cancel_futures=True)
+        if complete:
+            pool.shutdown(wait=True)
+        else:
+            _stop_now(pool)
+
+
+def _ignore_sigint() -> None:
+    # a worker's initializer: Ctrl-C reaches the whole process group, and only the parent
+    # should answer it (it stops the workers), so a worker prints no traceback of its own
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _stop_now(pool: ProcessPoolExecutor) -> None:
+    """Cancel what has not started and end the workers now, without waiting for the
+    chunks they are running (Ctrl-C, an error, the time limit: their results are not
+    wanted)."""
+    # the executor keeps its worker processes in ``_processes`` (CPython 3.8 onwards);
+    # read them before shutdown, which may clear the mapping
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in procs:
+        if proc.is_alive():
+            proc.terminate()
+    for proc in procs:
+        proc.join(timeout=5)
 
 
 def _run_dask(func: Callable[[list[Any]], list[Any]], chunks: list[list[Any]],
@@ -284,12 +312,17 @@ def run_chunks(func: Callable[[list[Any]], list[Any]], items: Sequence[Any],
               else _run_dask(func, chunks, scheduler, deadline))
     if progress is not None:
         progress(0, len(items))
-    for i, chunk_results in runner:
-        for j, res in enumerate(chunk_results):
-            results[starts[i] + j] = res
-            if on_result is not None:
-                on_result(items[starts[i] + j], res)
-        done += len(chunk_results)
-        if progress is not None:
-            progress(done, len(items))
+    try:
+        for i, chunk_results in runner:
+            for j, res in enumerate(chunk_results):
+                results[starts[i] + j] = res
+                if on_result is not None:
+                    on_result(items[starts[i] + j], res)
+            done += len(chunk_results)
+            if progress is not None:
+                progress(done, len(items))
+    finally:
+        # an error (or Ctrl-C) in a callback stops the workers now, not when the
+        # generator is collected
+        runner.close()
     return results
