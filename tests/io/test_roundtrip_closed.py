@@ -239,3 +239,71 @@ def test_bad_json_flag_is_one_line_naming_it(tmp_path: Path) -> None:
     result = CliRunner().invoke(main, ["refine", *SCHEME, "-i", str(path), "-k", "1"])
     assert result.exit_code == 2 and len(result.stderr.strip().splitlines()) == 1
     assert '"closed" must be true or false' in result.stderr
+
+
+# closed=True given points whose last repeats the first ------------------------------------
+
+SQUARE = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+
+
+@pytest.mark.parametrize("fmt", [*FORMATS, "svg"])
+def test_a_given_closing_repeat_is_written_once_in_every_format(tmp_path: Path,
+                                                                fmt: str) -> None:
+    # closed=True: the points are the vertices, so a repeated last point is the closing
+    # repeat; every format writes what the vertices alone give and reads back 4 vertices
+    repeated, plain = tmp_path / f"repeated.{fmt}", tmp_path / f"plain.{fmt}"
+    write_points(repeated, np.vstack([SQUARE, SQUARE[:1]]), closed=True)
+    write_points(plain, SQUARE, closed=True)
+    if fmt != "npz":  # a zip member records its write time
+        assert repeated.read_bytes() == plain.read_bytes()
+    if fmt == "svg":
+        return
+    back, back_closed = read_polygon(repeated)
+    assert back_closed is True
+    np.testing.assert_array_equal(back, SQUARE)
+
+
+@pytest.mark.parametrize("fmt", ["csv", "json", "npz"])
+def test_the_closing_repeats_parameter_goes_with_it(tmp_path: Path, fmt: str) -> None:
+    path = tmp_path / f"p.{fmt}"
+    write_points(path, np.vstack([SQUARE, SQUARE[:1]]), closed=True,
+                 parameters=np.array([0.0, 0.25, 0.5, 0.75, 1.0]))
+    plain = tmp_path / f"plain.{fmt}"
+    write_points(plain, SQUARE, closed=True, parameters=np.array([0.0, 0.25, 0.5, 0.75]))
+    if fmt == "npz":
+        with np.load(path) as a, np.load(plain) as b:
+            assert sorted(a.files) == sorted(b.files)
+            for key in a.files:
+                np.testing.assert_array_equal(a[key], b[key])
+    else:
+        assert path.read_bytes() == plain.read_bytes()
+
+
+@pytest.mark.parametrize("fmt", ["json", "npy", "npz", "obj", "ply"])
+def test_a_batch_drops_the_repeat_only_when_every_curve_has_it(tmp_path: Path,
+                                                               fmt: str) -> None:
+    batch = RNG.normal(size=(3, 5, 2))
+    path = tmp_path / f"b.{fmt}"
+    write_points(path, np.concatenate([batch, batch[:, :1]], axis=1), closed=True)
+    back, back_closed = read_polygon(path)
+    assert back_closed is True
+    np.testing.assert_array_equal(back, batch)
+    # one curve that does not return to its start: every given point is a vertex
+    mixed = np.concatenate([batch, batch[:, :1]], axis=1)
+    mixed[1, -1] += 1.0
+    write_points(path, mixed, closed=True)
+    back, back_closed = read_polygon(path)
+    assert back_closed is True
+    np.testing.assert_array_equal(back, mixed)
+
+
+@pytest.mark.parametrize("fmt", ["json", "npz", "obj", "ply"])
+def test_an_explicitly_open_polyline_keeps_its_return_to_the_start(tmp_path: Path,
+                                                                   fmt: str) -> None:
+    # closed=False: nothing is dropped; the polyline ends where it began
+    loop = np.vstack([SQUARE, SQUARE[:1]])
+    path = tmp_path / f"o.{fmt}"
+    write_points(path, loop, closed=False)
+    back, back_closed = read_polygon(path)
+    assert back_closed is False
+    np.testing.assert_array_equal(back, loop)

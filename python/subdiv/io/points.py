@@ -40,7 +40,7 @@ from subdiv.core._checks import check_bool
 from subdiv.core.atomic import open_output, output_kind
 from subdiv.core.errors import InvalidPointsError, PointsFileError
 from subdiv.io.binary import MAX_ARRAY_BYTES, _read_binary  # noqa: F401 (MAX_ARRAY_BYTES: its old home)
-from subdiv.io.closing import polygon_from_file, with_closing_repeat
+from subdiv.io.closing import polygon_from_file, repeats_first, with_closing_repeat
 from subdiv.io.formats import FORMATS, READ_FORMATS, special_file
 from subdiv.io.jsonfile import json_chunks, read_json
 from subdiv.io.meshes import obj_chunks, ply_chunks, read_obj
@@ -409,7 +409,10 @@ def write_points(
         .npz get a ``closed`` field; OBJ repeats the first index at the end of the ``l``
         line; PLY gets the edge from the last vertex back to the first; SVG draws a
         ``<polygon>``. None (the default) records nothing: the points as given, open
-        polylines, no field. :func:`read_polygon` reads it back.
+        polylines, no field. :func:`read_polygon` reads it back. With True the points are
+        the polygon's vertices: a last point that repeats the first (in every curve of a
+        batch) is that closing repeat, and is dropped (with its parameter) before writing,
+        so every format reads back the same vertices.
     parameters : ndarray, optional
         CSV/TSV/JSON/.npz: the parameter of each point, written as an extra first
         column/key.
@@ -475,6 +478,13 @@ def write_points(
         if parameters.shape[0] != points.shape[-2]:
             raise PointsFileError(f"{parameters.shape[0]} parameters for "
                                   f"{points.shape[-2]} points")
+    if closed and repeats_first(points):
+        # the closing repeat given with closed=True: written once, in the format's own way,
+        # not kept as a vertex (CSV and .npy would otherwise read it back as one more point
+        # than JSON, .npz, OBJ and PLY do)
+        points = points[..., :-1, :]
+        if parameters is not None:
+            parameters = parameters[:-1]
     # A .npy file replaced atomically is checked a chunk at a time as it is written (one
     # pass over memory instead of two; a refusal discards the unfinished temporary file).
     # Everything else, and anything written in place (stdout, FIFOs, devices), is checked
