@@ -192,3 +192,48 @@ def test_full_device_named_with_its_format(path: tuple[str, ...],
     check(done.returncode, done.stderr, f"subdiv {' '.join(path)} -o /dev/full --format {fmt}")
     assert done.returncode == 2
     assert "/dev/full" in done.stderr and "No space left on device" in done.stderr, done.stderr
+
+
+@pytest.mark.parametrize("args", [["--help"], ["--version"], ["refine", "--help"],
+                                  ["verify", "--help"]], ids=" ".join)
+@pytest.mark.parametrize("target", ["closed", "full"])
+def test_help_into_a_closed_or_full_stdout_is_one_line(args: list[str], target: str) -> None:
+    if target == "closed":
+        done = _run(args, stdout=subprocess.DEVNULL, preexec_fn=lambda: os.close(1))
+    else:
+        with open("/dev/full", "w") as full:
+            done = _run(args, stdout=full)
+    check(done.returncode, done.stderr, f"subdiv {' '.join(args)} ({target} stdout)")
+    assert done.returncode == 2 and "internal error" not in done.stderr, done.stderr
+
+
+def test_bare_subdiv_prints_the_help() -> None:
+    done = subprocess.run([sys.executable, "-m", "subdiv"], capture_output=True, text=True,
+                          env={"PYTHONPATH": PYTHONPATH, "PATH": "/usr/bin:/bin"},
+                          timeout=120)
+    assert done.returncode == 0 and done.stderr == "", done.stderr
+    assert done.stdout.startswith("Usage: ") and "Commands:" in done.stdout
+
+
+@pytest.mark.parametrize("args", [
+    ["refine", "chaikin", "-p", "q" * 300 + "=1", "-i", "star"],
+    ["refine", "chaikin", "-i", "/tmp/" + "a" * 300 + ".csv"],
+    ["refine", "q" * 300, "-i", "star"],
+    ["q" * 300],
+], ids=["long -p name", "long -i path", "long scheme", "long command"])
+def test_errors_echoing_long_input_stay_short(args: list[str]) -> None:
+    result = CliRunner().invoke(main, args)
+    check(result.exit_code, result.stderr, "long input")
+    assert result.exit_code == 2 and len(result.stderr.strip()) <= 300, result.stderr
+
+
+def test_no_minus_zero_in_text_outputs(tmp_path: Path) -> None:
+    """-0.0 (star's bottom point, a limit stencil's cancellation) is written as 0.0."""
+    out = tmp_path / "l.csv"
+    for args in (["data", "star"], ["limit", "four-point", "-i", "star", "-o", str(out)],
+                 ["fit", "four-point", "-i", "star", "-o", str(out)]):
+        result = CliRunner().invoke(main, args)
+        assert result.exit_code == 0, result.stderr
+        text = result.stdout if args[0] == "data" else out.read_text()
+        cells = [c for line in text.splitlines() for c in line.split(",")]
+        assert "-0.0" not in cells and "-0" not in cells, args

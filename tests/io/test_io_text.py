@@ -25,9 +25,10 @@ needs_kernel = pytest.mark.skipif(text_module._kernel_format_table is None,
 @settings(max_examples=400, deadline=None)
 @given(st.lists(finite, min_size=1, max_size=12), st.one_of(st.none(), st.integers(1, 17)))
 def test_kernel_formatter_is_repr_or_printf(values: list[float], precision: int | None) -> None:
-    """Independent reference: Python's repr and %-formatting of every value."""
+    """Independent reference: Python's repr and %-formatting of every value (-0.0 is
+    written as 0.0: no text output says "-0")."""
     block = np.array(values).reshape(-1, 1)
-    want = "".join(f"{repr(v) if precision is None else f'%.{precision}g' % v}\n"
+    want = "".join(f"{repr(v + 0.0) if precision is None else f'%.{precision}g' % (v + 0.0)}\n"
                    for v in values)
     assert format_rows(block, ",", precision=precision).decode() == want
 
@@ -37,12 +38,13 @@ def test_fallback_and_kernel_write_the_same_bytes(precision: int | None) -> None
     rng = np.random.default_rng(5)
     block = rng.normal(size=(300, 3)) * 10.0 ** rng.integers(-320, 300, size=(300, 3))
     block[0] = [0.0, -0.0, 5e-324]
-    python = _python_format_rows(block, "\t", "[", "]\n", precision)
+    python = _python_format_rows(block + 0.0, "\t", "[", "]\n", precision)
     assert python.decode().splitlines()[0] == (
-        "[0.0\t-0.0\t5e-324]" if precision is None else
-        "[" + "\t".join(f"%.{precision}g" % v for v in block[0]) + "]")
+        "[0.0\t0.0\t5e-324]" if precision is None else
+        "[" + "\t".join(f"%.{precision}g" % (v + 0.0) for v in block[0]) + "]")
     if text_module._kernel_format_table is not None:
         assert format_rows(block, "\t", "[", "]\n", precision) == python
+    assert b"-0" not in format_rows(np.array([[-0.0, 1.0]]), ",", precision=precision)
 
 
 def test_write_without_kernel_is_identical(tmp_path: Path, monkeypatch: pytest.MonkeyPatch

@@ -29,7 +29,8 @@ from collections.abc import Iterable
 from typing import Any
 
 __all__ = ["INTERRUPTED", "INTERRUPTED_STATUS", "ClosedStdout", "did_you_mean",
-           "guard_stdout", "internal_error_line", "show_tracebacks", "silence_stdout"]
+           "guard_stdout", "internal_error_line", "output_error_line", "show_tracebacks",
+           "silence_stdout"]
 
 INTERRUPTED = "interrupted"
 """The line printed on stderr when Ctrl-C stops a command."""
@@ -112,3 +113,17 @@ def internal_error_line(err: BaseException) -> str:
     what = " ".join(str(err).split())[:160]
     return (f"error: internal error ({type(err).__name__}: {what}); please report it with "
             "the command line (SUBDIV_TRACEBACK=1 shows the traceback)")
+
+
+def output_error_line(err: OSError) -> str:
+    """The one line for a write that failed: standard output closed by the shell (``>&-``)
+    or full (``>/dev/full``), or another output.
+
+    Examples
+    --------
+    >>> output_error_line(OSError(errno.ENOSPC, "No space left on device"))
+    'error: No space left on device'
+    """
+    if isinstance(sys.stdout, ClosedStdout):
+        return f"error: {CLOSED_STDOUT}"
+    return f"error: {err.strerror or err}"

@@ -35,6 +35,7 @@ from subdiv.cli.failures import (
     INTERRUPTED_STATUS,
     guard_stdout,
     internal_error_line,
+    output_error_line,
     show_tracebacks,
     silence_stdout,
 )
@@ -175,6 +176,10 @@ _PRINTED_WARNINGS: list[str] = []
 """The SubdivWarning lines the running command has printed (cleared as each starts)."""
 
 
+ERROR_LIMIT = 300
+"""Characters of an error line from a library error, at most (a warning: 200)."""
+
+
 def _one_line_warning(message: Any, category: Any, *args: Any, **kwargs: Any) -> None:
     from subdiv.core.display import MESSAGE_LIMIT, message_line
 
@@ -224,13 +229,18 @@ def _one_line_errors(func: F) -> F:
         except SubdivError as err:
             ctx = click.get_current_context(silent=True)
             command = ctx.info_name if ctx is not None and ctx.info_name else ""
-            message = cli_wording(err, command, kwargs)
+            from subdiv.core.display import message_line
+
+            # long echoed input (a 300-character name) is cut; the library's own sentences
+            # (a memory refusal with its figures) fit in 300 characters
+            message = message_line(cli_wording(err, command, kwargs),
+                                   ERROR_LIMIT - len("error: "))
             click.echo(f"error: {message}", err=True)
             sys.exit(2)
         except OSError as err:
             if not _stdout_flushes():
                 silence_stdout()  # stdout itself failed (full, closed): exit quietly
-            click.echo(f"error: {err.strerror or err}", err=True)
+            click.echo(output_error_line(err), err=True)
             sys.exit(2)
 
     return wrapper  # type: ignore[return-value]
@@ -517,10 +527,20 @@ class _OneLineErrors(click.Group):
         guard_stdout()  # `>&-`: printing fails with one line instead of vanishing
         try:
             result = super().main(*args, **kwargs)
+        except click.exceptions.NoArgsIsHelpError as err:  # bare `subdiv`: the help
+            click.echo(err.ctx.get_help() if err.ctx is not None else err.format_message())
+            return 0
         except click.ClickException as err:  # bad options, missing arguments, ...
-            message = " ".join(err.format_message().split())
+            from subdiv.core.display import MESSAGE_LIMIT, message_line
+
+            message = message_line(" ".join(err.format_message().split()),
+                                   MESSAGE_LIMIT - len("error:  (see --help)"))
             click.echo(f"error: {message} (see --help)", err=True)
             sys.exit(err.exit_code)
+        except OSError as err:  # --help or --version into a closed or full stdout
+            silence_stdout()
+            click.echo(output_error_line(err), err=True)
+            sys.exit(2)
         except click.Abort:
             click.echo("error: aborted", err=True)
             sys.exit(1)
@@ -538,6 +558,11 @@ class _OneLineErrors(click.Group):
             sys.exit(INTERRUPTED_STATUS)
         except (click.ClickException, click.exceptions.Exit, click.Abort, EOFError):
             raise
+        except OSError as err:  # a command's --help into a closed or full stdout
+            if not _stdout_flushes():
+                silence_stdout()
+            click.echo(output_error_line(err), err=True)
+            sys.exit(2)
         except Exception as err:
             if show_tracebacks():
                 raise

@@ -57,7 +57,8 @@ def format_rows(block: np.ndarray, sep: str, row_start: str = "", row_end: str =
     >>> format_rows(np.array([[1.0, 1, 2, 2, 3, 3]]), " ", "f ", "\\n", 17, ["//", " "])
     b'f 1//1 2//2 3//3\\n'
     """
-    block = np.ascontiguousarray(block, dtype=np.float64)
+    # + 0.0 turns -0.0 into 0.0 (IEEE rounding), so no text output ever says "-0.0"
+    block = np.ascontiguousarray(block, dtype=np.float64) + 0.0
     seps = None if separators is None else list(separators)
     if _kernel_format_table is not None and not np.isnan(block).any():
         return _kernel_format_table(block, sep, row_start, row_end, precision, seps)
