@@ -75,3 +75,18 @@ def test_ranges_progress_on_a_terminal_only() -> None:
     out, term = run_on_a_terminal(["ranges", "tan-wang-shi-2017", "--over", "u,v", "--lmax",
                                    "2", "--grid", "5x4"])
     assert "grid passes (n, L)" in term and "C^0" in out
+
+
+def test_ranges_defaults_lmax_to_the_arity_cap_through_a_subprocess() -> None:
+    # review: an arity-4 mask failed with "Lmax=8 is beyond the cap" though no --lmax given
+    import os
+    import subprocess
+    import sys
+
+    mask = "[1/16+w, 3/16, 3/8, 5/8, 3/4-2*w, 3/4, 5/8, 3/8, 3/16+w, 1/16]"
+    done = subprocess.run([sys.executable, "-m", "subdiv", "ranges", "--mask", mask,
+                           "--arity", "4", "--mask-params", "w", "--over", "w", "--nmax", "0"],
+                          capture_output=True, text=True, timeout=300,
+                          env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)})
+    assert done.returncode == 0, done.stderr
+    assert "L=2..7 scanned" in done.stdout and "L=7 (sampled" in done.stdout

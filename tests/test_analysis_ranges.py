@@ -260,3 +260,28 @@ def test_a_non_affine_region_says_why_it_has_no_polygon() -> None:
                                      params=["u", "v"]).mask
     text = str(two_parameter_regions(family, lmax=1, grid=(5, 5)))
     assert "not affine in the parameters" in text and "not polygonal" not in text
+
+
+def test_printed_sampled_ends_lie_inside_the_proven_inner_ends() -> None:
+    # review: "-0.7122961812 < t" was rounded to nearest, outside lower_inner -0.71229618118
+    rep = one_parameter_ranges(scheme("wang-li-2018").mask, lmax=2, nmax=0)
+    (b,) = dict(rep.order(0).by_levels)[2]
+    assert f"{b.lo_inner:.10f}" == "-0.7122961812"  # nearest rounding goes outwards here
+    text = str(b).split(" (")[0]
+    lo, hi = (Fraction(x) for x in text.split(" < t < "))
+    assert Fraction(b.lo_inner) <= lo < Fraction(b.lo_inner) + Fraction(1, 10**10)
+    assert Fraction(b.hi_inner) - Fraction(1, 10**10) < hi <= Fraction(b.hi_inner)
+    assert "rounded inwards" in str(rep)
+
+
+def test_two_parameter_default_lmax_respects_the_arity_cap() -> None:
+    # arity 12: the cap is 3 (12**4 > 2**14), below the grid maps' default 4
+    m = 12
+    hat = [min(i + 1, 2 * m - 1 - i) for i in range(2 * m - 1)]  # (1 + ... + z^11)^2
+    terms = [f"{c}/{m}" for c in hat] + ["0", "0"]
+    terms[0] += "+u"
+    terms[m] += "-u"  # u (1 - z^12) and v z (1 - z^12) keep every sub-mask sum at 1
+    terms[1] += "+v"
+    terms[m + 1] += "-v"
+    family = subdiv.Scheme.from_mask(f"[{', '.join(terms)}]", arity=m, params=["u", "v"]).mask
+    assert two_parameter_regions(family, grid=(3, 3)).lmax == 3

@@ -196,3 +196,18 @@ def test_schemes_table_lists_names_and_puts_every_default_under_default() -> Non
     assert row.split()[1:6] == ["any", "n,", "arity", "n=2,", "arity=2"], row
     row = next(line for line in lines if line.startswith("four-point "))
     assert row.split()[1:4] == ["2", "w", "w=1/16"], row
+
+
+def test_memory_refusal_names_the_budget_the_user_set(tmp_path: Path) -> None:
+    # review: the refusal said 2,032 MiB (the budget less the write's reserve), not 2,048
+    import os
+
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    for extra, budget in (([], "2,048"), (["--memory-limit", "100"], "100")):
+        done = subprocess.run([sys.executable, "-m", "subdiv", "refine", "chaikin", "-i", "star",
+                               "-k", "30", "-o", str(tmp_path / "x.csv"), *extra],
+                              capture_output=True, text=True, timeout=300, env=env)
+        line = done.stderr.strip().splitlines()[-1]
+        assert done.returncode == 2 and " ... " not in line, done.stderr
+        assert f"over the memory budget of {budget} MiB (write included)" in line
+        assert not (tmp_path / "x.csv").exists()

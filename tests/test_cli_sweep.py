@@ -86,3 +86,15 @@ def test_ctrl_c_on_a_parallel_sweep_stops_its_workers_at_once() -> None:
     # waiting for the running chunks (the defect) took 7-14 s; 3 s is generous on a busy
     # machine and still far below a chunk's run time
     assert ended < 3.0, ended
+
+
+def test_the_budget_note_is_printed_whole() -> None:
+    # review: the note was cut to one line, leaving "`subdiv regularity NAME -p ... certify"
+    done = subprocess.run([sys.executable, "-m", "subdiv", *SWEEP], capture_output=True,
+                          text=True, timeout=300,
+                          env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)})
+    assert done.returncode == 0, done.stderr
+    note = done.stdout[done.stdout.index("note: "):]
+    assert " ... " not in note and note.count("`") == 2
+    assert "`subdiv regularity NAME -p VALUE` uses 20 s" in note
+    assert "pass the same --max-time to compare" in note

@@ -119,3 +119,19 @@ def test_bad_data_errors(tmp_path) -> None:
         assert r.exit_code == 2 and r.output.startswith("error:"), r.output
         assert len(r.output.strip().splitlines()) == 1
         assert not out.exists()
+
+
+def test_smoothing_beyond_the_exponent_cap_names_the_cap(tmp_path: Path) -> None:
+    # review: "--smoothing must be a number >= 0 ..., got '1e100'" hid the parser's real limit
+    import os
+    import subprocess
+    import sys
+
+    out = tmp_path / "f.csv"
+    done = subprocess.run([sys.executable, "-m", "subdiv", "fit", "b-spline", "-i", "star",
+                           "-o", str(out), "--control", "5", "--smoothing", "1e100"],
+                          capture_output=True, text=True, timeout=300,
+                          env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)})
+    line = done.stderr.strip().splitlines()[-1]
+    assert done.returncode == 2 and line.startswith("error: --smoothing"), done.stderr
+    assert "at most 64" in line and "1e64" in line and not out.exists()

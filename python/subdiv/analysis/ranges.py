@@ -176,12 +176,36 @@ class BracketedInterval:
         hi_mark = "*" if self.upper_at_window_edge else ""
         edge = ("; * = window edge, the set may continue beyond"
                 if lo_mark or hi_mark else "")
-        lo = f"{self.lo_inner:.10f}" if self.lo_exact is None else exact_text(self.lo_exact)
-        hi = f"{self.hi_inner:.10f}" if self.hi_exact is None else exact_text(self.hi_exact)
+        lo = _inward(self.lo_inner, up=True) if self.lo_exact is None else \
+            exact_text(self.lo_exact)
+        hi = _inward(self.hi_inner, up=False) if self.hi_exact is None else \
+            exact_text(self.hi_exact)
         snap = ("; an exact end is a known value inside its bracket"
                 if self.lo_exact is not None or self.hi_exact is not None else "")
         return (f"{lo}{lo_mark} < {self.name} < {hi}{hi_mark} "
-                f"(ends within {BRACKET:g}; L={self.levels}{edge}{snap})")
+                f"(ends within {BRACKET:g}, rounded inwards; L={self.levels}{edge}{snap})")
+
+
+def _inward(inside: float, up: bool) -> str:
+    """A sampled end's inner value rounded to 10 decimals towards the interval's inside
+    (up for a lower end, down for an upper end), exactly (decimal rounding of the float):
+    the printed end never lies outside the proven inner end.
+
+    Examples
+    --------
+    >>> _inward(-0.7122961811851457, up=True), _inward(1.40166644785, up=False)
+    ('-0.7122961811', '1.4016664478')
+    """
+    import decimal
+
+    if not math.isfinite(inside):
+        return str(inside)
+    # enough digits for any float's integer part plus the 10 decimals
+    context = decimal.Context(prec=400, rounding=decimal.ROUND_CEILING if up
+                              else decimal.ROUND_FLOOR)
+    text = format(decimal.Decimal(inside).quantize(decimal.Decimal("1e-10"), context=context),
+                  "f")
+    return text[1:] if text == "-0.0000000000" else text
 
 
 def _batch_lstep_norms(base: np.ndarray, start: int, m: int, levels: int) -> np.ndarray:
@@ -352,7 +376,8 @@ class OrderRange:
                 text += "  (* = scan window edge: the set may continue beyond)"
             if any(b.lo_exact is not None or b.hi_exact is not None for b in ivs):
                 text += "  (exact ends: known exact values inside the sampled brackets)"
-            lines.append(f"  L={lv} (sampled, ends within {BRACKET:g}): {text}")
+            lines.append(f"  L={lv} (sampled, ends within {BRACKET:g}, rounded inwards): "
+                         f"{text}")
         return "\n".join(lines)
 
 

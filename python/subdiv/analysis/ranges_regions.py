@@ -26,6 +26,7 @@ import numpy as np
 import sympy
 
 from subdiv.analysis.errors import RangeError
+from subdiv.analysis.lmax import lmax_cap
 from subdiv.analysis.norms import check_lmax
 from subdiv.analysis.ranges import Progress, _batch_lstep_norms, _check_window
 from subdiv.analysis.ranges_exact import _pieces
@@ -36,6 +37,9 @@ from subdiv.core.display import Display
 from subdiv.core.mask import Mask
 
 __all__ = ["Polygon", "TwoParameterRegions", "two_parameter_regions"]
+
+GRID_LMAX = 4
+"""Default largest L of the library's grid maps (lower where the arity's cap is lower)."""
 
 
 @dataclass(frozen=True)
@@ -196,7 +200,7 @@ def _grid_norms(diff: Mask, names: tuple[str, str], us: np.ndarray, vs: np.ndarr
 
 
 def two_parameter_regions(mask: SchemeLike, names: tuple[str, str] | None = None,
-                          lmax: int = 4, grid: tuple[int, int] = (41, 21),
+                          lmax: int | None = None, grid: tuple[int, int] = (41, 21),
                           window: tuple[tuple[Any, Any], tuple[Any, Any]] | None = None,
                           label: str = "custom", progress: Progress | None = None,
                           ) -> TwoParameterRegions:
@@ -208,8 +212,9 @@ def two_parameter_regions(mask: SchemeLike, names: tuple[str, str] | None = None
         A scheme with exactly two free parameters.
     names : (str, str), optional
         The parameter order (u, v); checked against the mask.
-    lmax : int
-        Largest L used for the grid map.
+    lmax : int, optional
+        Largest L used for the grid map; default 4, or the cap for the arity when lower
+        (:func:`subdiv.analysis.lmax.lmax_cap`).
     grid : (int, int)
         Grid points along the first and second parameter.
     window : ((u0, u1), (v0, v1)), optional
@@ -230,7 +235,8 @@ def two_parameter_regions(mask: SchemeLike, names: tuple[str, str] | None = None
     label = label_of(mask, label) if label == "custom" else check_text(label, "label",
                                                                         RangeError)
     mask = as_mask(mask, bound=False)
-    lmax = check_lmax(lmax, mask.arity)
+    lmax = check_lmax(min(GRID_LMAX, lmax_cap(mask.arity)) if lmax is None else lmax,
+                      mask.arity)
     params = mask.parameters
     if names is None:
         names = tuple(params)  # type: ignore[assignment]

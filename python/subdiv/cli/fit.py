@@ -28,15 +28,20 @@ __all__ = ["register"]
 def _smoothing(text: str) -> float | str:
     if text.strip().lower() == "gcv":
         return "gcv"
-    from subdiv.core.parse import parse_number
+    from subdiv.core.errors import ParseError
+    from subdiv.core.parse import MAX_EXPONENT, parse_number
     from subdiv.fit.errors import FitError
 
+    allowed = (f"a finite number >= 0 (exponents at most {MAX_EXPONENT} in size, e.g. "
+               f"1e{MAX_EXPONENT}) or 'gcv'")
     try:
         value = float(parse_number(text))
-    except Exception:  # parse errors and non-real values: one clear message
-        raise FitError(f"--smoothing must be a number >= 0 or 'gcv', got {text!r}") from None
+    except ParseError as exc:  # say what the parser refused (an exponent cap, a bad name)
+        raise FitError(f"--smoothing must be {allowed}, got {text!r}: {exc}") from None
+    except Exception:  # non-real values: one clear message
+        raise FitError(f"--smoothing must be {allowed}, got {text!r}") from None
     if not math.isfinite(value) or value < 0:
-        raise FitError(f"--smoothing must be a number >= 0 or 'gcv', got {text!r}")
+        raise FitError(f"--smoothing must be {allowed}, got {text!r}")
     return value
 
 

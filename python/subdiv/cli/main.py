@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any
 import click
 
 from subdiv.analysis.errors import RangeError
-from subdiv.analysis.lmax import DEFAULT_LMAX, LMAX_CAP
+from subdiv.analysis.lmax import DEFAULT_LMAX, LMAX_CAP, lmax_cap
 from subdiv.cli.options import (
     DEFAULT_LEVELS,
     LEVELS_HELP,
@@ -41,6 +41,7 @@ from subdiv.cli.options import (
 from subdiv.core import catalog
 from subdiv.core.budget import symbolic
 from subdiv.core.display import count_text, message_line
+from subdiv.core.errors import MemoryBudgetError
 from subdiv.io.formats import FORMATS, READ_FORMATS
 
 if TYPE_CHECKING:
@@ -209,7 +210,7 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
                                   closed=None if is_open is None else not is_open)
     # MiB to bytes; beyond 2**40 MiB (2**60 bytes) no machine differs, and the count fits 64 bits
     limit = None if memory_limit is None else max(1, int(min(memory_limit, 2.0**40) * 2**20))
-    limit = check_memory_limit(limit)
+    limit = given = check_memory_limit(limit)
     if limit > WRITE_OVERHEAD_BYTES:
         limit -= WRITE_OVERHEAD_BYTES  # the budget covers the streamed write too
     workspace = 0
@@ -217,13 +218,16 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
         from subdiv.analysis.limit import project_to_limit, projection_workspace_bytes
 
         workspace = projection_workspace_bytes(scheme, points.shape[-1])
-    result = refine_points(refinable, points, levels=levels, closed=closed,
-                           boundary=boundary, backend=backend,  # type: ignore[arg-type]
-                           return_parameters=True, memory_limit=max(1, limit - workspace))
-    refined, parameters = result
-    if to_limit:  # in place: the budget keeps only the projection's small workspace
-        refined = project_to_limit(scheme, refined, levels, closed, boundary, out=refined,
-                                   memory_limit=max(1, workspace))
+    try:
+        result = refine_points(refinable, points, levels=levels, closed=closed,
+                               boundary=boundary, backend=backend,  # type: ignore[arg-type]
+                               return_parameters=True, memory_limit=max(1, limit - workspace))
+        refined, parameters = result
+        if to_limit:  # in place: the budget keeps only the projection's small workspace
+            refined = project_to_limit(scheme, refined, levels, closed, boundary, out=refined,
+                                       memory_limit=max(1, workspace))
+    except MemoryBudgetError as exc:
+        raise _given_budget(exc, given, to_limit) from None
     names = column_names(input_path, input_format)  # a CSV's own header comes back out
     columns = names if names is not None and len(names) == refined.shape[-1] else None
     with progress_reporter(f"writing {output_path}", quiet, unit="bytes") as progress:
@@ -241,6 +245,18 @@ def refine_command(name: str | None, mask_text: str | None, params: tuple[str, .
     elif note:
         click.echo(message_line(f"note: {note}"), err=True)
 
+
+def _given_budget(exc: MemoryBudgetError, given: int, to_limit: bool) -> MemoryBudgetError:
+    """The refusal naming the budget the user set (``--memory-limit`` or its default), not
+    what was left of it after the reserved write overhead (and projection workspace); the
+    same requests are refused, only the wording changes (kept within one message line)."""
+    import re
+
+    reserved = "write and projection included" if to_limit else "write included"
+    text = str(exc).replace(" with what the call allocates besides,", ",")
+    text = re.sub(r"\bbudget of [\d,]+ MiB",
+                  f"budget of {given / 2**20:,.0f} MiB ({reserved})", text, count=1)
+    return MemoryBudgetError(text)
 
 
 # =====================================================================================
@@ -351,7 +367,9 @@ def _interval(text: str | None) -> tuple[Any, Any] | None:
 @click.option("--line", default=None, metavar="RELATION",
               help="Restrict two parameters to a line, e.g. 'u=1-v'.")
 @click.option("--lmax", type=int, default=None,
-              help="Largest L (default 8 for one parameter, 3 for grid maps).")
+              help="Largest L (default: the arity's default, 8 for binary and ternary "
+                   "schemes, 7 for arity 4, 6 for arity 5; for grid maps 3, or the cap "
+                   "when lower).")
 @click.option("--nmax", type=click.IntRange(min=0), default=None,
               help="Largest n (default: all that exist).")
 @click.option("--interval", default=None, metavar="LO,HI",
@@ -390,7 +408,7 @@ def ranges_command(name: str | None, mask_text: str | None, params: tuple[str, .
     if len(names) == 1:
         with progress_reporter("scans (n, L)", quiet) as progress:
             result: Any = _analysis_ranges.one_parameter_ranges(
-                mask, names[0], lmax=8 if lmax is None else lmax, nmax=nmax,
+                mask, names[0], lmax=lmax, nmax=nmax,
                 window=_interval(interval), label=scheme.label, family=family,
                 progress=progress)
     else:
@@ -401,7 +419,8 @@ def ranges_command(name: str | None, mask_text: str | None, params: tuple[str, .
                                               ) from None
         with progress_reporter("grid passes (n, L)", quiet) as progress:
             result = _analysis_ranges.two_parameter_regions(
-                mask, (names[0], names[1]), lmax=3 if lmax is None else lmax,
+                mask, (names[0], names[1]),
+                lmax=min(3, lmax_cap(mask.arity)) if lmax is None else lmax,
                 grid=(nu, nv), label=scheme.label, progress=progress)
     if certificate_path is not None:
         from subdiv.analysis.certificates_reports import ranges_bundle

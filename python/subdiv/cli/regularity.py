@@ -167,10 +167,23 @@ def budget_note(budget: Any) -> str:
     >>> budget_note(JSRBudget(max_time=3.0, max_vertices=120, candidates=2))[:46]
     'labels made with the sweep budget (3 s, 120 ve'
     """
+    return "; ".join(_budget_note_parts(budget))
+
+
+def _budget_note_parts(budget: Any) -> tuple[str, str]:
+    """The budget note's two halves, each short enough for one message line."""
     return (f"labels made with the sweep budget ({budget.max_time:g} s, "
             f"{budget.max_vertices} vertices, {budget.candidates} candidate products per "
-            f"point); `subdiv regularity NAME -p VALUE` uses 20 s and more vertices, and can "
-            f"certify a value left uncertified here (pass the same --max-time to compare)")
+            f"point)",
+            "`subdiv regularity NAME -p VALUE` uses 20 s and more vertices, and can "
+            "certify a value left uncertified here (pass the same --max-time to compare)")
+
+
+def _echo_budget_note(budget: Any) -> None:
+    """The budget note as text: two lines, so that no part of it is cut."""
+    first, second = _budget_note_parts(budget)
+    click.echo(message_line(f"note: {first};"))
+    click.echo("      " + message_line(second))
 
 
 def register(main: click.Group) -> None:
@@ -294,7 +307,7 @@ def register(main: click.Group) -> None:
                                        "budget_note": budget_note(budget)}, indent=2))
             else:
                 click.echo(res.table())
-                click.echo(message_line(f"note: {budget_note(budget)}"))
+                _echo_budget_note(budget)
             return
         if len(names) != 2:
             raise ParameterError(f"--over takes one or two parameter names, got {over!r}")
@@ -310,7 +323,7 @@ def register(main: click.Group) -> None:
             click.echo(json.dumps({**res2.to_dict(), "budget": _budget_dict(budget),
                                    "budget_note": budget_note(budget)}, indent=2))
             return
-        click.echo(message_line(f"note: {budget_note(budget)}"))
+        _echo_budget_note(budget)
         click.echo(f"{scheme.label}: alpha (rows {names[0]}, columns {names[1]}); "
                    "* marks bounds that are not exact")
         click.echo(f"{names[0]:>10} | " + " ".join(f"{float(v):>8.4g}" for v in vs))
