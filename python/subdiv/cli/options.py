@@ -162,6 +162,10 @@ def cli_wording(err: SubdivError, command: str = "",
         message = message.replace("choose another -o", "choose another --out DIR")
         message = message.replace("give a folder for the figures", "give a folder with --out")
     message = re.sub(r"\bpass lmax=(\d+)", r"pass --lmax \1", message)
+    if "--format" in message and "fmt" not in params and params:  # limit has no --format
+        message = message.replace("; give it with --format (",
+                                  "; write to a file named with one of the suffixes (")
+        message = message.replace(" (by suffix or --format)", " (by suffix)")
     if "force=True" in message:
         if "force" in params:  # the command has --force (plot)
             message = message.replace("pass force=True", "pass --force").replace(

@@ -39,6 +39,7 @@ import numpy as np
 from subdiv.core._checks import check_callable, check_int, check_path
 from subdiv.core.atomic import open_output
 from subdiv.core.floattext import format_rows, rows_per_chunk
+from subdiv.core.paths import special_file
 from subdiv.surface.errors import MeshDependencyError, MeshError, NetError
 from subdiv.surface.nets import atomic_path
 from subdiv.surface.refine import pair, validate_net
@@ -99,6 +100,10 @@ def mesh_format(path: str | os.PathLike[str], given: str | None = None) -> str:
     fmt = (given or Path(path).suffix).lower().lstrip(".")
     fmt = "glb" if fmt == "gltf" else fmt
     if fmt not in MESH_FORMATS:
+        kind = None if given else special_file(path)
+        if kind:  # a folder, /dev/full, a FIFO: the name gives no format
+            raise MeshError(f"{os.fspath(path)!r} is {kind}, which has no suffix to tell the "
+                            f"format; give it with --format ({', '.join(MESH_FORMATS)})")
         raise MeshError(f"unknown mesh format {fmt or '(no suffix)'!r} for "
                         f"{os.fspath(path)!r}; choose one of {', '.join(MESH_FORMATS)}")
     return fmt

@@ -34,6 +34,7 @@ import numpy as np
 from subdiv.core._checks import check_path, check_real
 from subdiv.core.atomic import open_output
 from subdiv.core.floattext import format_rows
+from subdiv.core.paths import special_file
 from subdiv.surface.errors import MeshError, NetError
 from subdiv.surface.refine import validate_net
 
@@ -60,8 +61,15 @@ def net_format(path: str | os.PathLike[str], given: str | None = None) -> str:
     if fmt in ("txt", "tsv"):
         fmt = "csv"
     if fmt not in NET_FORMATS:
-        raise MeshError(f"unknown net format {fmt or '(no suffix)'!r} for {os.fspath(path)!r};"
-                        f" use a .npy array of shape (m, n, d) or a grid .csv (i, j, x, y, z)")
+        kind = None if given else special_file(path)
+        if kind == "a directory":
+            what = f"{os.fspath(path)!r} is a directory, not a net file"
+        elif kind:
+            what = f"{os.fspath(path)!r} is {kind}, which has no suffix to tell the format"
+        else:
+            what = f"unknown net format {fmt or '(no suffix)'!r} for {os.fspath(path)!r}"
+        raise MeshError(f"{what}; use a .npy array of shape (m, n, d) or a grid .csv "
+                        "(i, j, x, y, z), by suffix or --format")
     return fmt
 
 
