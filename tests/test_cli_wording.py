@@ -97,3 +97,21 @@ def test_a_level_dependent_scheme_is_refused_in_words(command: str, tmp_path: Pa
     line = error_line(run(command, "conic-four-point", "-i", "hexagon", "-o",
                           str(tmp_path / "out.csv")))
     assert "is level-dependent (non-stationary)" in line and "LevelScheme" not in line, line
+
+
+def test_a_device_without_suffix_is_named_in_every_writer(tmp_path: Path) -> None:
+    """-o /dev/full: refine and surface name the device and --format; limit, which has no
+    --format, says to name a file with a suffix (never "unknown format '(no suffix)'")."""
+    import numpy as np
+
+    from subdiv.surface import torus_net
+
+    net = tmp_path / "net.npy"
+    np.save(net, torus_net(6, 5))
+    for args, hint in ((["refine", "chaikin", "-i", "star"], "--format"),
+                       (["surface", "chaikin", "-i", str(net), "-k", "1"], "--format"),
+                       (["limit", "chaikin", "-i", "star"], "named with one of the suffixes")):
+        line = error_line(run(*args, "-o", "/dev/full"))
+        assert "is a device" in line and hint in line and "(no suffix)" not in line, line
+        if args[0] == "limit":
+            assert "--format" not in line, line
