@@ -262,3 +262,8 @@ def fractal_report(scheme: Scheme | Mask | str, points: Any, levels: int = 8,
     except InvalidPointsError:
         box = None
     return FractalReport(label, verdict, theory, rate, hoelder, box, levels)
+
+
+def __dir__() -> list[str]:
+    """The public names (``__all__``) and the dunders, not the module's imports."""
+    return sorted(set(__all__) | {n for n in globals() if n.startswith("__") and n.endswith("__")})

@@ -92,7 +92,10 @@ def __getattr__(name: str) -> Any:
 
 
 def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_LATER))
+    """The public names (``__all__``, those loaded on first use) and the dunders: not the
+    imports (``np``, ``Any``) a module's globals also hold."""
+    dunders = {n for n in globals() if n.startswith("__") and n.endswith("__")}
+    return sorted(set(__all__) | set(_LATER) | dunders)
 
 
 # data ---------------------------------------------------------------------------------
